@@ -1,0 +1,89 @@
+# yade_ext: the YADE-independent core (always) and the YADE plugin (when YADE headers are given).
+#
+#   cmake -S yade_ext -B build -DYADE_SOURCE_DIR=<yade source tree>   # headers: core/, lib/, pkg/
+#
+# The plugin's compile defines come from the installed YADE's yade.config (cmake/yade_features.py),
+# never from a hand-written list: a wrong define silently shifts class members.
+cmake_minimum_required(VERSION 3.18)
+project(yade_ext CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(YADE_EXT_TESTS "Build the C++ unit tests of the core (GoogleTest)" ON)
+option(YADE_EXT_BENCH "Build the core benchmark (needs CGAL for the alpha-shape comparison)" ON)
+set(YADE_SOURCE_DIR "" CACHE PATH "YADE source tree whose headers the plugin compiles against (empty: core only)")
+set(YADE_LIB_DIR "/usr/lib/x86_64-linux-gnu/yade-double" CACHE PATH "Installed YADE's libDir (holds libyade.so and py/yade/config.py)")
+set(YADE_PYTHON "/usr/bin/python3.11" CACHE FILEPATH "Python used to read YADE's config")
+
+# --- core: plain C++17, no YADE include
+add_library(bnd_core STATIC core/boundary.cpp)
+target_include_directories(bnd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_compile_options(bnd_core PRIVATE -Wall -Wextra)
+
+if(YADE_EXT_TESTS)
+  find_package(GTest REQUIRED)
+  add_executable(core_tests ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/test_boundary.cpp)
+  target_link_libraries(core_tests PRIVATE bnd_core GTest::gtest_main)
+  enable_testing()
+  add_test(NAME core_tests COMMAND core_tests)
+endif()
+
+if(YADE_EXT_BENCH)
+  find_package(CGAL QUIET)
+  add_executable(bench_boundary ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_boundary.cpp)
+  target_link_libraries(bench_boundary PRIVATE bnd_core)
+  if(CGAL_FOUND)
+    target_compile_definitions(bench_boundary PRIVATE WITH_CGAL CGAL_DISABLE_ROUNDING_MATH_CHECK)
+    target_link_libraries(bench_boundary PRIVATE CGAL::CGAL)
+  endif()
+endif()
+
+# --- plugin
+if(YADE_SOURCE_DIR)
+  if(NOT EXISTS "${YADE_SOURCE_DIR}/core/Scene.hpp")
+    message(FATAL_ERROR "YADE_SOURCE_DIR=${YADE_SOURCE_DIR} holds no core/Scene.hpp")
+  endif()
+  execute_process(COMMAND ${YADE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/yade_features.py ${YADE_LIB_DIR}
+                  OUTPUT_VARIABLE _feat RESULT_VARIABLE _rc ERROR_VARIABLE _err)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "Reading YADE's features failed: ${_err}")
+  endif()
+  string(REPLACE "\n" ";" _feat "${_feat}")
+  set(YADE_DEFINES "")
+  set(YADE_FLAGS "")
+  foreach(_line IN LISTS _feat)
+    if(_line MATCHES "^DEFINE (.*)$")
+      string(REGEX REPLACE "^-D" "" _d "${CMAKE_MATCH_1}")
+      list(APPEND YADE_DEFINES "${_d}")
+    elseif(_line MATCHES "^FLAG (.*)$")
+      list(APPEND YADE_FLAGS "${CMAKE_MATCH_1}")
+    elseif(_line MATCHES "^VERSION (.*)$")
+      set(YADE_RUNTIME_VERSION "${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+  message(STATUS "YADE runtime ${YADE_RUNTIME_VERSION}; defines: ${YADE_DEFINES}; flags: ${YADE_FLAGS}")
+
+  set(_plugin_src engines/BoundaryIdentifier.cpp)
+  # ABI shim: only when the headers declare what the runtime lacks
+  file(STRINGS "${YADE_SOURCE_DIR}/core/Cell.hpp" _decl REGEX "bodyFluctuationVelPy")
+  execute_process(COMMAND nm -DC --defined-only ${YADE_LIB_DIR}/libyade.so OUTPUT_VARIABLE _syms)
+  string(FIND "${_syms}" "Cell::bodyFluctuationVelPy" _has)
+  if(_decl AND _has EQUAL -1)
+    message(STATUS "Headers newer than runtime: compiling engines/CellShim.cpp")
+    list(APPEND _plugin_src engines/CellShim.cpp)
+  endif()
+
+  add_library(yade_ext SHARED ${_plugin_src})
+  target_link_libraries(yade_ext PRIVATE bnd_core)
+  target_compile_definitions(yade_ext PRIVATE ${YADE_DEFINES})
+  target_compile_options(yade_ext PRIVATE ${YADE_FLAGS} -Wno-deprecated-declarations)
+  target_include_directories(yade_ext SYSTEM PRIVATE ${YADE_SOURCE_DIR} /usr/include/eigen3 /usr/include/python3.11
+                             /usr/lib/x86_64-linux-gnu/openmpi/include /usr/include/vtk-9.1)
+  # undefined YADE/Boost symbols resolve at load time against what YADE has loaded (RTLD_GLOBAL)
+  set_target_properties(yade_ext PROPERTIES OUTPUT_NAME yade_ext)
+endif()

@@ -1,0 +1,133 @@
+#include "BoundaryIdentifier.hpp"
+
+#include <pkg/common/Sphere.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace yade {
+
+YADE_PLUGIN((BoundaryIdentifier)(ExtAbiProbe));
+
+void BoundaryIdentifier::checkSettings() const
+{
+	auto known = [](const std::string& m) { return m == "mostRight" || m == "smallestDeviation"; };
+	if (!known(method))
+		throw std::invalid_argument("BoundaryIdentifier.method: unknown method '" + method + "' (allowed: 'mostRight', 'smallestDeviation')");
+	if (!fallback.empty() && !known(fallback))
+		throw std::invalid_argument("BoundaryIdentifier.fallback: unknown method '" + fallback + "' (allowed: '', 'mostRight', 'smallestDeviation')");
+	if (!fallback.empty() && fallback == method)
+		throw std::invalid_argument("BoundaryIdentifier.fallback: must differ from method ('" + method + "'), or be ''");
+	if (!std::isfinite(neighbourTolerance) || neighbourTolerance < 0)
+		throw std::invalid_argument("BoundaryIdentifier.neighbourTolerance: must be finite and >= 0 [m], got " + std::to_string(neighbourTolerance));
+}
+
+void BoundaryIdentifier::gather()
+{
+	disks.x.clear();
+	disks.y.clear();
+	disks.r.clear();
+	bodyOf.clear();
+	for (const auto& b : *scene->bodies) {
+		if (!b || !b->shape || (mask != 0 && !(b->groupMask & mask))) continue;
+		const Sphere* s = dynamic_cast<const Sphere*>(b->shape.get());
+		if (!s) continue;
+		const Vector3r& p = b->state->pos;
+		disks.x.push_back(double(p[0]));
+		disks.y.push_back(double(p[1]));
+		disks.r.push_back(double(s->radius));
+		bodyOf.push_back(b->getId());
+	}
+}
+
+std::vector<int> BoundaryIdentifier::toIds(const std::vector<std::int32_t>& idx) const
+{
+	std::vector<int> ids;
+	ids.reserve(idx.size());
+	for (auto i : idx)
+		ids.push_back(int(bodyOf[size_t(i)]));
+	return ids;
+}
+
+void BoundaryIdentifier::identify()
+{
+	checkSettings();
+	if (!scene) throw std::runtime_error("BoundaryIdentifier.identify: no scene");
+	gather();
+	bnd::Options opt;
+	opt.method             = bnd::parseMethod(method);
+	opt.useFallback        = !fallback.empty();
+	opt.fallback           = opt.useFallback ? bnd::parseMethod(fallback) : opt.method;
+	opt.neighbourTolerance = double(neighbourTolerance);
+	bnd::Result res;
+	try {
+		res = bnd::identify(disks, opt);
+	} catch (const std::invalid_argument& e) {
+		// name the body, not the internal index
+		const std::string msg = e.what();
+		throw std::invalid_argument("BoundaryIdentifier: " + msg + " (spheres considered: " + std::to_string(disks.size()) + ")");
+	}
+	++nIdentify;
+	if (res.fallbackUsed) ++nFallback;
+	failureCount.resize(bnd::kFailureKinds, 0);
+	++failureCount[size_t(res.primaryFailure)];
+	nNeighbourPairs = long(res.neighbourPairs);
+	status          = bnd::failureName(res.failure);
+	primaryStatus   = bnd::failureName(res.primaryFailure);
+	usedMethod      = bnd::methodName(res.usedMethod);
+	detached        = toIds(res.detached);
+	excluded        = toIds(res.excluded);
+	if (res.failure == bnd::Failure::none) {
+		keptPrevious = false;
+		failedContour.clear();
+		boundary = toIds(res.contour);
+		left     = toIds(res.segments.left);
+		bottom   = toIds(res.segments.bottom);
+		right    = toIds(res.segments.right);
+		top      = toIds(res.segments.top);
+		if (moveExcluded && !res.excluded.empty()) {
+			const size_t moved = bnd::relocateExcluded(disks, res.excluded, res.contour);
+			nMoved += long(moved);
+			for (auto i : res.excluded) {
+				Vector3r& p = (*scene->bodies)[bodyOf[size_t(i)]]->state->pos;
+				p[0]        = disks.x[size_t(i)];
+				p[1]        = disks.y[size_t(i)];
+			}
+		}
+	} else {
+		failedContour = toIds(res.contour);
+		keptPrevious  = keepOnFailure && !boundary.empty();
+		if (!keptPrevious) {
+			boundary.clear();
+			left.clear();
+			bottom.clear();
+			right.clear();
+			top.clear();
+		}
+	}
+}
+
+boost::python::dict BoundaryIdentifier::failureCountsPy() const
+{
+	boost::python::dict d;
+	const auto          names = bnd::failureNames();
+	for (size_t k = 0; k < names.size(); ++k)
+		d[names[k]] = (k < failureCount.size()) ? failureCount[k] : 0;
+	return d;
+}
+
+void ExtAbiProbe::action()
+{
+	if (!scene->bodies->exists(id)) throw std::invalid_argument("ExtAbiProbe.id: no body " + std::to_string(id));
+	const shared_ptr<Body>& b = (*scene->bodies)[id];
+	readPos                   = b->state->pos;
+	readVel                   = b->state->vel;
+	readMass                  = b->state->mass;
+	const Sphere* s           = dynamic_cast<const Sphere*>(b->shape.get());
+	readRadius                = s ? s->radius : std::numeric_limits<Real>::quiet_NaN();
+	readIter                  = scene->iter;
+	readDt                    = scene->dt;
+	scene->forces.addForce(id, force);
+}
+
+} // namespace yade
