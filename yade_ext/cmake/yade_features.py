@@ -31,6 +31,19 @@ FEATURE_FLAGS = {
     "THERMAL": ["-DTHERMAL"],
     "PARTIALSAT": ["-DPARTIALSAT"],
     "POTENTIAL_PARTICLES": ["-DYADE_POTENTIAL_PARTICLES"],
+    "POTENTIAL_BLOCKS": ["-DYADE_POTENTIAL_BLOCKS"],
+    "SPH": ["-DYADE_SPH"],                   # adds members to State
+    "DEFORM": ["-DYADE_DEFORM"],             # adds a member to State
+    "LIQMIGRATION": ["-DYADE_LIQMIGRATION"], # adds members to State
+    "MASK_ARBITRARY": ["-DYADE_MASK_ARBITRARY", "-DYADE_MASK_ARBITRARY_SIZE=256"],
+    "VECTORIZE": [],
+}
+
+# YADE's build also adds flags when a feature is ABSENT. Without VECTORIZE it disables Eigen's
+# alignment, which changes the size of Quaternionr and so every offset in State after se3: the ABI
+# test (tests/yade, test_abi_*) reads State.vel wrongly when this is missed.
+ABSENT_FEATURE_FLAGS = {
+    "VECTORIZE": ["-DEIGEN_DONT_VECTORIZE", "-DEIGEN_DONT_ALIGN", "-DEIGEN_DISABLE_UNALIGNED_ARRAY_ASSERT"],
 }
 
 
@@ -50,9 +63,10 @@ def main(lib_dir):
     bits, dec = int(ns["highPrecisionBits"]), int(ns["highPrecisionDecimalPlaces"])
     out = ["VERSION " + ns["version"], "BITS %d" % bits,
            "DEFINE -DYADE_REAL_BIT=%d" % bits, "DEFINE -DYADE_REAL_DEC=%d" % dec, "DEFINE -DYADE_ODEINT"]
-    for feat in features:
-        for arg in FEATURE_FLAGS[feat]:
-            out.append(("DEFINE " if arg.startswith("-D") else "FLAG ") + arg)
+    implied = [arg for feat in features for arg in FEATURE_FLAGS[feat]]
+    implied += [arg for feat, args in ABSENT_FEATURE_FLAGS.items() if feat not in features for arg in args]
+    for arg in implied:
+        out.append(("DEFINE " if arg.startswith("-D") else "FLAG ") + arg)
     print("\n".join(out))
 
 

@@ -84,7 +84,8 @@ namespace {
 
 	// Picks the next particle after `cur`, arriving along direction (dx,dy), coming from `prev` (-1 at
 	// the start). The previous particle is a candidate only when it is the only one: then the walk turns
-	// back along a dangling chain. Candidates at the very position of `cur` carry no direction and are skipped.
+	// back along a dangling chain. Candidates at the very position of `cur` carry no direction and are skipped;
+	// a copy of `prev` (same position) is the way back as well, else mostRight takes it as a 180-degree turn.
 	Candidate choose(const Disks& d, const NeighbourGraph& g, std::int32_t prev, std::int32_t cur, double dx, double dy, Method m)
 	{
 		Candidate    best, back;
@@ -95,8 +96,8 @@ namespace {
 			const double       rx = d.x[size_t(j)] - d.x[size_t(cur)], ry = d.y[size_t(j)] - d.y[size_t(cur)];
 			const double       len = std::hypot(rx, ry);
 			if (!(len > 0)) continue;
-			if (j == prev) {
-				back = { j, e };
+			if (j == prev || (prev >= 0 && d.x[size_t(j)] == d.x[size_t(prev)] && d.y[size_t(j)] == d.y[size_t(prev)])) {
+				if (j == prev || back.index < 0) back = { j, e };
 				continue;
 			}
 			const double dot = dx * rx + dy * ry, cross = dx * ry - dy * rx;
@@ -234,6 +235,7 @@ const char* failureName(Failure f)
 		case Failure::cycleMissesStart: return "cycleMissesStart";
 		case Failure::selfCrossing: return "selfCrossing";
 		case Failure::particlesOutside: return "particlesOutside";
+		case Failure::clockwise: return "clockwise";
 	}
 	return "?";
 }
@@ -369,6 +371,9 @@ WalkResult walk(const Disks& d, const NeighbourGraph& g, std::int32_t start, con
 			}
 		}
 	}
+	// A start whose x - r is smallest need not have the smallest centre x; with long edges the first step
+	// can then leave the exterior on the left and the walk closes clockwise. Never report that as ok.
+	if (res.failure == Failure::none && res.signedArea < 0) res.failure = Failure::clockwise;
 	return res;
 }
 
@@ -511,10 +516,24 @@ std::size_t relocateExcluded(Disks& d, const std::vector<std::int32_t>& excluded
 			const double t1 = (-b - std::sqrt(disc)) / (2 * a);
 			if (t1 >= 0) tStop = std::min(tStop, t1);
 		}
-		const double t = tStop * (1 - 1e-9);
-		if (t > 0) {
-			d.x[ie] += t * Dx;
-			d.y[ie] += t * Dy;
+		// the analytic stop can graze a disk within rounding: confirm every gap on the rounded new position,
+		// halving the step until none that was >= 0 before turns negative
+		double       t  = tStop * (1 - 1e-9);
+		const double x0 = d.x[ie], y0 = d.y[ie];
+		bool         ok = false;
+		for (int k = 0; k < 30 && t > 0 && !ok; ++k) {
+			const double nx = x0 + t * Dx, ny = y0 + t * Dy;
+			ok              = true;
+			for (size_t j = 0; j < d.size() && ok; ++j) {
+				if (j == ie) continue;
+				const double R = d.r[ie] + d.r[j];
+				ok             = !(std::hypot(nx - d.x[j], ny - d.y[j]) < R) || std::hypot(x0 - d.x[j], y0 - d.y[j]) < R;
+			}
+			if (!ok) t *= 0.5;
+		}
+		if (ok && t > 0) {
+			d.x[ie] = x0 + t * Dx;
+			d.y[ie] = y0 + t * Dy;
 			++moved;
 		}
 	}

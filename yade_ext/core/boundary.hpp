@@ -46,11 +46,12 @@ enum class Failure {
 	stepBound,       // the walk exceeded its hard step bound (safety net; see kStepBoundFactor)
 	cycleMissesStart,// the walk entered a closed loop of directed edges that does not contain the start edge
 	selfCrossing,    // two contour segments cross (too large a tolerance, paper Fig. 3)
-	particlesOutside // particles of the walked group lie outside the contour beyond what the method allows
+	particlesOutside,// particles of the walked group lie outside the contour beyond what the method allows
+	clockwise        // the closed contour encloses a negative area: the walk went round the wrong way
 };
 const char*              failureName(Failure f);
 std::vector<std::string> failureNames(); // in enum order, "ok" first
-constexpr int            kFailureKinds = 6;
+constexpr int            kFailureKinds = 7;
 
 // The walk may take at most kStepBoundFactor * (number of edges) + 4 steps.
 constexpr std::size_t kStepBoundFactor = 2;
@@ -102,7 +103,8 @@ struct Result {
 Result identify(const Disks& d, const Options& opt);
 
 // Moves each excluded particle towards the contour: along the line to its nearest contour particle, by the
-// largest fraction of the way (bisection, 30 halvings) that keeps every gap >= 0 with all particles.
+// largest fraction of the way that keeps every gap >= 0 with all particles (first contact solved exactly, then
+// confirmed on the rounded position, halving the step up to 30 times).
 // Returns the number of particles moved; positions in `d` are updated in place. Never creates an overlap
 // that was not there before.
 std::size_t relocateExcluded(Disks& d, const std::vector<std::int32_t>& excluded, const std::vector<std::int32_t>& contour);

@@ -1,5 +1,6 @@
 #include "BoundaryIdentifier.hpp"
 
+#include <core/Omega.hpp>
 #include <pkg/common/Sphere.hpp>
 
 #include <cmath>
@@ -105,6 +106,12 @@ void BoundaryIdentifier::identify()
 			top.clear();
 		}
 	}
+}
+
+void BoundaryIdentifier::identifyPy()
+{
+	scene = Omega::instance().getScene().get();
+	identify();
 }
 
 boost::python::dict BoundaryIdentifier::failureCountsPy() const

@@ -17,6 +17,7 @@ class BoundaryIdentifier : public PeriodicEngine {
 public:
 	void                action() override { identify(); }
 	void                identify();
+	void                identifyPy(); // from Python: on the current scene (a loaded engine may hold a stale one)
 	boost::python::dict failureCountsPy() const;
 	static std::vector<std::string> failureKindsPy() { return bnd::failureNames(); }
 	void                checkSettings() const; // throws std::invalid_argument naming the attribute
@@ -62,9 +63,9 @@ public:
 		((std::vector<int>, failureCount, std::vector<int>(bnd::kFailureKinds, 0), Attr::readonly, "Cumulative count per outcome of the primary method, in the order of :yref:`failureKinds` (index 0 counts successes) [-]. :yref:`failureCounts` gives the same as a dict."))
 		, /*ctor*/
 		, /*py*/
-		.def("identify", &BoundaryIdentifier::identify, "Identify the boundary now, whatever the period.")
+		.def("identify", &BoundaryIdentifier::identifyPy, "Identify the boundary now, whatever the period.")
 		.add_property("failureCounts", &BoundaryIdentifier::failureCountsPy, "Cumulative outcomes of the primary method per kind, as a dict {kind: count} [-].")
-		.add_static_property("failureKinds", &BoundaryIdentifier::failureKindsPy, "Outcome kinds in the order of :yref:`failureCount`: ok, deadEnd (no candidate next sphere), stepBound (walk exceeded 2*edges+4 steps), cycleMissesStart (closed a loop without the start), selfCrossing (contour crosses itself, too large a tolerance), particlesOutside (spheres outside the contour beyond what the method allows).")
+		.add_static_property("failureKinds", &BoundaryIdentifier::failureKindsPy, "Outcome kinds in the order of :yref:`failureCount`: ok, deadEnd (no candidate next sphere), stepBound (walk exceeded 2*edges+4 steps), cycleMissesStart (closed a loop without the start), selfCrossing (contour crosses itself, too large a tolerance), particlesOutside (spheres outside the contour beyond what the method allows), clockwise (the closed contour encloses a negative area).")
 	);
 	// clang-format on
 };

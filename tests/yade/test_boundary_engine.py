@@ -1,0 +1,231 @@
+import os
+import re
+import subprocess
+import tempfile
+
+import pytest
+from yade import O, utils
+from yade.wrapper import BoundaryIdentifier, ExtAbiProbe, ForceResetter, NewtonIntegrator, PyRunner
+
+from conftest import ROOT
+from helpers import lattice, overlapping_pairs
+import scenes
+
+
+# ---------------------------------------------------------------- ABI check of the build
+def test_abi_engine_reads_what_python_set_and_its_force_is_seen():
+    """Fails loudly if the plugin's compiled class layout differs from the running YADE."""
+    b = utils.sphere((0.125, -0.25, 0.0), 0.375)
+    i = O.bodies.append(b)
+    b.state.vel = (1.5, -2.5, 0.0)
+    b.state.mass = 7.25
+    O.dt = 1e-3
+    probe = ExtAbiProbe(id=i, force=(3.0, -4.0, 0.0))
+    O.engines = [ForceResetter(), probe, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    O.step()
+    assert tuple(probe.readPos) == (0.125, -0.25, 0.0)
+    assert tuple(probe.readVel) == (1.5, -2.5, 0.0)
+    assert probe.readMass == 7.25
+    assert probe.readRadius == 0.375
+    assert probe.readIter == 0 and probe.readDt == 1e-3
+    assert tuple(O.forces.f(i)) == (3.0, -4.0, 0.0)
+    # the added force acted in the integrator: v1 = v0 + F/m dt
+    assert O.bodies[i].state.vel[0] == pytest.approx(1.5 + 3.0 / 7.25 * 1e-3, rel=1e-14)
+    assert O.bodies[i].state.vel[1] == pytest.approx(-2.5 - 4.0 / 7.25 * 1e-3, rel=1e-14)
+
+
+def test_abi_identifier_reads_positions_and_radii():
+    # centres 2.5 m apart, radii 1 m: gap 0.5 m. Neighbours only when the tolerance exceeds the gap,
+    # which needs the radii read correctly.
+    a = O.bodies.append(utils.sphere((0, 0, 0), 1.0))
+    b = O.bodies.append(utils.sphere((2.5, 0, 0), 1.0))
+    bi = BoundaryIdentifier(neighbourTolerance=0.6)
+    bi.identify()
+    assert bi.status == 'ok' and sorted(bi.boundary) == [a, b]
+    bi.neighbourTolerance = 0.4
+    bi.identify()
+    assert bi.status == 'deadEnd'
+
+
+# ---------------------------------------------------------------- results on known scenes
+def test_square_lattice_boundary_in_counter_clockwise_order():
+    ids = lattice(5, 4)
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    assert bi.status == 'ok' and bi.usedMethod == 'mostRight'
+    ring = [0, 1, 2, 3, 4, 9, 14, 19, 18, 17, 16, 15, 10, 5]
+    # start: the left-most disk (ties by smaller y) is the bottom-left one, then down/right = CCW
+    assert bi.boundary == [ids[k] for k in ring]
+    assert bi.bottom == [ids[k] for k in (0, 1, 2, 3, 4)]
+    assert bi.right == [ids[k] for k in (9, 14)]
+    assert bi.top == [ids[k] for k in (19, 18, 17, 16, 15)]
+    assert bi.left == [ids[k] for k in (10, 5)]
+    assert bi.excluded == [] and bi.detached == []
+
+
+def test_walls_and_other_shapes_are_ignored():
+    ids = lattice(3, 3)
+    O.bodies.append(utils.wall(-5, axis=1))
+    O.bodies.append(utils.box((2, 2, 0), (10, 0.1, 1)))
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    assert bi.status == 'ok' and set(bi.boundary) == set(ids) - {ids[4]}
+
+
+@pytest.fixture(scope='module')
+def settled():
+    """A packing settled in YADE, saved once and reloaded for each test (settling takes seconds)."""
+    path = os.path.join(tempfile.mkdtemp(), 'settled.yade.gz')
+    ids, walls = scenes.settled_packing(300, seed=3)
+    O.save(path)
+    return path, ids
+
+
+def test_both_methods_and_fallback_on_settled_packing(settled):
+    path, ids = settled
+    O.load(path)
+    tol = 0.3 * scenes.mean_radius(ids)
+    mr = BoundaryIdentifier(method='mostRight', neighbourTolerance=tol)
+    mr.identify()
+    assert mr.status == 'ok', mr.status
+    assert mr.excluded == [] and mr.detached == []
+    # every disk on the contour is in exactly one segment; the segments cover the contour
+    segs = mr.left + mr.bottom + mr.right + mr.top
+    assert sorted(segs) == sorted(set(mr.boundary))
+    # settled in a box with a free top: the bottom row is the bottom segment, the top is highest on average
+    y = lambda seg: sum(O.bodies[i].state.pos[1] for i in seg) / len(seg)
+    assert y(mr.top) > y(mr.left) > y(mr.bottom) and y(mr.top) > y(mr.right) > y(mr.bottom)
+
+    sd = BoundaryIdentifier(method='smallestDeviation', neighbourTolerance=tol)
+    sd.identify()
+    assert sd.status in BoundaryIdentifier.failureKinds
+    pair = BoundaryIdentifier(method='smallestDeviation', fallback='mostRight', neighbourTolerance=tol)
+    pair.identify()
+    assert pair.primaryStatus == sd.status
+    if sd.status != 'ok':
+        assert pair.status == 'ok' and pair.usedMethod == 'mostRight' and pair.nFallback == 1
+        assert pair.boundary == mr.boundary
+        assert pair.failureCounts[sd.status] == 1 and pair.failureCounts['ok'] == 0
+    else:
+        assert pair.usedMethod == 'smallestDeviation' and pair.nFallback == 0
+
+
+def test_reidentification_under_iterPeriod_follows_the_assembly():
+    ids = lattice(4, 4)
+    bi = BoundaryIdentifier(neighbourTolerance=0.1, iterPeriod=10, label='boundary')
+    O.engines = [ForceResetter(), bi, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    O.dt = 1e-3
+    O.run(25, True)
+    assert bi.nIdentify == 2
+    assert ids[5] not in bi.boundary
+    # pull an interior disk out of the assembly, attached to the right side: it must join the contour
+    O.bodies[ids[5]].state.pos = (8.0, 2.0, 0.0)
+    O.run(10, True)
+    assert bi.nIdentify == 3
+    assert ids[5] in bi.boundary and ids[5] in bi.right
+    # the former hole makes its neighbours... still interior disks except the right column
+    assert bi.status == 'ok'
+
+
+def test_keep_previous_boundary_on_failure():
+    ids = lattice(4, 3)
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    good = list(bi.boundary)
+    bi.neighbourTolerance = 0.0  # gap exactly 0 is not below 0: nobody is a neighbour
+    bi.identify()
+    assert bi.status == 'deadEnd' and bi.keptPrevious and bi.boundary == good
+    bi.keepOnFailure = False
+    bi.identify()
+    assert bi.boundary == [] and bi.left == [] and not bi.keptPrevious
+
+
+def test_save_load_round_trip(tmp_path):
+    lattice(5, 3)
+    bi = BoundaryIdentifier(method='smallestDeviation', fallback='mostRight', neighbourTolerance=0.25,
+                            iterPeriod=7, moveExcluded=True, label='boundary')
+    O.engines = [bi]
+    bi.identify()
+    before = {k: getattr(bi, k) for k in ('method', 'fallback', 'neighbourTolerance', 'iterPeriod', 'moveExcluded',
+                                          'boundary', 'left', 'bottom', 'right', 'top', 'status', 'usedMethod',
+                                          'failureCount', 'nIdentify')}
+    path = str(tmp_path / 'scene.yade')
+    O.save(path)
+    O.reset()
+    O.load(path)
+    loaded = [e for e in O.engines if isinstance(e, BoundaryIdentifier)][0]
+    assert {k: getattr(loaded, k) for k in before} == before
+    loaded.identify()
+    assert loaded.boundary == before['boundary'] and loaded.nIdentify == before['nIdentify'] + 1
+
+
+# ---------------------------------------------------------------- bad input
+@pytest.mark.parametrize('attr,value,word', [
+    ('method', 'leftMost', 'method'),
+    ('fallback', 'nonsense', 'fallback'),
+    ('fallback', 'mostRight', 'fallback'),       # same as the method
+    ('neighbourTolerance', -1e-3, 'neighbourTolerance'),
+    ('neighbourTolerance', float('nan'), 'neighbourTolerance'),
+])
+def test_bad_values_raise_naming_the_attribute(attr, value, word):
+    bi = BoundaryIdentifier()
+    with pytest.raises(ValueError, match=word):
+        setattr(bi, attr, value)
+    with pytest.raises(ValueError, match=word):
+        BoundaryIdentifier(**{attr: value})
+
+
+def test_empty_scene_and_non_finite_position():
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    assert bi.status == 'ok' and bi.boundary == []
+    i = O.bodies.append(utils.sphere((0, 0, 0), 1.0))
+    O.bodies.append(utils.sphere((2, 0, 0), 1.0))
+    O.bodies[i].state.pos = (float('nan'), 0, 0)
+    with pytest.raises(ValueError, match='non-finite'):
+        bi.identify()
+    O.bodies[i].state.pos = (0, 0, 0)  # the scene stays usable
+    bi.identify()
+    assert bi.status == 'ok'
+
+
+# ---------------------------------------------------------------- moving excluded disks
+def test_move_excluded_never_creates_overlap():
+    # a flat top row with a disk sitting in a notch above it: the straight walk passes under it
+    ids = lattice(8, 3, spacing=2.0)
+    bump = O.bodies.append(utils.sphere((7.0, 4.0 + 3 ** 0.5 + 0.05, 0), 1.0))
+    ids.append(bump)
+    bi = BoundaryIdentifier(method='smallestDeviation', neighbourTolerance=0.2, moveExcluded=True)
+    before = O.bodies[bump].state.pos[1]
+    bi.identify()
+    assert bi.status == 'ok' and bump in bi.excluded
+    assert bi.nMoved == 1 and O.bodies[bump].state.pos[1] < before
+    assert overlapping_pairs(ids) == []
+
+
+# ---------------------------------------------------------------- the command-line tools
+def _readme_example():
+    text = open(os.path.join(ROOT, 'README.md')).read()
+    m = re.search(r'<!-- example -->\s*```python\n(.*?)```', text, re.S)
+    assert m, 'README.md has no example block marked <!-- example -->'
+    return m.group(1)
+
+
+def test_readme_example_runs_as_printed(tmp_path):
+    script = tmp_path / 'example.py'
+    script.write_text(_readme_example())
+    r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', str(script)],
+                       capture_output=True, text=True, timeout=300, cwd=str(tmp_path))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert 'status ok' in r.stdout, r.stdout
+
+
+def test_yade_batch_loads_the_plugin(tmp_path):
+    table = tmp_path / 'methods.table'
+    table.write_text("method\n'mostRight'\n'smallestDeviation'\n")
+    job = os.path.join(ROOT, 'tests', 'yade', 'batch_job.py')
+    r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext-batch'), '-j', '2', '--log', '@.log', str(table), job],
+                       capture_output=True, text=True, timeout=120, cwd=str(tmp_path), stdin=subprocess.DEVNULL)
+    assert r.returncode == 0, r.stdout + r.stderr
+    results = sorted(p.read_text().split() for p in tmp_path.glob('result-*.txt'))
+    assert results == [['mostRight', 'ok', '14'], ['smallestDeviation', 'ok', '14']]
