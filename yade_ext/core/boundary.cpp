@@ -66,6 +66,15 @@ namespace {
 		return g;
 	}
 
+	// |(dx,dy)| < reach, i.e. gap < tolerance with reach = r_i + r_j + tolerance. Squared distances avoid
+	// hypot (most of the graph's cost); hypot only where squaring could overflow.
+	inline bool closerThan(double dx, double dy, double reach)
+	{
+		if (!(reach > 0)) return false;
+		if (reach < 1e150 && std::fabs(dx) < 1e150 && std::fabs(dy) < 1e150) return dx * dx + dy * dy < reach * reach;
+		return std::hypot(dx, dy) < reach;
+	}
+
 	double maxRadius(const Disks& d)
 	{
 		double r = 0;
@@ -268,20 +277,37 @@ NeighbourGraph buildNeighbourGraph(const Disks& d, double tol)
 	g.start.assign(n + 1, 0);
 	if (n == 0) return g;
 	const Grid grid = makeGrid(d, 2 * maxRadius(d) + tol);
-	std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
-	for (size_t i = 0; i < n; ++i) {
-		const std::int64_t ci = grid.col(d.x[i]), ri = grid.row(d.y[i]);
-		for (std::int64_t rr = std::max<std::int64_t>(0, ri - 1); rr <= std::min(grid.ny - 1, ri + 1); ++rr)
-			for (std::int64_t cc = std::max<std::int64_t>(0, ci - 1); cc <= std::min(grid.nx - 1, ci + 1); ++cc) {
-				const std::int64_t cell = rr * grid.nx + cc;
-				for (std::int64_t k = grid.cellStart[size_t(cell)]; k < grid.cellStart[size_t(cell + 1)]; ++k) {
-					const std::int32_t j = grid.items[size_t(k)];
-					if (size_t(j) <= i) continue;
-					const double gap = std::hypot(d.x[i] - d.x[size_t(j)], d.y[i] - d.y[size_t(j)]) - d.r[i] - d.r[size_t(j)];
-					if (gap < tol) pairs.emplace_back(std::int32_t(i), j);
-				}
-			}
+	// coordinates copied in cell order: the inner loops read contiguous memory
+	std::vector<double> xs(n), ys(n), rs(n);
+	for (size_t k = 0; k < n; ++k) {
+		const size_t i = size_t(grid.items[k]);
+		xs[k]          = d.x[i];
+		ys[k]          = d.y[i];
+		rs[k]          = d.r[i];
 	}
+	std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+	pairs.reserve(4 * n);
+	auto scan = [&](std::int64_t a, std::int64_t from, std::int64_t to) {
+		const double xa = xs[size_t(a)], ya = ys[size_t(a)], reach = rs[size_t(a)] + tol;
+		for (std::int64_t b = from; b < to; ++b)
+			if (closerThan(xa - xs[size_t(b)], ya - ys[size_t(b)], reach + rs[size_t(b)])) pairs.emplace_back(grid.items[size_t(a)], grid.items[size_t(b)]);
+	};
+	// half stencil: each pair of cells is visited once (same cell, then east, north-west, north, north-east)
+	static const int stencil[4][2] = { { 1, 0 }, { -1, 1 }, { 0, 1 }, { 1, 1 } };
+	for (std::int64_t rr = 0; rr < grid.ny; ++rr)
+		for (std::int64_t cc = 0; cc < grid.nx; ++cc) {
+			const std::int64_t cell = rr * grid.nx + cc, s0 = grid.cellStart[size_t(cell)], s1 = grid.cellStart[size_t(cell + 1)];
+			if (s0 == s1) continue;
+			for (std::int64_t a = s0; a < s1; ++a)
+				scan(a, a + 1, s1);
+			for (const auto& st : stencil) {
+				const std::int64_t c2 = cc + st[0], r2 = rr + st[1];
+				if (c2 < 0 || c2 >= grid.nx || r2 >= grid.ny) continue;
+				const std::int64_t other = r2 * grid.nx + c2;
+				for (std::int64_t a = s0; a < s1; ++a)
+					scan(a, grid.cellStart[size_t(other)], grid.cellStart[size_t(other + 1)]);
+			}
+		}
 	for (auto& p : pairs) {
 		++g.start[size_t(p.first) + 1];
 		++g.start[size_t(p.second) + 1];
