@@ -1,0 +1,103 @@
+#include "WeakPeriodicEngine.hpp"
+
+#include <pkg/common/Sphere.hpp>
+
+#include <cmath>
+
+namespace yade {
+
+YADE_PLUGIN((WeakPeriodicEngine));
+CREATE_LOGGER(WeakPeriodicEngine);
+
+void WeakPeriodicEngine::checkSettings() const
+{
+	if (!std::isfinite(maxStiffness) || maxStiffness <= 0)
+		throw std::invalid_argument("WeakPeriodicEngine.maxStiffness: must be finite and > 0, got " + std::to_string(maxStiffness));
+	if (!std::isfinite(stiffness) || stiffness < 0)
+		throw std::invalid_argument("WeakPeriodicEngine.stiffness: must be finite and >= 0, got " + std::to_string(stiffness));
+	if (stiffness > maxStiffness)
+		throw std::invalid_argument(
+		        "WeakPeriodicEngine.stiffness: " + std::to_string(stiffness) + " exceeds maxStiffness " + std::to_string(maxStiffness)
+		        + " (the measured stability limit of the explicit integrator)");
+}
+
+void WeakPeriodicEngine::gatherSide(const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, int axis)
+{
+	side.y.clear();
+	side.v.clear();
+	mass.clear();
+	for (int id : ids) {
+		if (id < 0 || !scene->bodies->exists(id))
+			throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " id " + std::to_string(id) + " is not a body of the scene (deleted?)");
+		const shared_ptr<Body>& b = (*scene->bodies)[id];
+		if (!dynamic_cast<const Sphere*>(b->shape.get()))
+			throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " id " + std::to_string(id) + " is not a sphere");
+		if (!(b->state->mass > 0))
+			throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " id " + std::to_string(id) + " has no mass (> 0 needed)");
+		side.y.push_back(double(b->state->pos[1]));
+		side.v.push_back(double(b->state->vel[axis]));
+		mass.push_back(double(b->state->mass));
+	}
+}
+
+void WeakPeriodicEngine::action()
+{
+	checkSettings();
+	const std::vector<int>& L = identifier ? identifier->left : leftIds;
+	const std::vector<int>& R = identifier ? identifier->right : rightIds;
+	if (identifier && (L.size() < 2 || R.size() < 2))
+		throw std::invalid_argument(
+		        "WeakPeriodicEngine: the identifier's left/right segments have " + std::to_string(L.size()) + "/" + std::to_string(R.size())
+		        + " particles (status '" + identifier->status + "'); at least 2 each are needed (run identifier.identify() or set its initRun=True)");
+	gatherSide(L, "left", sideL, massL, 0);
+	gatherSide(R, "right", sideR, massR, 0);
+	double msum = 0;
+	for (double m : massL)
+		msum += m;
+	for (double m : massR)
+		msum += m;
+	const double meanMass = msum / double(massL.size() + massR.size());
+	if (!(scene->dt > 0)) throw std::runtime_error("WeakPeriodicEngine: O.dt must be > 0");
+	K = stiffness * meanMass / scene->dt;
+	wpbc::Evaluation ex;
+	try {
+		ex = coupling.evaluate(sideL, sideR, double(K), &forceL, &forceR);
+	} catch (const std::invalid_argument& e) {
+		throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + e.what());
+	}
+	lastStabilityBound = coupling.stabilityBound(massL, massR, double(K), double(scene->dt));
+	work               = ex.work;
+	mismatch           = ex.mismatch;
+	if (vertical) {
+		for (size_t i = 0; i < L.size(); ++i)
+			sideL.v[i] = double((*scene->bodies)[L[i]]->state->vel[1]);
+		for (size_t i = 0; i < R.size(); ++i)
+			sideR.v[i] = double((*scene->bodies)[R[i]]->state->vel[1]);
+		work += coupling.evaluate(sideL, sideR, double(K), &forceLy, &forceRy).work;
+	}
+	for (size_t i = 0; i < L.size(); ++i)
+		scene->forces.addForce(L[i], Vector3r(forceL[i], vertical ? forceLy[i] : 0., 0.));
+	for (size_t i = 0; i < R.size(); ++i)
+		scene->forces.addForce(R[i], Vector3r(forceR[i], vertical ? forceRy[i] : 0., 0.));
+	nLeft           = int(L.size());
+	nRight          = int(R.size());
+	// Energy the coupling forces remove over this step under YADE's leapfrog update v' = v + F dt / m:
+	// -sum F.(v + v')/2 dt = 2 W dt - sum F^2 dt^2 / (2 m) (exact when they are the only forces).
+	double f2m = 0;
+	for (size_t i = 0; i < L.size(); ++i)
+		f2m += (forceL[i] * forceL[i] + (vertical ? forceLy[i] * forceLy[i] : 0.)) / massL[i];
+	for (size_t i = 0; i < R.size(); ++i)
+		f2m += (forceR[i] * forceR[i] + (vertical ? forceRy[i] * forceRy[i] : 0.)) / massR[i];
+	dissipatedPower = 2 * work - 0.5 * f2m * double(scene->dt);
+	dissipatedEnergy += dissipatedPower * scene->dt;
+	if (scene->trackEnergy) scene->energy->add(dissipatedPower * scene->dt, "weakPeriodic", energyIndex, /*reset*/ false);
+	if (lastStabilityBound > 2) {
+		++nUnstableSteps;
+		if (!warnedUnstable) {
+			LOG_WARN("WeakPeriodicEngine: stability bound dt*lambda_max = " << lastStabilityBound << " > 2; reduce stiffness (" << stiffness << ")");
+			warnedUnstable = true;
+		}
+	}
+}
+
+} // namespace yade

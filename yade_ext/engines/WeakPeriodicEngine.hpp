@@ -1,0 +1,67 @@
+// YADE adapter of the weak periodic coupling core (../core/weak_periodic.hpp).
+#pragma once
+
+#include <core/GlobalEngine.hpp>
+#include <core/Scene.hpp>
+
+#include "../core/weak_periodic.hpp"
+#include "BoundaryIdentifier.hpp"
+
+namespace yade {
+
+class WeakPeriodicEngine : public GlobalEngine {
+	// per-step buffers, reused (no allocation once the boundary has stopped growing)
+	wpbc::Coupling      coupling;
+	wpbc::Side          sideL, sideR;
+	std::vector<double> massL, massR, forceL, forceR, forceLy, forceRy;
+	int                 energyIndex = -1;
+	bool                warnedUnstable = false;
+	void                gatherSide(const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, int axis);
+
+public:
+	void action() override;
+	void checkSettings() const;
+	void postLoad(WeakPeriodicEngine&) { checkSettings(); }
+	DECLARE_LOGGER;
+
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(WeakPeriodicEngine, GlobalEngine,
+		"Weak (force-only) periodic condition between the left and right boundaries of a 2D assembly "
+		"(paper: Živković et al. 2014, section 3, eq. 6-7). No particle crosses; each left particle's horizontal "
+		"velocity is compared with the velocity interpolated linearly in height on the right boundary line (and each "
+		"right particle with the left line), giving the penalty W = sum 1/2 K (v - v~)^2 of eq. (7). Every particle that "
+		"enters W, as a real particle or as an interpolation node, receives F = -dW/dv (derived from eq. (7); the "
+		"printed eq. (8) is not its derivative). Above the highest and below the lowest particle of the opposite side "
+		"the line is continued flat (the end particle's velocity). The forces sum to zero.\n\n"
+		"K = :yref:`stiffness` * (mean mass of the coupled particles) / dt. Sides come from :yref:`identifier` "
+		"(its ``left`` and ``right`` segments, so they follow re-identification) or, if no identifier is set, from "
+		":yref:`leftIds` and :yref:`rightIds`. Runs every step; place it after InteractionLoop and before "
+		"NewtonIntegrator. Cost O(B log B) for B coupled particles, no scan of the scene.\n\n"
+		"Stability with YADE's explicit integrator: the velocity update is stable while dt*lambda_max(M^-1 H) <= 2 "
+		"(H = d2W/dv2); :yref:`lastStabilityBound` gives a Gershgorin upper bound of it each step and a warning is "
+		"logged once when it exceeds 2. For two columns of equal masses the exact limit is stiffness = 0.5; "
+		"measured over 1e5 steps on polydisperse columns (see studies/weak_periodic_stability.py) the largest "
+		"stable stiffness was about 0.25, so values above :yref:`maxStiffness` are rejected.",
+		((shared_ptr<BoundaryIdentifier>, identifier, , , "BoundaryIdentifier whose ``left`` and ``right`` segments are coupled (None: use :yref:`leftIds`, :yref:`rightIds`)."))
+		((std::vector<int>, leftIds, , , "Ids of the left boundary particles, used when :yref:`identifier` is None."))
+		((std::vector<int>, rightIds, , , "Ids of the right boundary particles, used when :yref:`identifier` is None."))
+		((Real, stiffness, 0.05, Attr::triggerPostLoad, "Dimensionless penalty: K = stiffness * mean coupled mass / dt [-]; 0 <= stiffness <= maxStiffness."))
+		((Real, maxStiffness, 0.25, Attr::triggerPostLoad, "Largest accepted :yref:`stiffness` [-] (measured stability limit, see the class doc); raise it at your own risk."))
+		((bool, vertical, false, , "Also couple the vertical velocity component with the same rule (the paper couples the horizontal one only)."))
+		((Real, work, 0, Attr::readonly, "W of eq. (7) in the last step [W]; with K in kg/s it is a rate despite the paper's name. Sum over both components when :yref:`vertical`."))
+		((Real, mismatch, 0, Attr::readonly, "RMS of the differences between each coupled particle's horizontal velocity and the interpolated velocity of the opposite side, last step [m/s]."))
+		((Real, dissipatedPower, 0, Attr::readonly, "Power removed by the coupling forces over the last step under YADE's leapfrog update: (2 W dt - sum F^2 dt^2 / 2m) / dt [W] (2 W at the start of the step, less the second-order term)."))
+		((Real, dissipatedEnergy, 0, Attr::readonly, "Cumulative energy removed by the coupling, sum of dissipatedPower*dt [J]; also in O.energy['weakPeriodic'] when O.trackEnergy is on."))
+		((Real, K, 0, Attr::readonly, "Penalty coefficient of the last step [kg/s]."))
+		((Real, lastStabilityBound, 0, Attr::readonly, "Gershgorin bound of dt*lambda_max(M^-1 H) in the last step [-]; <= 2 is stable."))
+		((int, nLeft, 0, Attr::readonly, "Left particles coupled in the last step [-]."))
+		((int, nRight, 0, Attr::readonly, "Right particles coupled in the last step [-]."))
+		((long, nUnstableSteps, 0, Attr::readonly, "Steps in which :yref:`lastStabilityBound` exceeded 2 [-]."))
+		, /*ctor*/
+		, /*py*/
+	);
+	// clang-format on
+};
+REGISTER_SERIALIZABLE(WeakPeriodicEngine);
+
+} // namespace yade
