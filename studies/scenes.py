@@ -86,3 +86,20 @@ def settled_packing(n=400, radius=1e-3, polydispersity=0.2, width_in_radii=None,
 
 def mean_radius(ids):
     return sum(O.bodies[i].shape.radius for i in ids) / len(ids)
+
+
+def two_columns(n=10, gap=2.5, width=20.0, radius=1.0, left_vel=1.0, right_vel=-1.0, seed=None):
+    """Two columns of n disks [m] with no contacts (centres `gap` apart vertically, columns `width` apart),
+    horizontal velocities left_vel and right_vel [m/s]. With `seed`, heights are jittered and radii vary
+    by +-30 % so that the sides are not mirror images. Returns (left_ids, right_ids)."""
+    rng = random.Random(seed)
+    left, right = [], []
+    for side, x, v, ids in ((0, 0.0, left_vel, left), (1, width, right_vel, right)):
+        for k in range(n):
+            y = k * gap + (rng.uniform(-0.4, 0.4) if seed is not None else 0.0) + (0.5 * gap * side if seed is not None else 0.0)
+            r = radius * (rng.uniform(0.7, 1.0) if seed is not None else 1.0)
+            b = utils.sphere((x, y, 0), r)
+            b.state.blockedDOFs = 'zXY'
+            b.state.vel = (v, 0, 0)
+            ids.append(O.bodies.append(b))
+    return left, right

@@ -1,4 +1,4 @@
-"""Small scenes built from Python for the engine tests."""
+"""Small scenes built from Python for the engine tests (shared scene builders are in studies/scenes.py)."""
 import math
 
 from yade import O, utils
@@ -29,20 +29,3 @@ def overlapping_pairs(ids, slack=1e-12):
                 bad.append((ids[a], b))
     return bad
 
-
-def two_columns(n=10, gap=2.5, width=20.0, radius=1.0, left_vel=1.0, right_vel=-1.0, seed=None):
-    """Two columns of n disks [m] with no contacts (centres `gap` apart vertically, columns `width` apart),
-    horizontal velocities left_vel and right_vel [m/s]. With `seed`, heights are jittered and radii vary
-    by +-30 % so that the sides are not mirror images. Returns (left_ids, right_ids)."""
-    import random
-    rng = random.Random(seed)
-    left, right = [], []
-    for side, x, v, ids in ((0, 0.0, left_vel, left), (1, width, right_vel, right)):
-        for k in range(n):
-            y = k * gap + (rng.uniform(-0.4, 0.4) if seed is not None else 0.0) + (0.5 * gap * side if seed is not None else 0.0)
-            r = radius * (rng.uniform(0.7, 1.0) if seed is not None else 1.0)
-            b = utils.sphere((x, y, 0), r)
-            b.state.blockedDOFs = 'zXY'
-            b.state.vel = (v, 0, 0)
-            ids.append(O.bodies.append(b))
-    return left, right

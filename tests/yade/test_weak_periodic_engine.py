@@ -4,7 +4,8 @@ import pytest
 from yade import O, utils
 from yade.wrapper import (BoundaryIdentifier, ForceResetter, NewtonIntegrator, WeakPeriodicEngine)
 
-from helpers import lattice, two_columns
+from helpers import lattice
+from scenes import two_columns
 
 
 def contact_free_loop(engine):

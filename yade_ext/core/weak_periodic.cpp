@@ -19,32 +19,45 @@ namespace {
 	}
 } // namespace
 
-void Coupling::addTerms(const Side& own, std::size_t ownOffset, const Side& other, std::size_t otherOffset)
+void Coupling::sortByHeight(const Side& side, std::vector<std::size_t>& order)
 {
-	// the other side's particles sorted by height; equal heights keep input order (stable), so the
-	// result does not depend on how particles are listed except through exact ties of height
-	const std::size_t n = other.y.size();
-	order.resize(n);
-	for (std::size_t i = 0; i < n; ++i)
-		order[i] = i;
-	std::stable_sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return other.y[p] < other.y[q]; });
-	sortedY.resize(n);
-	for (std::size_t i = 0; i < n; ++i)
-		sortedY[i] = other.y[order[i]];
-	for (std::size_t k = 0; k < own.y.size(); ++k) {
-		const double y  = own.y[k];
-		const auto   up = std::size_t(std::upper_bound(sortedY.begin(), sortedY.end(), y) - sortedY.begin()); // first above y
-		Term         t;
+	// starting from last call's order: between two steps particles barely move, so insertion sort is
+	// O(n) and allocates nothing. Results do not depend on input order, except through exact height ties.
+	const std::size_t n = side.y.size();
+	if (order.size() != n) {
+		order.resize(n);
+		for (std::size_t i = 0; i < n; ++i)
+			order[i] = i;
+	}
+	for (std::size_t i = 1; i < n; ++i) {
+		const std::size_t cur = order[i];
+		std::size_t       j   = i;
+		for (; j > 0 && side.y[order[j - 1]] > side.y[cur]; --j)
+			order[j] = order[j - 1];
+		order[j] = cur;
+	}
+}
+
+void Coupling::addTerms(const Side& own, const std::vector<std::size_t>& ownOrder, std::size_t ownOffset, const Side& other,
+                        const std::vector<std::size_t>& otherOrder, std::size_t otherOffset)
+{
+	// both sides sorted by height: one merge sweep finds each own particle's bracket on the other side
+	const std::size_t n  = other.y.size();
+	std::size_t       up = 0; // first other particle strictly above the current height
+	for (std::size_t k : ownOrder) {
+		const double y = own.y[k];
+		while (up < n && other.y[otherOrder[up]] <= y)
+			++up;
+		Term t;
 		t.real = ownOffset + k;
 		if (up == 0 || up == n) { // below the lowest or at/above the highest: flat continuation
-			const std::size_t end = order[up == 0 ? 0 : n - 1];
-			t.a = t.b = otherOffset + end;
+			t.a = t.b = otherOffset + otherOrder[up == 0 ? 0 : n - 1];
 			t.wa      = 1;
 			t.wb      = 0;
 		} else {
-			const double y0 = sortedY[up - 1], y1 = sortedY[up]; // y0 <= y < y1
-			t.a             = otherOffset + order[up - 1];
-			t.b             = otherOffset + order[up];
+			const double y0 = other.y[otherOrder[up - 1]], y1 = other.y[otherOrder[up]]; // y0 <= y < y1
+			t.a             = otherOffset + otherOrder[up - 1];
+			t.b             = otherOffset + otherOrder[up];
 			t.wb            = (y - y0) / (y1 - y0);
 			t.wa            = 1 - t.wb;
 		}
@@ -60,8 +73,10 @@ Evaluation Coupling::evaluate(const Side& left, const Side& right, double K, std
 	nLeft  = left.y.size();
 	nRight = right.y.size();
 	terms.clear();
-	addTerms(left, 0, right, nLeft);
-	addTerms(right, nLeft, left, 0);
+	sortByHeight(left, orderLeft);
+	sortByHeight(right, orderRight);
+	addTerms(left, orderLeft, 0, right, orderRight, nLeft);
+	addTerms(right, orderRight, nLeft, left, orderLeft, 0);
 	joinedV.resize(nLeft + nRight);
 	std::copy(left.v.begin(), left.v.end(), joinedV.begin());
 	std::copy(right.v.begin(), right.v.end(), joinedV.begin() + std::ptrdiff_t(nLeft));

@@ -33,7 +33,8 @@ struct Evaluation {
 };
 
 // Reusable evaluator: buffers are kept between calls, so that evaluating each step allocates nothing
-// once the sides have stopped growing. Cost O(B log B) for B particles (sorting by height).
+// once the sides have stopped growing. Each side's height order is kept and re-sorted by insertion, so a
+// step costs O(B) for B particles while particles keep their order (at worst O(B^2) after a reshuffle).
 class Coupling {
 public:
 	// Evaluates W and, if fLeft/fRight are given, writes F = -dW/dv for every particle (same order as
@@ -52,11 +53,13 @@ private:
 		double      wa, wb;
 	};
 	std::vector<Term>        terms;
-	std::vector<std::size_t> order;
-	std::vector<double>      sortedY, joinedV, joinedF;
+	std::vector<std::size_t> orderRight, orderLeft; // each side sorted by height, kept from the last call
+	std::vector<double>      joinedV, joinedF;
 	mutable std::vector<double> rowAbs;
 	std::size_t              nLeft = 0, nRight = 0;
-	void addTerms(const Side& own, std::size_t ownOffset, const Side& other, std::size_t otherOffset);
+	static void sortByHeight(const Side& side, std::vector<std::size_t>& order);
+	void        addTerms(const Side& own, const std::vector<std::size_t>& ownOrder, std::size_t ownOffset, const Side& other,
+	                     const std::vector<std::size_t>& otherOrder, std::size_t otherOffset);
 };
 
 } // namespace wpbc

@@ -94,7 +94,7 @@ void WeakPeriodicEngine::action()
 	if (lastStabilityBound > 2) {
 		++nUnstableSteps;
 		if (!warnedUnstable) {
-			LOG_WARN("WeakPeriodicEngine: stability bound dt*lambda_max = " << lastStabilityBound << " > 2; reduce stiffness (" << stiffness << ")");
+			LOG_WARN("WeakPeriodicEngine: stability bound dt*lambda_max = " << lastStabilityBound << " > 2: the coupling may be unstable; consider a smaller stiffness (" << stiffness << ")");
 			warnedUnstable = true;
 		}
 	}

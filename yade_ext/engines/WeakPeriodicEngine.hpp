@@ -39,9 +39,13 @@ public:
 		"NewtonIntegrator. Cost O(B log B) for B coupled particles, no scan of the scene.\n\n"
 		"Stability with YADE's explicit integrator: the velocity update is stable while dt*lambda_max(M^-1 H) <= 2 "
 		"(H = d2W/dv2); :yref:`lastStabilityBound` gives a Gershgorin upper bound of it each step and a warning is "
-		"logged once when it exceeds 2. For two columns of equal masses the exact limit is stiffness = 0.5; "
-		"measured over 1e5 steps on polydisperse columns (see studies/weak_periodic_stability.py) the largest "
-		"stable stiffness was about 0.25, so values above :yref:`maxStiffness` are rejected.",
+		"logged once when it exceeds 2 (the bound is conservative: runs with bounds up to 2.9 stayed stable). For two "
+		"columns of equal masses at equal heights the exact limit is stiffness = 0.5. Measured over 1e5 steps on "
+		"contact-free polydisperse columns (5, 20 and 60 disks per side, masses differing up to 2.9x, "
+		"studies/weak_periodic_stability.py, results in studies/results/weak-periodic-stability.csv) the largest stable "
+		"stiffness was 0.30 to 0.40, 0.30 in the worst case; values above :yref:`maxStiffness` (0.25) are rejected, and "
+		"the default 0.05 keeps a factor 6 from the worst measured limit while damping a left/right mismatch within "
+		"a few tens of steps.",
 		((shared_ptr<BoundaryIdentifier>, identifier, , , "BoundaryIdentifier whose ``left`` and ``right`` segments are coupled (None: use :yref:`leftIds`, :yref:`rightIds`)."))
 		((std::vector<int>, leftIds, , , "Ids of the left boundary particles, used when :yref:`identifier` is None."))
 		((std::vector<int>, rightIds, , , "Ids of the right boundary particles, used when :yref:`identifier` is None."))
