@@ -204,20 +204,31 @@ def test_move_excluded_never_creates_overlap():
 
 
 # ---------------------------------------------------------------- the command-line tools
-def _readme_example():
+def _readme_example(marker):
     text = open(os.path.join(ROOT, 'README.md')).read()
-    m = re.search(r'<!-- example -->\s*```python\n(.*?)```', text, re.S)
-    assert m, 'README.md has no example block marked <!-- example -->'
+    m = re.search(r'<!-- %s -->\s*```python\n(.*?)```' % marker, text, re.S)
+    assert m, 'README.md has no example block marked <!-- %s -->' % marker
     return m.group(1)
 
 
-def test_readme_example_runs_as_printed(tmp_path):
-    script = tmp_path / 'example.py'
-    script.write_text(_readme_example())
+def _run_readme_example(marker, tmp_path):
+    script = tmp_path / (marker + '.py')
+    script.write_text(_readme_example(marker))
     r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', str(script)],
-                       capture_output=True, text=True, timeout=300, cwd=str(tmp_path))
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert 'status ok' in r.stdout, r.stdout
+                       capture_output=True, text=True, timeout=300, cwd=str(tmp_path), stdin=subprocess.DEVNULL)
+    assert r.returncode == 0 and 'Traceback' not in r.stdout + r.stderr, r.stdout + r.stderr
+    return r.stdout
+
+
+def test_readme_example_runs_as_printed(tmp_path):
+    assert 'status ok' in _run_readme_example('example', tmp_path)
+
+
+def test_readme_two_column_example_converges(tmp_path):
+    out = _run_readme_example('example-weak', tmp_path)
+    mismatch = [float(x) for x in re.findall(r'mismatch (\S+) m/s', out)]
+    assert len(mismatch) == 5, out
+    assert mismatch == sorted(mismatch, reverse=True) and mismatch[0] == 2.0 and mismatch[-1] < 1e-3, mismatch
 
 
 def test_yade_batch_loads_the_plugin(tmp_path):
