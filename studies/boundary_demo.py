@@ -3,8 +3,8 @@ with both methods, write tidy CSV for the figure script (studies/fig_boundary.py
 
 Run:  scripts/yade-ext -n -x studies/boundary_demo.py [OUT_DIR]      (default OUT_DIR: out/boundary-demo)
 Under yade-batch the parameters below come from the table (readParamsFromTable).
-Files: particles.csv (id, x, y, r [m]), boundary.csv (one row per contour position or segment member),
-summary.csv (one row per method), params.json (parameters, YADE version, git commit).
+Files: particles.csv, boundary.csv, summary.csv (see studies/snapshots.py), params.json (parameters,
+YADE version, git commit).
 """
 import json
 import os
@@ -17,6 +17,7 @@ from yade.utils import readParamsFromTable
 import yade.config
 
 import scenes
+import snapshots
 
 readParamsFromTable(nParticles=400, seed=1, polydispersity=0.2, toleranceInRadii=0.1, noTableOk=True)
 from yade.params.table import nParticles, seed, polydispersity, toleranceInRadii  # noqa: E402
@@ -29,37 +30,17 @@ ids, walls = scenes.settled_packing(nParticles, polydispersity=polydispersity, s
 tol = toleranceInRadii * scenes.mean_radius(ids)
 print("boundary-demo: settled in %.1f s (%d steps); neighbourTolerance = %.3g m" % (time.time() - t0, O.iter, tol), flush=True)
 
-with open(os.path.join(out, 'particles.csv'), 'w') as f:
-    f.write('id,x,y,r\n')
-    for i in ids:
-        b = O.bodies[i]
-        f.write('%d,%.9g,%.9g,%.9g\n' % (i, b.state.pos[0], b.state.pos[1], b.shape.radius))
-
-rows, summary = [], []
+identifiers, seconds = {}, {}
 for method in ('mostRight', 'smallestDeviation'):
     bi = BoundaryIdentifier(method=method, neighbourTolerance=tol, label='boundary_' + method)
     t = time.time()
     bi.identify()
-    dt = time.time() - t
-    contour = bi.boundary if bi.status == 'ok' else bi.failedContour
-    for pos, i in enumerate(contour):
-        rows.append((method, 'contour', pos, i))
-    for seg in ('left', 'bottom', 'right', 'top'):
-        for pos, i in enumerate(getattr(bi, seg)):
-            rows.append((method, seg, pos, i))
-    for pos, i in enumerate(bi.excluded):
-        rows.append((method, 'excluded', pos, i))
-    summary.append((method, bi.status, bi.usedMethod, len(contour), len(bi.excluded), len(bi.detached),
-                    len(bi.left), len(bi.bottom), len(bi.right), len(bi.top), dt))
+    seconds[method] = time.time() - t
+    identifiers[method] = bi
     print("boundary-demo: %-17s status %-16s contour %4d, excluded %3d (%.2f ms)"
-          % (method, bi.status, len(contour), len(bi.excluded), 1e3 * dt), flush=True)
-
-with open(os.path.join(out, 'boundary.csv'), 'w') as f:
-    f.write('method,role,position,id\n')
-    f.writelines('%s,%s,%d,%d\n' % r for r in rows)
-with open(os.path.join(out, 'summary.csv'), 'w') as f:
-    f.write('method,status,usedMethod,contour,excluded,detached,left,bottom,right,top,seconds\n')
-    f.writelines('%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%.6f\n' % s for s in summary)
+          % (method, bi.status, len(bi.boundary if bi.status == 'ok' else bi.failedContour), len(bi.excluded),
+             1e3 * seconds[method]), flush=True)
+snapshots.write(out, ids, identifiers, seconds)
 
 
 def git_commit():

@@ -81,11 +81,12 @@ Evaluation Coupling::evaluate(const Side& left, const Side& right, double K, std
 	std::copy(left.v.begin(), left.v.end(), joinedV.begin());
 	std::copy(right.v.begin(), right.v.end(), joinedV.begin() + std::ptrdiff_t(nLeft));
 	joinedF.assign(nLeft + nRight, 0.0);
-	double sumR2 = 0;
+	double sumR2 = 0, sumL = 0, sumR = 0;
 	for (const Term& t : terms) {
 		// written as differences so that a uniform velocity gives exactly r = 0
 		const double r = (joinedV[t.real] - joinedV[t.a]) - t.wb * (joinedV[t.b] - joinedV[t.a]);
 		sumR2 += r * r;
+		(t.real < nLeft ? sumL : sumR) += r;
 		joinedF[t.real] -= K * r;
 		joinedF[t.a] += K * r * t.wa;
 		joinedF[t.b] += K * r * t.wb;
@@ -95,7 +96,22 @@ Evaluation Coupling::evaluate(const Side& left, const Side& right, double K, std
 	Evaluation e;
 	e.work     = 0.5 * K * sumR2;
 	e.mismatch = std::sqrt(sumR2 / double(terms.size()));
+	e.meanResidualLeft  = sumL / double(nLeft);
+	e.meanResidualRight = sumR / double(nRight);
 	return e;
+}
+
+void Coupling::weightedGradient(double weightLeft, double weightRight, std::vector<double>& gLeft, std::vector<double>& gRight)
+{
+	joinedF.assign(nLeft + nRight, 0.0);
+	for (const Term& t : terms) {
+		const double s = t.real < nLeft ? weightLeft : weightRight;
+		joinedF[t.real] += s;
+		joinedF[t.a] -= s * t.wa;
+		joinedF[t.b] -= s * t.wb;
+	}
+	gLeft.assign(joinedF.begin(), joinedF.begin() + std::ptrdiff_t(nLeft));
+	gRight.assign(joinedF.begin() + std::ptrdiff_t(nLeft), joinedF.end());
 }
 
 double Coupling::stabilityBound(const std::vector<double>& mLeft, const std::vector<double>& mRight, double K, double dt) const

@@ -30,6 +30,7 @@ struct Side {
 struct Evaluation {
 	double work     = 0; // W of eq. (7) [W]
 	double mismatch = 0; // RMS of the residuals r over all terms of both sides [m/s]
+	double meanResidualLeft = 0, meanResidualRight = 0; // signed mean of r over each side's own terms
 };
 
 // Reusable evaluator: buffers are kept between calls, so that evaluating each step allocates nothing
@@ -41,6 +42,11 @@ public:
 	// the input; the vectors are resized). K [kg/s]. Throws std::invalid_argument when a side has fewer
 	// than 2 particles, sizes differ, or a value is not finite.
 	Evaluation evaluate(const Side& left, const Side& right, double K, std::vector<double>* fLeft, std::vector<double>* fRight);
+
+	// sum over the last evaluation's terms of weight * c_j (c = +1 on the real particle, -w on the nodes),
+	// with weightLeft on the left side's own terms and weightRight on the right's: the gradient of any
+	// weighted sum of residuals. Written into gLeft/gRight (resized).
+	void weightedGradient(double weightLeft, double weightRight, std::vector<double>& gLeft, std::vector<double>& gRight);
 
 	// Upper bound (Gershgorin) of dt * lambda_max(M^-1 H), H = d2W/dv2, for masses mLeft, mRight [kg]
 	// and step dt [s]. The explicit velocity update v += dt F/m is stable (W never increases) while it

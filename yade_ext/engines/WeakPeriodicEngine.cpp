@@ -15,6 +15,8 @@ void WeakPeriodicEngine::checkSettings() const
 		throw std::invalid_argument("WeakPeriodicEngine.maxStiffness: must be finite and > 0, got " + std::to_string(maxStiffness));
 	if (!std::isfinite(stiffness) || stiffness < 0)
 		throw std::invalid_argument("WeakPeriodicEngine.stiffness: must be finite and >= 0, got " + std::to_string(stiffness));
+	if (!std::isfinite(positionStiffness) || positionStiffness < 0 || positionStiffness > 0.25)
+		throw std::invalid_argument("WeakPeriodicEngine.positionStiffness: must be in [0, 0.25], got " + std::to_string(positionStiffness));
 	if (stiffness > maxStiffness)
 		throw std::invalid_argument(
 		        "WeakPeriodicEngine.stiffness: " + std::to_string(stiffness) + " exceeds maxStiffness " + std::to_string(maxStiffness)
@@ -38,6 +40,12 @@ void WeakPeriodicEngine::gatherSide(const std::vector<int>& ids, const char* nam
 		side.v.push_back(double(b->state->vel[axis]));
 		mass.push_back(double(b->state->mass));
 	}
+}
+
+void WeakPeriodicEngine::fillX(const std::vector<int>& ids, wpbc::Side& side, double offset)
+{
+	for (size_t i = 0; i < ids.size(); ++i)
+		side.v[i] = double((*scene->bodies)[ids[i]]->state->pos[0]) + offset;
 }
 
 void WeakPeriodicEngine::action()
@@ -75,10 +83,39 @@ void WeakPeriodicEngine::action()
 			sideR.v[i] = double((*scene->bodies)[R[i]]->state->vel[1]);
 		work += coupling.evaluate(sideL, sideR, double(K), &forceLy, &forceRy).work;
 	}
+	// Width between the boundary lines: with x positions as the coupled quantity, the residuals are
+	// r = -w on the left terms and r = +w on the right terms, so w = (mean r_right - mean r_left) / 2.
+	// The optional position term is a spring on that mean width, E = 1/2 k (w - W0)^2: one global mode,
+	// like a cell of fixed width, not a spring per particle (which would fight every rough boundary).
+	fillX(L, sideL, 0.);
+	fillX(R, sideR, 0.);
+	const wpbc::Evaluation ep = coupling.evaluate(sideL, sideR, 0., nullptr, nullptr);
+	width                     = 0.5 * (ep.meanResidualRight - ep.meanResidualLeft);
+	springEnergy              = 0;
+	const bool springOn       = positionStiffness > 0;
+	if (springOn) {
+		if (!std::isfinite(targetWidth)) targetWidth = width;
+		// when the sides change (re-identification), the measured width jumps although nothing moved:
+		// shift the target by that jump so that the spring does not kick
+		else if (std::isfinite(lastWidth) && (L != lastLeft || R != lastRight))
+			targetWidth += width - lastWidth;
+		const double kSpring = double(positionStiffness) * msum / double(scene->dt * scene->dt);
+		const double err     = double(width - targetWidth);
+		coupling.weightedGradient(-0.5 / double(L.size()), 0.5 / double(R.size()), forceLp, forceRp); // dw/dx
+		for (double& f : forceLp)
+			f *= -kSpring * err;
+		for (double& f : forceRp)
+			f *= -kSpring * err;
+		springEnergy = 0.5 * kSpring * err * err;
+		if (scene->trackEnergy) scene->energy->add(springEnergy, "weakPeriodicSpring", springEnergyIndex, /*reset*/ true);
+	}
+	lastLeft  = L;
+	lastRight = R;
+	lastWidth = width;
 	for (size_t i = 0; i < L.size(); ++i)
-		scene->forces.addForce(L[i], Vector3r(forceL[i], vertical ? forceLy[i] : 0., 0.));
+		scene->forces.addForce(L[i], Vector3r(forceL[i] + (springOn ? forceLp[i] : 0.), vertical ? forceLy[i] : 0., 0.));
 	for (size_t i = 0; i < R.size(); ++i)
-		scene->forces.addForce(R[i], Vector3r(forceR[i], vertical ? forceRy[i] : 0., 0.));
+		scene->forces.addForce(R[i], Vector3r(forceR[i] + (springOn ? forceRp[i] : 0.), vertical ? forceRy[i] : 0., 0.));
 	nLeft           = int(L.size());
 	nRight          = int(R.size());
 	// Energy the coupling forces remove over this step under YADE's leapfrog update v' = v + F dt / m:

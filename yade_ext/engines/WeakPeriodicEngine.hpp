@@ -13,8 +13,11 @@ class WeakPeriodicEngine : public GlobalEngine {
 	// per-step buffers, reused (no allocation once the boundary has stopped growing)
 	wpbc::Coupling      coupling;
 	wpbc::Side          sideL, sideR;
-	std::vector<double> massL, massR, forceL, forceR, forceLy, forceRy;
-	int                 energyIndex = -1;
+	std::vector<double> massL, massR, forceL, forceR, forceLy, forceRy, forceLp, forceRp;
+	int                 energyIndex = -1, springEnergyIndex = -1;
+	std::vector<int>    lastLeft, lastRight; // sides of the previous step: a change re-bases targetWidth
+	Real                lastWidth = NaN;
+	void                fillX(const std::vector<int>& ids, wpbc::Side& side, double offset);
 	bool                warnedUnstable = false;
 	void                gatherSide(const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, int axis);
 
@@ -52,6 +55,10 @@ public:
 		((Real, stiffness, 0.05, Attr::triggerPostLoad, "Dimensionless penalty: K = stiffness * mean coupled mass / dt [-]; 0 <= stiffness <= maxStiffness."))
 		((Real, maxStiffness, 0.25, Attr::triggerPostLoad, "Largest accepted :yref:`stiffness` [-] (measured stability limit, see the class doc); raise it at your own risk."))
 		((bool, vertical, false, , "Also couple the vertical velocity component with the same rule (the paper couples the horizontal one only)."))
+		((Real, positionStiffness, 0, Attr::triggerPostLoad, "Optional width-holding term, off (0) by default so that the paper's formulation stays available: a spring E = 1/2 k (w - targetWidth)^2 on the mean width w (see :yref:`width`), k = positionStiffness * (sum of coupled masses) / dt^2 [N/m], its force distributed over the coupled particles by dw/dx (like a cell of fixed width). The velocity penalty holds the width only in rate, so a residual mismatch integrates into a drift; this term stops it. 0 <= positionStiffness <= 0.25 [-]."))
+		((Real, targetWidth, NaN, , "Width held by the position term [m]; NaN: taken from the geometry at the first step in which :yref:`positionStiffness` > 0. When the coupled sides change (re-identification) it is shifted by the jump of the measured width, so that the spring does not kick."))
+		((Real, width, 0, Attr::readonly, "Mean horizontal distance between the right and the left boundary lines at equal heights, last step [m] (computed whether or not the position term is on)."))
+		((Real, springEnergy, 0, Attr::readonly, "Energy stored in the position term, last step [J]; in O.energy['weakPeriodicSpring'] when O.trackEnergy is on."))
 		((Real, work, 0, Attr::readonly, "W of eq. (7) in the last step [W]; with K in kg/s it is a rate despite the paper's name. Sum over both components when :yref:`vertical`."))
 		((Real, mismatch, 0, Attr::readonly, "RMS of the differences between each coupled particle's horizontal velocity and the interpolated velocity of the opposite side, last step [m/s]."))
 		((Real, dissipatedPower, 0, Attr::readonly, "Power removed by the coupling forces over the last step under YADE's leapfrog update: (2 W dt - sum F^2 dt^2 / 2m) / dt [W] (2 W at the start of the step, less the second-order term)."))

@@ -1,0 +1,41 @@
+"""Width drift of the weak-periodic shear box with and without WeakPeriodicEngine's position term.
+
+Run:  scripts/yade-ext -n -x studies/width_drift.py [STRAIN]        (default strain 0.6, about 40 s)
+Runs studies/run_shear_box.py (400 disks, inertial number 1e-3, p0 = 100 kPa) for positionStiffness
+0 (the paper's velocity-only coupling), 0.001 and 0.01, each in its own YADE process, and prints the
+relative width change and the normal stress at strain 0.15, 0.3, 0.45 and the end. Writes
+studies/results/width-drift.csv (tidy: one row per setting and strain).
+"""
+import csv
+import os
+import subprocess
+import sys
+import time
+
+strain = float(sys.argv[1]) if len(sys.argv) > 1 else 0.6
+root = os.path.abspath('.')
+rows = []
+for ps in (0.0, 0.001, 0.01):
+    out = os.path.join('out', 'width-drift', 'ps%g' % ps)
+    t = time.time()
+    subprocess.run([os.path.join(root, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(root, 'studies', 'run_shear_box.py'),
+                    out, 'positionStiffness=%r' % ps, 'inertial=1e-3', 'strain=%r' % strain],
+                   check=True, stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
+    series = list(csv.DictReader(line for line in open(os.path.join(out, 'series.csv')) if not line.startswith('#')))
+    w0 = float(series[0]['width'])
+    for target in (0.15, 0.3, 0.45, strain):
+        r = min(series, key=lambda r: abs(float(r['strain']) - target))
+        rows.append(dict(positionStiffness=ps, strain=float(r['strain']), widthChangePercent=100 * (float(r['width']) / w0 - 1),
+                         normalStress=float(r['normalStress']), stressRatio=float(r['stressRatio']),
+                         mismatchOverV=float(r['mismatchOverV']), wallSeconds=time.time() - t))
+    print('width-drift: positionStiffness %g done in %.0f s' % (ps, time.time() - t), flush=True)
+os.makedirs(os.path.join('studies', 'results'), exist_ok=True)
+with open(os.path.join('studies', 'results', 'width-drift.csv'), 'w', newline='') as f:
+    f.write('# width drift, shear box N=400, I=1e-3, p0=1e5 Pa, %s\n' % time.strftime('%Y-%m-%d'))
+    w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+    w.writeheader()
+    w.writerows(rows)
+print('%18s %8s %14s %16s %12s %12s' % ('positionStiffness', 'strain', 'width change %', 'normalStress Pa', 'stressRatio', 'mismatch/V'))
+for r in rows:
+    print('%18g %8.3f %14.2f %16.4g %12.3f %12.3f' % (r['positionStiffness'], r['strain'], r['widthChangePercent'],
+                                                   r['normalStress'], r['stressRatio'], r['mismatchOverV']))
