@@ -128,7 +128,7 @@ def record():
         state['lastEvent'] = n_fail
     if len(series) % max(1, records // 10) == 0:
         el = time.time() - t_shear
-        frac = O.iter / total_steps
+        frac = (O.iter - iter0) / total_steps
         print('shear-box: strain %.3f of %.3f, stress ratio %.3f, mismatch/V %.2e, %.0f s elapsed, about %.0f s left'
               % (gamma, strain, series[-1]['stressRatio'], wp.mismatch / velocity, el, el * (1 - frac) / max(frac, 1e-9)),
               flush=True)
@@ -138,7 +138,7 @@ globals()['record'] = record
 O.engines = O.engines + [PyRunner(command='record()', iterPeriod=record_every, label='recorder')]
 print('shear-box: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
       % (velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
-t_shear, time0 = time.time(), O.time
+t_shear, time0, iter0 = time.time(), O.time, O.iter
 O.run(total_steps, True)
 wall = time.time() - t_shear
 
@@ -177,6 +177,7 @@ def git_commit():
 with open(os.path.join(out, 'params.json'), 'w') as f:
     json.dump(dict(nParticles=nParticles, seed=seed, strain=strain, inertial=inertial, pressure=pressure,
                    friction=friction, iterPeriod=iterPeriod, toleranceInRadii=toleranceInRadii, stiffness=stiffness,
+                   positionStiffness=positionStiffness,
                    records=records, velocity=velocity, shearRate=gamma_dot, dt=O.dt, steps=total_steps,
                    thickness=thickness, compaction={k: v for k, v in comp.items() if k != 'ids'},
                    wallSeconds=wall, yadeVersion=yade.config.version, commit=git_commit(),
