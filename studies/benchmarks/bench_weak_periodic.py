@@ -3,8 +3,8 @@
 Run:  scripts/yade-ext -n -x studies/benchmarks/bench_weak_periodic.py
 1. per-step cost against boundary size (contact-free columns, n disks per side);
 2. ratio against the same forces computed in Python by a PyRunner (numpy, same rule, checked equal);
-3. the engine's share of a plain 2D DEM step: a settled 1000-disk box with BoundaryIdentifier
-   (iterPeriod=100) feeding WeakPeriodicEngine its left and right segments.
+3. the engine's share of a step of the default shear box (studies/shear_box.py: 400 disks, identifier at
+   iterPeriod=100, driven layers, weak periodic sides with the position term on).
 All measured in this one run with YADE's engine timing; prints a table, asserts nothing.
 """
 import time
@@ -80,13 +80,16 @@ for n in (10, 30, 100, 300, 1000):
     t_py = timed_run([ForceResetter(), py, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))], 300)['python']
     print('%8d %12.2f %14.1f %10.1f %15.0fx' % (n, t_engine, 1e3 * t_engine / (2 * n), t_py, t_py / t_engine))
 
-print('# 3: share of a plain step, settled 1000-disk box, identifier at iterPeriod=100, weak periodic every step')
+print('# 3: share of a step of the default shear box (400 disks, identifier at iterPeriod=100, weak periodic every step)')
+import shear_box  # noqa: E402
 O.reset()
-ids, walls = scenes.settled_packing(1000, seed=5)
-bi = BoundaryIdentifier(neighbourTolerance=0.3 * scenes.mean_radius(ids), iterPeriod=100, initRun=True, label='boundary')
-wp = WeakPeriodicEngine(identifier=bi, stiffness=0.05, label='weak')
-O.engines = O.engines[:-1] + [bi, wp] + O.engines[-1:]
-times = timed_run(O.engines, 3000)
+comp = shear_box.compact_periodic(400, seed=1, verbose=False)
+shear_box.to_box(comp['ids'])
+rmean = sum(O.bodies[i].shape.radius for i in comp['ids']) / len(comp['ids'])
+bi, wp, driver = shear_box.build_weak_periodic_box(comp['ids'], 0.6, 0.3 * rmean, iter_period=100, position_stiffness=0.001)
+from yade import utils  # noqa: E402
+O.dt = 0.5 * utils.PWaveTimeStep()
+timed_run(O.engines, 3000)
 per_step = {e.label or e.__class__.__name__: e.execTime for e in O.engines}
 total = sum(per_step.values())
 for name, t in per_step.items():

@@ -230,3 +230,28 @@ TEST(WeakPeriodic, BadInputIsAClearError)
 		EXPECT_NE(std::string(e.what()).find("left side has 1 particle"), std::string::npos) << e.what();
 	}
 }
+
+TEST(WeakPeriodic, ReevaluateAtTheSameHeightsEqualsEvaluate)
+{
+	std::mt19937 rng(21);
+	Side         L = randomSide(rng, 9, 1.0, 1.0), R = randomSide(rng, 6, 1.0, 1.0);
+	Coupling     c;
+	c.evaluate(L, R, 1.5, nullptr, nullptr);
+	Side L2 = randomSide(rng, 9, 1.0, 2.0), R2 = randomSide(rng, 6, 1.0, 2.0);
+	L2.y = L.y;
+	R2.y = R.y;
+	std::vector<double> fL, fR, gL, gR;
+	const auto          a = c.reevaluate(L2, R2, 1.5, &fL, &fR);
+	Coupling            fresh;
+	const auto          b = fresh.evaluate(L2, R2, 1.5, &gL, &gR);
+	EXPECT_DOUBLE_EQ(a.work, b.work);
+	EXPECT_DOUBLE_EQ(a.meanResidualLeft, b.meanResidualLeft);
+	for (std::size_t i = 0; i < fL.size(); ++i)
+		EXPECT_DOUBLE_EQ(fL[i], gL[i]);
+	for (std::size_t i = 0; i < fR.size(); ++i)
+		EXPECT_DOUBLE_EQ(fR[i], gR[i]);
+	L2.v[3] = NAN;
+	EXPECT_THROW(c.reevaluate(L2, R2, 1.5, &fL, &fR), std::invalid_argument);
+	Side shorter{ { 0, 1 }, { 0, 0 } };
+	EXPECT_THROW(c.reevaluate(shorter, R2, 1.5, nullptr, nullptr), std::invalid_argument);
+}

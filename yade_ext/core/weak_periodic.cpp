@@ -77,6 +77,18 @@ Evaluation Coupling::evaluate(const Side& left, const Side& right, double K, std
 	sortByHeight(right, orderRight);
 	addTerms(left, orderLeft, 0, right, orderRight, nLeft);
 	addTerms(right, orderRight, nLeft, left, orderLeft, 0);
+	return reevaluate(left, right, K, fLeft, fRight);
+}
+
+Evaluation Coupling::reevaluate(const Side& left, const Side& right, double K, std::vector<double>* fLeft, std::vector<double>* fRight)
+{
+	if (left.v.size() != nLeft || right.v.size() != nRight || terms.empty())
+		throw std::invalid_argument("reevaluate: sides differ from the last evaluate()");
+	if (!std::isfinite(K) || K < 0) throw std::invalid_argument("coupling coefficient K must be finite and >= 0");
+	for (const Side* s : { &left, &right })
+		for (std::size_t i = 0; i < s->v.size(); ++i)
+			if (!std::isfinite(s->v[i]))
+				throw std::invalid_argument(std::string(s == &left ? "left" : "right") + " side: particle " + std::to_string(i) + " has a non-finite value");
 	joinedV.resize(nLeft + nRight);
 	std::copy(left.v.begin(), left.v.end(), joinedV.begin());
 	std::copy(right.v.begin(), right.v.end(), joinedV.begin() + std::ptrdiff_t(nLeft));

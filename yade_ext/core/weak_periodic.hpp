@@ -43,6 +43,10 @@ public:
 	// than 2 particles, sizes differ, or a value is not finite.
 	Evaluation evaluate(const Side& left, const Side& right, double K, std::vector<double>* fLeft, std::vector<double>* fRight);
 
+	// Like evaluate(), for other values at the same heights as the last call (for example the vertical
+	// component, or x positions): reuses the sorting and brackets, so it costs one pass over the terms.
+	Evaluation reevaluate(const Side& left, const Side& right, double K, std::vector<double>* fLeft, std::vector<double>* fRight);
+
 	// sum over the last evaluation's terms of weight * c_j (c = +1 on the real particle, -w on the nodes),
 	// with weightLeft on the left side's own terms and weightRight on the right's: the gradient of any
 	// weighted sum of residuals. Written into gLeft/gRight (resized).

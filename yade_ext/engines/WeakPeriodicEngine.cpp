@@ -23,29 +23,34 @@ void WeakPeriodicEngine::checkSettings() const
 		        + " (the measured stability limit of the explicit integrator)");
 }
 
-void WeakPeriodicEngine::gatherSide(const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, int axis)
+void WeakPeriodicEngine::gatherSide(
+        const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, std::vector<double>& xs, bool checkShapes)
 {
 	side.y.clear();
 	side.v.clear();
 	mass.clear();
+	xs.clear();
 	for (int id : ids) {
 		if (id < 0 || !scene->bodies->exists(id))
 			throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " id " + std::to_string(id) + " is not a body of the scene (deleted?)");
 		const shared_ptr<Body>& b = (*scene->bodies)[id];
-		if (!dynamic_cast<const Sphere*>(b->shape.get()))
+		// a body keeps its shape: checked when the lists change, not every step
+		if (checkShapes && !dynamic_cast<const Sphere*>(b->shape.get()))
 			throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " id " + std::to_string(id) + " is not a sphere");
-		if (!(b->state->mass > 0))
+		const State& st = *b->state;
+		if (!(st.mass > 0))
 			throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " id " + std::to_string(id) + " has no mass (> 0 needed)");
-		side.y.push_back(double(b->state->pos[1]));
-		side.v.push_back(double(b->state->vel[axis]));
-		mass.push_back(double(b->state->mass));
+		side.y.push_back(double(st.pos[1]));
+		side.v.push_back(double(st.vel[0]));
+		mass.push_back(double(st.mass));
+		xs.push_back(double(st.pos[0]));
 	}
 }
 
-void WeakPeriodicEngine::fillX(const std::vector<int>& ids, wpbc::Side& side, double offset)
+void WeakPeriodicEngine::fillX(const std::vector<double>& xs, wpbc::Side& side, double offset)
 {
-	for (size_t i = 0; i < ids.size(); ++i)
-		side.v[i] = double((*scene->bodies)[ids[i]]->state->pos[0]) + offset;
+	for (size_t i = 0; i < xs.size(); ++i)
+		side.v[i] = xs[i] + offset;
 }
 
 void WeakPeriodicEngine::action()
@@ -57,8 +62,9 @@ void WeakPeriodicEngine::action()
 		throw std::invalid_argument(
 		        "WeakPeriodicEngine: the identifier's left/right segments have " + std::to_string(L.size()) + "/" + std::to_string(R.size())
 		        + " particles (status '" + identifier->status + "'); at least 2 each are needed (run identifier.identify() or set its initRun=True)");
-	gatherSide(L, "left", sideL, massL, 0);
-	gatherSide(R, "right", sideR, massR, 0);
+	const bool sidesChanged = L != lastLeft || R != lastRight;
+	gatherSide(L, "left", sideL, massL, xL, sidesChanged);
+	gatherSide(R, "right", sideR, massR, xR, sidesChanged);
 	double msum = 0;
 	for (double m : massL)
 		msum += m;
@@ -73,7 +79,8 @@ void WeakPeriodicEngine::action()
 	} catch (const std::invalid_argument& e) {
 		throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + e.what());
 	}
-	lastStabilityBound = coupling.stabilityBound(massL, massR, double(K), double(scene->dt));
+	// a diagnostic: the term structure changes slowly, so it is refreshed when the sides change and every 100 steps
+	if (sidesChanged || scene->iter % 100 == 0) lastStabilityBound = coupling.stabilityBound(massL, massR, double(K), double(scene->dt));
 	work               = ex.work;
 	mismatch           = ex.mismatch;
 	if (vertical) {
@@ -81,15 +88,15 @@ void WeakPeriodicEngine::action()
 			sideL.v[i] = double((*scene->bodies)[L[i]]->state->vel[1]);
 		for (size_t i = 0; i < R.size(); ++i)
 			sideR.v[i] = double((*scene->bodies)[R[i]]->state->vel[1]);
-		work += coupling.evaluate(sideL, sideR, double(K), &forceLy, &forceRy).work;
+		work += coupling.reevaluate(sideL, sideR, double(K), &forceLy, &forceRy).work;
 	}
 	// Width between the boundary lines: with x positions as the coupled quantity, the residuals are
 	// r = -w on the left terms and r = +w on the right terms, so w = (mean r_right - mean r_left) / 2.
 	// The optional position term is a spring on that mean width, E = 1/2 k (w - W0)^2: one global mode,
 	// like a cell of fixed width, not a spring per particle (which would fight every rough boundary).
-	fillX(L, sideL, 0.);
-	fillX(R, sideR, 0.);
-	const wpbc::Evaluation ep = coupling.evaluate(sideL, sideR, 0., nullptr, nullptr);
+	fillX(xL, sideL, 0.);
+	fillX(xR, sideR, 0.);
+	const wpbc::Evaluation ep = coupling.reevaluate(sideL, sideR, 0., nullptr, nullptr);
 	width                     = 0.5 * (ep.meanResidualRight - ep.meanResidualLeft);
 	springEnergy              = 0;
 	const bool springOn       = positionStiffness > 0;
@@ -97,7 +104,7 @@ void WeakPeriodicEngine::action()
 		if (!std::isfinite(targetWidth)) targetWidth = width;
 		// when the sides change (re-identification), the measured width jumps although nothing moved:
 		// shift the target by that jump so that the spring does not kick
-		else if (std::isfinite(lastWidth) && (L != lastLeft || R != lastRight))
+		else if (std::isfinite(lastWidth) && sidesChanged)
 			targetWidth += width - lastWidth;
 		const double kSpring = double(positionStiffness) * msum / double(scene->dt * scene->dt);
 		const double err     = double(width - targetWidth);
@@ -109,8 +116,10 @@ void WeakPeriodicEngine::action()
 		springEnergy = 0.5 * kSpring * err * err;
 		if (scene->trackEnergy) scene->energy->add(springEnergy, "weakPeriodicSpring", springEnergyIndex, /*reset*/ true);
 	}
-	lastLeft  = L;
-	lastRight = R;
+	if (sidesChanged) {
+		lastLeft  = L;
+		lastRight = R;
+	}
 	lastWidth = width;
 	for (size_t i = 0; i < L.size(); ++i)
 		scene->forces.addForce(L[i], Vector3r(forceL[i] + (springOn ? forceLp[i] : 0.), vertical ? forceLy[i] : 0., 0.));

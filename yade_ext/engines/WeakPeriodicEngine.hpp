@@ -17,9 +17,10 @@ class WeakPeriodicEngine : public GlobalEngine {
 	int                 energyIndex = -1, springEnergyIndex = -1;
 	std::vector<int>    lastLeft, lastRight; // sides of the previous step: a change re-bases targetWidth
 	Real                lastWidth = NaN;
-	void                fillX(const std::vector<int>& ids, wpbc::Side& side, double offset);
+	std::vector<double> xL, xR; // x positions gathered with the rest
+	void                fillX(const std::vector<double>& xs, wpbc::Side& side, double offset);
 	bool                warnedUnstable = false;
-	void                gatherSide(const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, int axis);
+	void gatherSide(const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, std::vector<double>& xs, bool checkShapes);
 
 public:
 	void action() override;
@@ -41,7 +42,7 @@ public:
 		":yref:`leftIds` and :yref:`rightIds`. Runs every step; place it after InteractionLoop and before "
 		"NewtonIntegrator. Cost O(B log B) for B coupled particles, no scan of the scene.\n\n"
 		"Stability with YADE's explicit integrator: the velocity update is stable while dt*lambda_max(M^-1 H) <= 2 "
-		"(H = d2W/dv2); :yref:`lastStabilityBound` gives a Gershgorin upper bound of it each step and a warning is "
+		"(H = d2W/dv2); :yref:`lastStabilityBound` gives a Gershgorin upper bound of it (refreshed when the sides change and every 100 steps) and a warning is "
 		"logged once when it exceeds 2 (the bound is conservative: runs with bounds up to 2.9 stayed stable). For two "
 		"columns of equal masses at equal heights the exact limit is stiffness = 0.5. Measured over 1e5 steps on "
 		"contact-free polydisperse columns (5, 20 and 60 disks per side, masses differing up to 2.9x, "
