@@ -3,6 +3,7 @@
 #include <core/Omega.hpp>
 #include <pkg/common/Sphere.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -29,6 +30,7 @@ void BoundaryIdentifier::gather()
 	disks.y.clear();
 	disks.r.clear();
 	bodyOf.clear();
+	double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin, rmin = zmin;
 	for (const auto& b : *scene->bodies) {
 		if (!b || !b->shape || (mask != 0 && !(b->groupMask & mask))) continue;
 		const Sphere* s = dynamic_cast<const Sphere*>(b->shape.get());
@@ -38,7 +40,15 @@ void BoundaryIdentifier::gather()
 		disks.y.push_back(double(p[1]));
 		disks.r.push_back(double(s->radius));
 		bodyOf.push_back(b->getId());
+		zmin = std::min(zmin, double(p[2]));
+		zmax = std::max(zmax, double(p[2]));
+		rmin = std::min(rmin, double(s->radius));
 	}
+	// the walk uses x and y only: a scene spread in z would give a silently wrong boundary
+	if (disks.size() > 1 && zmax - zmin > 0.5 * rmin)
+		throw std::invalid_argument(
+		        "BoundaryIdentifier: the spheres are not in one x-y plane: z ranges over " + std::to_string(zmax - zmin)
+		        + " m, more than half the smallest radius (" + std::to_string(rmin) + " m); this engine is 2D (keep z fixed, e.g. blockedDOFs='zXY')");
 }
 
 std::vector<int> BoundaryIdentifier::toIds(const std::vector<std::int32_t>& idx) const

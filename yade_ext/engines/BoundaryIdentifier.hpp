@@ -35,7 +35,7 @@ public:
 		"is tried. The closed contour is split into left, bottom, right and top segments.\n\n"
 		"Only bodies with a Sphere shape are considered (walls, facets, clump bodies are ignored; clump members "
 		"that are spheres count as spheres); x and y of their centres are used (a 2D scene, typically "
-		"``blockedDOFs='zXY'``). A PeriodicEngine: set ``iterPeriod`` to re-identify as the assembly deforms; "
+		"``blockedDOFs='zXY'``); if the centres' z differ by more than half the smallest radius, identify() raises ValueError. A PeriodicEngine: set ``iterPeriod`` to re-identify as the assembly deforms; "
 		"place it anywhere in O.engines (it only reads positions, unless :yref:`moveExcluded` is set, in which case "
 		"place it before NewtonIntegrator). :yref:`identify` runs it immediately.",
 		((std::string, method, "mostRight", Attr::triggerPostLoad, "Primary rule: ``'mostRight'`` or ``'smallestDeviation'``."))

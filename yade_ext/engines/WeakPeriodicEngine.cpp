@@ -56,12 +56,20 @@ void WeakPeriodicEngine::fillX(const std::vector<double>& xs, wpbc::Side& side, 
 void WeakPeriodicEngine::action()
 {
 	checkSettings();
-	const std::vector<int>& L = identifier ? identifier->left : leftIds;
-	const std::vector<int>& R = identifier ? identifier->right : rightIds;
-	if (identifier && (L.size() < 2 || R.size() < 2))
-		throw std::invalid_argument(
-		        "WeakPeriodicEngine: the identifier's left/right segments have " + std::to_string(L.size()) + "/" + std::to_string(R.size())
-		        + " particles (status '" + identifier->status + "'); at least 2 each are needed (run identifier.identify() or set its initRun=True)");
+	// With an identifier, a re-identification may leave a side with fewer than 2 particles for a while
+	// (a deforming assembly): the sides of the last step are kept then, and counted in nKeptSides.
+	bool keep = false;
+	if (identifier && (identifier->left.size() < 2 || identifier->right.size() < 2)) {
+		if (lastLeft.size() < 2 || lastRight.size() < 2)
+			throw std::invalid_argument(
+			        "WeakPeriodicEngine: the identifier's left/right segments have " + std::to_string(identifier->left.size()) + "/"
+			        + std::to_string(identifier->right.size()) + " particles (status '" + identifier->status
+			        + "'); at least 2 each are needed (run identifier.identify() or set its initRun=True)");
+		keep = true;
+		++nKeptSides;
+	}
+	const std::vector<int>& L = keep ? lastLeft : identifier ? identifier->left : leftIds;
+	const std::vector<int>& R = keep ? lastRight : identifier ? identifier->right : rightIds;
 	const bool sidesChanged = L != lastLeft || R != lastRight;
 	gatherSide(L, "left", sideL, massL, xL, sidesChanged);
 	gatherSide(R, "right", sideR, massR, xR, sidesChanged);

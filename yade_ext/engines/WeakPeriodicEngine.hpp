@@ -15,8 +15,6 @@ class WeakPeriodicEngine : public GlobalEngine {
 	wpbc::Side          sideL, sideR;
 	std::vector<double> massL, massR, forceL, forceR, forceLy, forceRy, forceLp, forceRp;
 	int                 energyIndex = -1, springEnergyIndex = -1;
-	std::vector<int>    lastLeft, lastRight; // sides of the previous step: a change re-bases targetWidth
-	Real                lastWidth = NaN;
 	std::vector<double> xL, xR; // x positions gathered with the rest
 	void                fillX(const std::vector<double>& xs, wpbc::Side& side, double offset);
 	bool                warnedUnstable = false;
@@ -38,7 +36,7 @@ public:
 		"printed eq. (8) is not its derivative). Above the highest and below the lowest particle of the opposite side "
 		"the line is continued flat (the end particle's velocity). The forces sum to zero.\n\n"
 		"K = :yref:`stiffness` * (mean mass of the coupled particles) / dt. Sides come from :yref:`identifier` "
-		"(its ``left`` and ``right`` segments, so they follow re-identification) or, if no identifier is set, from "
+		"(its ``left`` and ``right`` segments, so they follow re-identification; while a segment has fewer than 2 particles the previous sides are kept, see :yref:`nKeptSides`) or, if no identifier is set, from "
 		":yref:`leftIds` and :yref:`rightIds`. Runs every step; place it after InteractionLoop and before "
 		"NewtonIntegrator. Cost O(B log B) for B coupled particles, no scan of the scene.\n\n"
 		"Stability with YADE's explicit integrator: the velocity update is stable while dt*lambda_max(M^-1 H) <= 2 "
@@ -69,6 +67,10 @@ public:
 		((int, nLeft, 0, Attr::readonly, "Left particles coupled in the last step [-]."))
 		((int, nRight, 0, Attr::readonly, "Right particles coupled in the last step [-]."))
 		((long, nUnstableSteps, 0, Attr::readonly, "Steps in which :yref:`lastStabilityBound` exceeded 2 [-]."))
+		((long, nKeptSides, 0, Attr::readonly, "Steps in which the identifier's left or right segment had fewer than 2 particles and the sides of the previous step were used instead [-]."))
+		((std::vector<int>, lastLeft, , Attr::hidden, "Left ids of the previous step (a change re-bases targetWidth); saved so that a resumed run continues exactly."))
+		((std::vector<int>, lastRight, , Attr::hidden, "Right ids of the previous step."))
+		((Real, lastWidth, NaN, Attr::hidden, "Width of the previous step [m]."))
 		, /*ctor*/
 		, /*py*/
 	);
