@@ -31,6 +31,25 @@ if(YADE_EXT_TESTS)
   target_link_libraries(core_tests PRIVATE bnd_core GTest::gtest_main)
   enable_testing()
   add_test(NAME core_tests COMMAND core_tests)
+
+  # Randomised fuzz test of the core under AddressSanitizer and UndefinedBehaviorSanitizer. The core is
+  # compiled a second time (bnd_core_san) so that bnd_core and the plugin stay unsanitized.
+  # float-cast-overflow is not part of gcc's "undefined" group; the grid's double->int casts need it.
+  option(YADE_EXT_SANITIZE "Build fuzz_core (ASan+UBSan) and register the fuzz_core_short test" ON)
+  if(YADE_EXT_SANITIZE)
+    find_package(Threads REQUIRED)
+    set(_san -fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    add_library(bnd_core_san STATIC core/boundary.cpp core/weak_periodic.cpp)
+    target_include_directories(bnd_core_san PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+    target_compile_options(bnd_core_san PRIVATE -Wall -Wextra -O1 -g PUBLIC ${_san})
+    target_link_options(bnd_core_san PUBLIC ${_san})
+    add_executable(fuzz_core ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/fuzz_core.cpp)
+    target_link_libraries(fuzz_core PRIVATE bnd_core_san Threads::Threads)
+    # CI size: 1e5 sets (the issue's minimum); the long run is documented at the top of fuzz_core.cpp
+    add_test(NAME fuzz_core_short COMMAND fuzz_core --sets 100000 --seed 1)
+    set_tests_properties(fuzz_core_short PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "fuzz: [0-9]+ passed, 0 failed"
+                         ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
+  endif()
 endif()
 
 if(YADE_EXT_BENCH)

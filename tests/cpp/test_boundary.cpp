@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <set>
@@ -1091,4 +1092,78 @@ TEST(Relocate, EmptyContourMovesNothing)
 {
 	Disks d = lattice(3, 3, false);
 	EXPECT_EQ(relocateExcluded(d, Idx { 1, 2 }, Idx {}), 0u);
+}
+
+// --- regressions found by the fuzz test (tests/cpp/fuzz_core.cpp)
+
+TEST(ExtremeScale, TinyOverlappingDisksAreNeighbours)
+{
+	// at 1e-200 m both squares of the neighbour test underflow to 0: the overlapping pair was lost
+	Disks d;
+	push(d, 0, 0, 1e-200);
+	push(d, 1.5e-200, 0, 1e-200);
+	EXPECT_EQ(buildNeighbourGraph(d, 0).edgeCount(), 1u);
+	push(d, 5e-200, 0, 1e-200); // gap 1.5e-200 >= 0: not a neighbour
+	EXPECT_EQ(buildNeighbourGraph(d, 0).edgeCount(), 1u);
+}
+
+TEST(ExtremeScale, CentresFurtherApartThanDblMax)
+{
+	// distance 1.8 DBL_MAX < r_i + r_j = 1.9 DBL_MAX: overlapping, though the difference of the centres overflows
+	const double M = std::numeric_limits<double>::max();
+	Disks        d;
+	push(d, -0.9 * M, 0, 0.95 * M);
+	push(d, 0.9 * M, 0, 0.95 * M);
+	EXPECT_EQ(buildNeighbourGraph(d, 0).edgeCount(), 1u);
+	d.r = { 0.85 * M, 0.85 * M }; // 1.7 DBL_MAX < 1.8 DBL_MAX: apart
+	EXPECT_EQ(buildNeighbourGraph(d, 0).edgeCount(), 0u);
+}
+
+TEST(ExtremeScale, WalkIsTheSameAtAnyPowerOfTwoScale)
+{
+	// the walk's products of coordinate differences under/overflowed far from unit scale: a 4x3 lattice
+	// at 2^-700 m came out as a wrong contour or a failure; scaled by a power of two it is the same assembly
+	const Disks  base = lattice(4, 3, false);
+	const Result ref  = run(base, 0.1);
+	ASSERT_EQ(ref.failure, Failure::none);
+	ASSERT_EQ(ref.contour, outerRing(4, 3));
+	for (int e : { -1000, -700, -300, 300, 700, 1000 }) {
+		Disks d = base;
+		for (std::size_t i = 0; i < d.size(); ++i) {
+			d.x[i] = std::ldexp(d.x[i], e);
+			d.y[i] = std::ldexp(d.y[i], e);
+			d.r[i] = std::ldexp(d.r[i], e);
+		}
+		for (Method m : { Method::mostRight, Method::smallestDeviation }) {
+			const Result r = run(d, std::ldexp(0.1, e), m);
+			EXPECT_EQ(r.failure, Failure::none) << "2^" << e << " " << methodName(m);
+			EXPECT_EQ(r.contour, outerRing(4, 3)) << "2^" << e << " " << methodName(m);
+			EXPECT_EQ(r.segments.bottom, ref.segments.bottom) << "2^" << e;
+		}
+	}
+}
+
+TEST(ExtremeScale, ClockwiseWalkIsCaughtAtAnyScale)
+{
+	// StartNotLeftMostByCentreClosesClockwise at 1e-250 m and 1e250 m: the contour's area underflowed to 0
+	// (or overflowed to NaN) and the clockwise contour passed as ok
+	for (double s : { 1e-250, 1e250 }) {
+		Disks d;
+		d.x = { 0, -0.05 * s, -0.05 * s };
+		d.y = { 0, 0.2 * s, -0.2 * s };
+		d.r = { 0.1 * s, 0.04 * s, 0.04 * s };
+		const Result r = run(d, 0.35 * s, Method::mostRight);
+		EXPECT_EQ(r.failure, Failure::clockwise) << s;
+	}
+}
+
+TEST(Relocate, NoMoveWhenTheWayOverflows)
+{
+	// excluded and contour particle 1.8 DBL_MAX apart: the step along inf put the particle at inf
+	const double M = std::numeric_limits<double>::max();
+	Disks        d;
+	push(d, -0.9 * M, 0, 1);
+	push(d, 0.9 * M, 0, 1);
+	relocateExcluded(d, Idx { 0 }, Idx { 1 });
+	EXPECT_TRUE(std::isfinite(d.x[0]) && std::isfinite(d.y[0]));
 }

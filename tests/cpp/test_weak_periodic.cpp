@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -254,4 +255,21 @@ TEST(WeakPeriodic, ReevaluateAtTheSameHeightsEqualsEvaluate)
 	EXPECT_THROW(c.reevaluate(L2, R2, 1.5, &fL, &fR), std::invalid_argument);
 	Side shorter{ { 0, 1 }, { 0, 0 } };
 	EXPECT_THROW(c.reevaluate(shorter, R2, 1.5, nullptr, nullptr), std::invalid_argument);
+}
+
+TEST(WeakPeriodic, HeightsFurtherApartThanDblMax)
+{
+	// regression (fuzz test): y1 - y0 overflowed to inf and the interpolation weight came out 0 (or NaN)
+	const double M = std::numeric_limits<double>::max();
+	Side         L{ { -0.9 * M, 0.9 * M }, { 0, 2 } }, R{ { 0, 0.1 }, { 1, 1 } };
+	Coupling     c;
+	std::vector<double> fL, fR;
+	const auto          e = c.evaluate(L, R, 1.0, &fL, &fR);
+	// the right particles sit half-way up the left line: v~ = 1, residual 0
+	EXPECT_EQ(e.meanResidualRight, 0);
+	for (double f : fL)
+		EXPECT_TRUE(std::isfinite(f));
+	for (double f : fR)
+		EXPECT_TRUE(std::isfinite(f));
+	EXPECT_DOUBLE_EQ(e.work, 1.0); // the left ends see the flat continuation: residuals -1 and +1
 }

@@ -67,11 +67,12 @@ namespace {
 	}
 
 	// |(dx,dy)| < reach, i.e. gap < tolerance with reach = r_i + r_j + tolerance. Squared distances avoid
-	// hypot (most of the graph's cost); hypot only where squaring could overflow.
+	// hypot (most of the graph's cost); hypot only where squaring could overflow, or underflow: below
+	// reach ~1e-154 both squares flush to 0 and overlapping disks would not be neighbours.
 	inline bool closerThan(double dx, double dy, double reach)
 	{
 		if (!(reach > 0)) return false;
-		if (reach < 1e150 && std::fabs(dx) < 1e150 && std::fabs(dy) < 1e150) return dx * dx + dy * dy < reach * reach;
+		if (reach > 1e-150 && reach < 1e150 && std::fabs(dx) < 1e150 && std::fabs(dy) < 1e150) return dx * dx + dy * dy < reach * reach;
 		return std::hypot(dx, dy) < reach;
 	}
 
@@ -289,8 +290,14 @@ NeighbourGraph buildNeighbourGraph(const Disks& d, double tol)
 	pairs.reserve(4 * n);
 	auto scan = [&](std::int64_t a, std::int64_t from, std::int64_t to) {
 		const double xa = xs[size_t(a)], ya = ys[size_t(a)], reach = rs[size_t(a)] + tol;
-		for (std::int64_t b = from; b < to; ++b)
-			if (closerThan(xa - xs[size_t(b)], ya - ys[size_t(b)], reach + rs[size_t(b)])) pairs.emplace_back(grid.items[size_t(a)], grid.items[size_t(b)]);
+		for (std::int64_t b = from; b < to; ++b) {
+			const double dx = xa - xs[size_t(b)], dy = ya - ys[size_t(b)];
+			// where the difference or its length could exceed DBL_MAX: compare at quarter scale (exact), not with an infinite distance
+			const bool near = (std::fabs(dx) < 1e300 && std::fabs(dy) < 1e300)
+			        ? closerThan(dx, dy, reach + rs[size_t(b)])
+			        : closerThan(xa / 4 - xs[size_t(b)] / 4, ya / 4 - ys[size_t(b)] / 4, rs[size_t(a)] / 4 + tol / 4 + rs[size_t(b)] / 4);
+			if (near) pairs.emplace_back(grid.items[size_t(a)], grid.items[size_t(b)]);
+		}
 	};
 	// half stencil: each pair of cells is visited once (same cell, then east, north-west, north, north-east)
 	static const int stencil[4][2] = { { 1, 0 }, { -1, 1 }, { 0, 1 }, { 1, 1 } };
@@ -494,17 +501,36 @@ Result identify(const Disks& d, const Options& opt)
 	}
 	res.start = std::int32_t(start);
 
-	WalkResult w       = walk(d, g, std::int32_t(start), inGroup, opt.method);
+	// The walk multiplies coordinate differences (turns, orientations, the area): far from unit scale these
+	// underflow to 0 (below ~1e-154) or overflow (above ~1e154), and a clockwise contour of tiny disks would
+	// pass as ok. Scaling by a power of two is exact and changes no decision otherwise, so extreme assemblies
+	// are walked at unit scale; the neighbour graph and the start above use the input as given.
+	double span = 0;
+	for (size_t i = 0; i < n; ++i)
+		span = std::max({ span, std::fabs(d.x[i]), std::fabs(d.y[i]) });
+	Disks        unit;
+	const Disks* geo = &d;
+	if (span > 0 && std::abs(std::ilogb(span)) > 200) {
+		const int e = -std::ilogb(span);
+		for (size_t i = 0; i < n; ++i) {
+			unit.x.push_back(std::ldexp(d.x[i], e));
+			unit.y.push_back(std::ldexp(d.y[i], e));
+			unit.r.push_back(std::ldexp(d.r[i], e));
+		}
+		geo = &unit;
+	}
+
+	WalkResult w       = walk(*geo, g, std::int32_t(start), inGroup, opt.method);
 	res.primaryFailure = w.failure;
 	if (w.failure != Failure::none && opt.useFallback && opt.fallback != opt.method) {
-		w                = walk(d, g, std::int32_t(start), inGroup, opt.fallback);
+		w                = walk(*geo, g, std::int32_t(start), inGroup, opt.fallback);
 		res.fallbackUsed = true;
 	}
 	res.failure    = w.failure;
 	res.usedMethod = w.method;
 	res.contour    = std::move(w.contour);
 	res.excluded   = std::move(w.excluded);
-	if (res.failure == Failure::none) res.segments = splitSegments(d, res.contour);
+	if (res.failure == Failure::none) res.segments = splitSegments(*geo, res.contour);
 	return res;
 }
 
@@ -526,6 +552,8 @@ std::size_t relocateExcluded(Disks& d, const std::vector<std::int32_t>& excluded
 		}
 		if (ic == ie) continue;
 		const double Dx = d.x[ic] - d.x[ie], Dy = d.y[ic] - d.y[ie], a = Dx * Dx + Dy * Dy;
+		// near the ends of the double range the difference overflows: a step along it would put the particle at inf
+		if (!std::isfinite(Dx) || !std::isfinite(Dy)) continue;
 		if (!(a > 0)) continue;
 		// first contact along p(t) = p_e + t D with any other disk, t in [0, 1]
 		double tStop = 1;

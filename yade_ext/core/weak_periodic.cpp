@@ -58,8 +58,14 @@ void Coupling::addTerms(const Side& own, const std::vector<std::size_t>& ownOrde
 			const double y0 = other.y[otherOrder[up - 1]], y1 = other.y[otherOrder[up]]; // y0 <= y < y1
 			t.a             = otherOffset + otherOrder[up - 1];
 			t.b             = otherOffset + otherOrder[up];
-			t.wb            = (y - y0) / (y1 - y0);
-			t.wa            = 1 - t.wb;
+			double span = y1 - y0, rise = y - y0;
+			// heights more than DBL_MAX apart: the same ratio at half scale (exact), not inf/inf = NaN weights
+			if (!std::isfinite(span)) {
+				span = y1 / 2 - y0 / 2;
+				rise = y / 2 - y0 / 2;
+			}
+			t.wb = rise / span;
+			t.wa = 1 - t.wb;
 		}
 		terms.push_back(t);
 	}
