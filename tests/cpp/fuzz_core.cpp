@@ -19,6 +19,7 @@
 //   /tmp/bld-fuzz/fuzz_core --sets 1000000 --seed 20240601
 // measured: "fuzz: 1000000 passed, 0 failed", 315 s on 2 threads, slowest set 0.30 s.
 #include "boundary.hpp"
+#include "test_rng.hpp"
 #include "weak_periodic.hpp"
 
 #include <algorithm>
@@ -50,25 +51,7 @@ constexpr double kMax    = std::numeric_limits<double>::max();
 constexpr double kDenorm = std::numeric_limits<double>::denorm_min();
 constexpr double kPi     = 3.14159265358979323846;
 
-// splitmix64: the same sequence on every platform and standard library
-struct Rng {
-	std::uint64_t s;
-	explicit Rng(std::uint64_t seed) : s(seed) { }
-	std::uint64_t next()
-	{
-		std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-		z               = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-		z               = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-		return z ^ (z >> 31);
-	}
-	double      unit() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
-	double      uniform(double a, double b) { return a + (b - a) * unit(); }
-	std::size_t below(std::size_t n) { return n ? std::size_t(next() % n) : 0; }
-	bool        chance(double p) { return unit() < p; }
-	double      logUniform(double lo10, double hi10) { return std::pow(10.0, uniform(lo10, hi10)); }
-	template <class T> T pick(std::initializer_list<T> v) { return v.begin()[below(v.size())]; }
-	template <class T> const T& pick(const std::vector<T>& v) { return v[below(v.size())]; }
-};
+using testutil::Rng;
 
 // ---------------------------------------------------------------- failure bookkeeping
 

@@ -2,6 +2,7 @@
 // Every expectation below is derived from the geometry of the constructed case or from an independent
 // brute-force check written here, never from a dump of the code's own output.
 #include "boundary.hpp"
+#include "test_rng.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,21 +24,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Deterministic generator (splitmix64), so that the constructed cases do not depend on the standard
-// library's distribution implementations.
-struct Rng {
-	std::uint64_t s;
-	explicit Rng(std::uint64_t seed) : s(seed) { }
-	std::uint64_t next()
-	{
-		std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-		z               = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-		z               = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-		return z ^ (z >> 31);
-	}
-	double uniform(double a, double b) { return a + (b - a) * double(next() >> 11) * (1.0 / 9007199254740992.0); }
-	std::size_t below(std::size_t n) { return std::size_t(next() % n); }
-};
+using testutil::Rng;
 
 void push(Disks& d, double x, double y, double r)
 {
