@@ -887,6 +887,17 @@ TEST(InputOrder, PermutationGivesTheSameContour)
 
 // ---------------------------------------------------------------- fallback
 
+// primary method m with fallback f at neighbour tolerance tol [m]
+static Options withFallback(Method m, Method f, double tol)
+{
+	Options o;
+	o.neighbourTolerance = tol;
+	o.method             = m;
+	o.useFallback        = true;
+	o.fallback           = f;
+	return o;
+}
+
 TEST(Fallback, SmallestDeviationFailsOnChainAndMostRightTakesOver)
 {
 	const Disks d = blockWithChain(3);
@@ -914,11 +925,7 @@ TEST(Fallback, SmallestDeviationFailsOnChainAndMostRightTakesOver)
 
 TEST(Fallback, NotUsedWhenPrimarySucceeds)
 {
-	Options o;
-	o.neighbourTolerance = 0.1;
-	o.method             = Method::mostRight;
-	o.useFallback        = true;
-	o.fallback           = Method::smallestDeviation;
+	const Options o = withFallback(Method::mostRight, Method::smallestDeviation, 0.1);
 	const Result r       = identify(blockWithChain(3), o);
 	EXPECT_EQ(r.failure, Failure::none);
 	EXPECT_FALSE(r.fallbackUsed);
@@ -933,11 +940,7 @@ TEST(Fallback, BothFailReportsTheFallback)
 	push(d, 1, 1.8, 0.5);
 	push(d, 1, 0.1, 0.5);
 	push(d, 1, -2.0, 0.5);
-	Options o;
-	o.neighbourTolerance = 1.2;
-	o.method             = Method::mostRight;
-	o.useFallback        = true;
-	o.fallback           = Method::smallestDeviation;
+	const Options o = withFallback(Method::mostRight, Method::smallestDeviation, 1.2);
 	const Result r       = identify(d, o);
 	EXPECT_TRUE(r.fallbackUsed);
 	EXPECT_EQ(r.primaryFailure, Failure::particlesOutside);
@@ -949,11 +952,7 @@ TEST(Fallback, BothFailReportsTheFallback)
 
 TEST(Fallback, SameMethodAsFallbackIsNotRetried)
 {
-	Options o;
-	o.neighbourTolerance = 0.1;
-	o.method             = Method::smallestDeviation;
-	o.useFallback        = true;
-	o.fallback           = Method::smallestDeviation;
+	const Options o = withFallback(Method::smallestDeviation, Method::smallestDeviation, 0.1);
 	const Result r       = identify(blockWithChain(3), o);
 	EXPECT_EQ(r.failure, Failure::particlesOutside);
 	EXPECT_FALSE(r.fallbackUsed);
