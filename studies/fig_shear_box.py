@@ -5,7 +5,8 @@ Writes into OUT_DIR:
   fig6a.png   the model with its boundary layer: driven top (+V) and bottom (-V) layers and the weakly
               periodic left and right sides coloured (paper Fig. 6a)
   fig6b.png   fluctuating velocity (velocity minus the linear mean profile) as arrows over its
-              coarse-grained vorticity (paper Fig. 6b)
+              coarse-grained vorticity, the vortices found by studies/vortices.py outlined (paper Fig. 6b)
+  vortices.png number and mean size of the vortices per frame (vortices.csv)
   series.png  stress ratio, normal stress, width and left/right mismatch against shear strain
   profile.png horizontal velocity profile averaged over the second half of the run
 """
@@ -20,24 +21,15 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import fig_boundary  # noqa: E402
+import vortices  # noqa: E402
 
 ROLE_AS_SEGMENT = {'weakLeft': 'left', 'drivenBottom': 'bottom', 'weakRight': 'right', 'drivenTop': 'top'}
 
 
-def fluctuation_field(p, bins=12):
-    """Velocity minus the mean profile (linear fit of vx against y), binned on a grid; vorticity [1/s]."""
-    slope, icpt = np.polyfit(p.y, p.vx, 1)
-    fx, fy = p.vx - (slope * p.y + icpt), p.vy
-    nx = bins
-    ny = max(2, int(round(bins * (p.y.max() - p.y.min()) / (p.x.max() - p.x.min()))))
-    ex = np.linspace(p.x.min(), p.x.max(), nx + 1)
-    ey = np.linspace(p.y.min(), p.y.max(), ny + 1)
-    cnt, _, _ = np.histogram2d(p.x, p.y, [ex, ey])
-    ux = np.histogram2d(p.x, p.y, [ex, ey], weights=fx)[0] / np.maximum(cnt, 1)
-    uy = np.histogram2d(p.x, p.y, [ex, ey], weights=fy)[0] / np.maximum(cnt, 1)
-    dx, dy = ex[1] - ex[0], ey[1] - ey[0]
-    vort = np.gradient(uy, dx, axis=0) - np.gradient(ux, dy, axis=1)
-    return fx, fy, ex, ey, vort
+def fluctuation_field(p, dmean):
+    """Vortex census of the snapshot's free disks (studies/vortices.py): grid of about 2 mean diameters."""
+    window = (p.x.min(), p.x.max(), p.y.min(), p.y.max())
+    return vortices.detect(p.x.values, p.y.values, p.vx.values, p.vy.values, window, 2 * dmean)
 
 
 def main(out):
@@ -58,17 +50,25 @@ def main(out):
     fig.savefig(written[-1], dpi=150)
     plt.close(fig)
 
-    fx, fy, ex, ey, vort = fluctuation_field(p)
+    driven = set(b[b.role.isin(['drivenTop', 'drivenBottom'])].id)
+    free = p[~p.id.isin(driven)]
+    found, field = fluctuation_field(free, 2 * free.r.mean())
+    fx = vortices.fluctuation(free.y.values, free.vx.values)
     fig, ax = plt.subplots(figsize=(8, 6))
+    vort, ex, ey = field['omega'], field['ex'], field['ey']
     lim = np.abs(vort).max() or 1.0
     im = ax.pcolormesh(ex, ey, vort.T, cmap='RdBu_r', vmin=-lim, vmax=lim, shading='flat')
     fig.colorbar(im, ax=ax, label='vorticity of the fluctuating velocity [1/s]')
-    ax.quiver(p.x, p.y, fx, fy, angles='xy', scale_units='xy', scale=np.hypot(fx, fy).max() / (2 * p.r.mean()) or 1,
+    speed = np.hypot(fx, free.vy).max()
+    ax.quiver(free.x, free.y, fx, free.vy, angles='xy', scale_units='xy', scale=speed / (2 * free.r.mean()) if speed else 1,
               width=0.002)
+    if found:
+        cx, cy = 0.5 * (ex[1:] + ex[:-1]), 0.5 * (ey[1:] + ey[:-1])
+        ax.contour(cx, cy, (field['labels'] > 0).T.astype(float), levels=[0.5], colors='k', linewidths=1.5)
     ax.set_aspect('equal')
     ax.set_xlabel('x [m]')
     ax.set_ylabel('y [m]')
-    ax.set_title('Fluctuating velocity (v minus mean profile) at strain %.2f' % series.strain.iloc[-1])
+    ax.set_title('Fluctuating velocity at strain %.2f; %d vortices (Okubo-Weiss, outlined)' % (series.strain.iloc[-1], len(found)))
     fig.tight_layout()
     written.append(os.path.join(out, 'fig6b.png'))
     fig.savefig(written[-1], dpi=150)
@@ -77,24 +77,40 @@ def main(out):
     fig, axs = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
     for ax, col, label in ((axs[0, 0], 'stressRatio', 'stress ratio tau/sigma [-]'),
                            (axs[0, 1], 'normalStress', 'normal stress [Pa]'),
-                           (axs[1, 0], 'width', 'width between the sides [m]'),
+                           (axs[1, 0], 'dilatancy', 'dilatancy h/h0 - 1 [-]'),
                            (axs[1, 1], 'mismatchOverV', 'left/right mismatch / V [-]')):
-        ax.plot(series.strain, series[col], '-')
+        if series[col].notna().any():
+            ax.plot(series.strain, series[col], '-')
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axs[1, 1].set_yscale('log')
+    if series.mismatchOverV.notna().any():
+        axs[1, 1].set_yscale('log')
     for ax in axs[1]:
         ax.set_xlabel('shear strain [-]')
-    fig.suptitle('Shear box, N=%d, I=%g, positionStiffness=%g' % (params['nParticles'], params['inertial'], params['positionStiffness']))
+    fig.suptitle('Shear, %s, N=%d, I=%g, positionStiffness=%g' % (params.get('setup', 'weakPeriodic'), params['nParticles'], params['inertial'], params['positionStiffness']))
     fig.tight_layout()
     written.append(os.path.join(out, 'series.png'))
     fig.savefig(written[-1], dpi=150)
     plt.close(fig)
 
+    fig, axs = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    axs[0].plot(series.strain, series.nVortices, '.-', lw=0.5)
+    axs[0].set_ylabel('vortices per frame [-]')
+    axs[1].plot(series.strain, series.vortexDiameter, '.', ms=3)
+    axs[1].set_ylabel('mean vortex diameter / d [-]')
+    axs[1].set_xlabel('shear strain [-]')
+    for ax in axs:
+        ax.grid(alpha=0.3)
+    axs[0].set_title('Vortices of the fluctuating velocity (Okubo-Weiss census)')
+    fig.tight_layout()
+    written.append(os.path.join(out, 'vortices.png'))
+    fig.savefig(written[-1], dpi=130)
+    plt.close(fig)
+
     late = profile[profile.strain >= 0.5 * profile.strain.max()]
     mean = late.groupby('yOverH').vxOverV.agg(['mean', 'sem']).reset_index()
     fig, ax = plt.subplots(figsize=(5, 5))
-    ax.errorbar(mean['mean'], mean.yOverH, xerr=mean['sem'], fmt='o-', label='weak periodic box')
+    ax.errorbar(mean['mean'], mean.yOverH, xerr=mean['sem'], fmt='o-', label=params.get('setup', 'weakPeriodic'))
     ax.plot([-1, 1], [0, 1], 'k--', lw=0.8, label='linear (homogeneous shear)')
     ax.set_xlabel('vx / V [-]')
     ax.set_ylabel('y / H [-]')

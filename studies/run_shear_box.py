@@ -1,20 +1,39 @@
-"""Shear box study driver: compaction in YADE's periodic cell, then simple shear of the weak-periodic box.
+"""Shear study driver: compaction in YADE's periodic cell, then simple shear in one of three set-ups.
 
 Run alone:         scripts/yade-ext -n -x studies/run_shear_box.py [OUT_DIR [KEY=VALUE ...]]
                    (default OUT_DIR out/shear-box; KEY=VALUE overrides a parameter, e.g. strain=5)
 Under yade-batch:  scripts/yade-ext-batch TABLE studies/run_shear_box.py (columns = the parameters below;
                    outputs then go to out/shear-box/<O.tags['d.id']>).
-Parameters: nParticles, seed, strain (total shear strain), inertial (inertial number I = gdot d sqrt(rho/p)),
-pressure [Pa], friction, iterPeriod (re-identification), toleranceInRadii (neighbourTolerance / mean radius),
-stiffness and positionStiffness (WeakPeriodicEngine; positionStiffness 0 = the paper's velocity-only
-coupling), records (number of output frames).
+Parameters (defaults in readParamsFromTable below):
+  setup             weakPeriodic (the paper's box), periodicCell (reference a), walls (reference b)
+  nParticles, seed  packing (radii uniform in 1 mm +-30 %); the same seed gives the same packing in every set-up
+  strain            total shear strain; inertial: inertial number I = gdot d sqrt(rho/p)
+  pressure [Pa]     compaction pressure, and the normal stress the servo holds
+  normalControl     servo (top layer / cell height servo-controlled to `pressure`) or fixed
+  servoGain         fraction of the servo's stability bound (shear_box.Drive.gain): the top (cell height) moves at
+                    dh/dt = g * gdot * h * (sigma/pressure - 1), g = servoGain * bound, capped at gdot * h / 2;
+                    servoPeriod: steps between servo updates (and re-wraps of the layers), 0: automatic
+                    (the longest period, at most 20, that allows a gain of about 4)
+  friction, damping (NewtonIntegrator), layerDepthInRadii (depth of the driven layers / mean radius)
+  iterPeriod        re-identification period [steps]; toleranceInRadii: neighbourTolerance / mean radius
+  stiffness, positionStiffness, vertical   WeakPeriodicEngine's (positionStiffness 0: the paper's velocity-only
+                    coupling; vertical 1, the default here: also couple vy, see README for why)
+  sideKick          test aid: after the first identification the right side's disks get vx += sideKick * V,
+                    a left/right mismatch that the weak periodic coupling must remove (0: off)
+  records           number of output frames; variant: a free label that studies/compare_shear.py groups by
 
 Writes tidy CSV (pandas reads them; comment lines start with '#'):
   series.csv    one row per frame: strain, stresses [Pa] (thickness t = nominal mean diameter), stressRatio,
-                height (between the driven layers), width (WeakPeriodicEngine.width: distance between
-                the left and right boundary lines at equal height) [m], solidFraction, weak-periodic work [W] and mismatch [m/s] (also / V),
-                kinetic energy [J], disks counted, boundary status/method/fallback and failure counts
-  profile.csv   one row per frame and height bin: mean horizontal velocity [m/s]
+                height (between the driven layers' mean lines; cell: cell height) [m], dilatancy (height/height0 - 1),
+                width [m] (weakPeriodic: WeakPeriodicEngine.width; walls: wall gap; cell: cell width),
+                solidFraction (covered fraction of the central window, half the width by half the height),
+                meanSpin, rmsSpin [rad/s] (free disks), kineticEnergy [J] (free disks, box frame), nDisks (free
+                disks present), nLost (free disks outside the layer), weak-periodic work [W], mismatch [m/s] and
+                mismatch/V (RMS over the coupled disks, WeakPeriodicEngine.mismatch), sideDifferenceOverV (mean vx of
+                the left side minus that of the right side, over V), boundary status/method/fallback/failure counts (NaN/empty where a set-up has none),
+                nVortices and vortexDiameter (mean, in mean diameters)
+  profile.csv   one row per frame and height bin: mean horizontal velocity [m/s] and over V
+  vortices.csv  one row per vortex per frame: centre [m], diameter [m] and over the mean diameter, sign
   events.csv    one row per boundary identification that did not end 'ok' with the primary method
   particles.csv, boundary.csv   final snapshot (positions, radii, velocities, spins; contour and segments)
   params.json   parameters, compaction result, YADE version, git commit
@@ -26,25 +45,30 @@ import subprocess
 import sys
 import time
 
-from yade import O, utils
+import numpy as np
+from yade import O
 from yade.utils import readParamsFromTable
 from yade.wrapper import PyRunner
 import yade.config
 
+import cli
 import shear_box
 import snapshots
+import vortices
 
-readParamsFromTable(nParticles=400, seed=1, strain=1.0, inertial=1e-2, pressure=1e5, friction=0.5,
-                    iterPeriod=100, toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.0, records=100,
+readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, strain=1.0, inertial=1e-2, pressure=1e5,
+                    normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
+                    iterPeriod=100, toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100,
                     noTableOk=True)
-import yade.params.table as _table  # noqa: E402
-for _arg in sys.argv[2:]:  # command-line overrides: KEY=VALUE after OUT_DIR
-    _key, _, _value = _arg.partition('=')
-    if not hasattr(_table, _key):
-        raise ValueError('unknown parameter %r (known: %s)' % (_key, ', '.join(sorted(k for k in vars(_table) if not k.startswith('_')))))
-    setattr(_table, _key, type(getattr(_table, _key))(eval(_value)))
-from yade.params.table import (nParticles, seed, strain, inertial, pressure, friction, iterPeriod,  # noqa: E402
-                               toleranceInRadii, stiffness, positionStiffness, records)
+import yade.params.table as P  # noqa: E402
+cli.apply_overrides(P, sys.argv[2:])
+if P.setup not in shear_box.SETUPS:
+    raise ValueError("setup must be one of %s, got %r" % (", ".join(shear_box.SETUPS), P.setup))
+if P.normalControl not in ('servo', 'fixed'):
+    raise ValueError("normalControl must be 'servo' or 'fixed', got %r" % P.normalControl)
+for _name in ('strain', 'inertial', 'records', 'nParticles'):
+    if not getattr(P, _name) > 0:
+        raise ValueError('%s must be > 0, got %r' % (_name, getattr(P, _name)))
 
 if len(sys.argv) > 1:
     out = sys.argv[1]
@@ -55,115 +79,131 @@ else:
 os.makedirs(out, exist_ok=True)
 t_start = time.time()
 radius = 1e-3
-print('shear-box: compacting %d disks to %.3g Pa ...' % (nParticles, pressure), flush=True)
-comp = shear_box.compact_periodic(nParticles, radius=radius, seed=seed, pressure=pressure, friction=friction)
+print('shear-box [%s]: compacting %d disks to %.3g Pa ...' % (P.setup, P.nParticles, P.pressure), flush=True)
+comp = shear_box.compact_periodic(P.nParticles, radius=radius, seed=P.seed, pressure=P.pressure, friction=P.friction)
 ids = comp['ids']
-print('shear-box: compacted in %.1f s: p = %.4g Pa, solid fraction %.4f, %d steps'
-      % (time.time() - t_start, comp['pressure'], comp['solidFraction'], comp['iters']), flush=True)
-shear_box.to_box(ids)
+print('shear-box [%s]: compacted in %.1f s: p = %.4g Pa, solid fraction %.4f, %d steps'
+      % (P.setup, time.time() - t_start, comp['pressure'], comp['solidFraction'], comp['iters']), flush=True)
 rmean = sum(O.bodies[i].shape.radius for i in ids) / len(ids)
-thickness = comp['thickness']
-height0 = comp['height']
+dmean = 2 * rmean
 density = O.materials[0].density
-gamma_dot = inertial / (2 * rmean * math.sqrt(density / pressure))
-velocity = 0.5 * gamma_dot * height0
-bi, wp, driver = shear_box.build_weak_periodic_box(ids, velocity, toleranceInRadii * rmean, iter_period=iterPeriod,
-                                                   stiffness=stiffness, position_stiffness=positionStiffness, damping=0.0)
-O.dt = 0.5 * utils.PWaveTimeStep()
-total_steps = int(math.ceil(strain / gamma_dot / O.dt))
-record_every = max(1, total_steps // records)
-series, profile, events = [], [], []
+gamma_dot = P.inertial / (dmean * math.sqrt(density / P.pressure))
+O.dt = 0.5 * __import__('yade').utils.PWaveTimeStep()  # before build: the servo's period depends on it
+d = shear_box.build(P.setup, ids, comp, gamma_dot, layer_depth=P.layerDepthInRadii * rmean,
+                    normal_stress=P.pressure if P.normalControl == 'servo' else None, servo_gain=P.servoGain, servo_period=P.servoPeriod,
+                    tolerance=P.toleranceInRadii * rmean, iter_period=P.iterPeriod, stiffness=P.stiffness,
+                    position_stiffness=P.positionStiffness, damping=P.damping, vertical=bool(P.vertical))
+velocity = d.velocity
+weak = P.setup == 'weakPeriodic'
+bi = shear_box.engine('boundary') if weak else None
+wp = shear_box.engine('weak') if weak else None
+total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
+record_every = max(1, total_steps // P.records)
+series, profile, vortex_rows, events = [], [], [], []
 NBINS = 10
 state = dict(lastEvent=0)
-
-
-def top_bottom_forces():
-    top, bottom = shear_box._drive_state['top'], shear_box._drive_state['bottom']
-    fx_top = sum(O.forces.f(i)[0] for i in top)
-    fy_top = sum(O.forces.f(i)[1] for i in top)
-    fx_bot = sum(O.forces.f(i)[0] for i in bottom)
-    fy_bot = sum(O.forces.f(i)[1] for i in bottom)
-    return fx_top, fy_top, fx_bot, fy_bot
+NAN = float('nan')
 
 
 def record():
-    top, bottom = shear_box._drive_state['top'], shear_box._drive_state['bottom']
-    y_top = sum(O.bodies[i].state.pos[1] for i in top) / len(top)
-    y_bot = sum(O.bodies[i].state.pos[1] for i in bottom) / len(bottom)
-    width, height = wp.width, y_top - y_bot
-    fx_top, fy_top, fx_bot, fy_bot = top_bottom_forces()
-    area = width * thickness
-    tau = 0.5 * (-fx_top + fx_bot) / area       # grains resist the top's +V and the bottom's -V
-    sigma = 0.5 * (fy_top - fy_bot) / area      # compression positive
-    contour = [O.bodies[i].state.pos for i in bi.boundary]
-    poly = 0.5 * sum(contour[k][0] * contour[(k + 1) % len(contour)][1] - contour[(k + 1) % len(contour)][0] * contour[k][1]
-                     for k in range(len(contour)))
-    on = set(bi.boundary)
-    solid = sum(math.pi * O.bodies[i].shape.radius ** 2 * (0.5 if i in on else 1.0) for i in ids) / poly
-    n_alive = sum(1 for i in ids if O.bodies[i] is not None)
-    gamma = 2 * velocity * (O.time - time0) / height0
-    counts = bi.failureCounts
-    series.append(dict(iter=O.iter, time=O.time, strain=gamma, shearStress=tau, normalStress=sigma,
-                       stressRatio=tau / sigma if sigma else float('nan'), height=height, width=width,
-                       solidFraction=solid, work=wp.work, mismatch=wp.mismatch, mismatchOverV=wp.mismatch / velocity,
-                       kineticEnergy=utils.kineticEnergy(), nDisks=n_alive, nLeft=wp.nLeft, nRight=wp.nRight,
-                       boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,
-                       nFallback=bi.nFallback, primaryFailures=bi.nIdentify - counts['ok']))
-    # velocity profile in NBINS height bins between the driven lines
-    sums, cnt = [0.0] * NBINS, [0] * NBINS
-    for i in ids:
-        s = O.bodies[i].state
-        k = int((s.pos[1] - y_bot) / height * NBINS)
-        if 0 <= k < NBINS:
-            sums[k] += s.vel[0]
-            cnt[k] += 1
-    for k in range(NBINS):
-        profile.append(dict(iter=O.iter, strain=gamma, bin=k, yOverH=(k + 0.5) / NBINS,
-                            vx=sums[k] / cnt[k] if cnt[k] else float('nan'), vxOverV=(sums[k] / cnt[k] / velocity) if cnt[k] else float('nan'),
-                            count=cnt[k]))
-    n_fail = bi.nIdentify - counts['ok']
-    if n_fail > state['lastEvent']:
-        events.append(dict(iter=O.iter, strain=gamma, primaryStatus=bi.primaryStatus, status=bi.status,
-                           usedMethod=bi.usedMethod, keptPrevious=int(bi.keptPrevious), failuresSoFar=n_fail))
-        state['lastEvent'] = n_fail
-    if len(series) % max(1, records // 10) == 0:
+    yb, yt = d.layer_lines()
+    height = yt - yb
+    width = d.current_width()
+    tau, sigma = d.stresses()
+    x, y, r, vx, vy, m = shear_box.free_state()
+    spins = np.array([O.bodies[i].state.angVel[2] for i in d.free])
+    xc = d.xc if not weak else 0.5 * (min(x) + max(x))
+    cell = P.setup == 'periodicCell'
+    phi = shear_box.solid_fraction(x, y, r, xc - width / 4, xc + width / 4, height / 4, 3 * height / 4,
+                                   period=width if cell else None, skew=O.cell.hSize[0, 1] / height if cell else 0.0)
+    lost = int(np.sum((y < -dmean) | (y > height + dmean) | (np.abs(x - d.xc) > width)))
+    gamma = d.strain()
+    row = dict(iter=O.iter, time=O.time, strain=gamma, shearStress=tau, normalStress=sigma,
+               stressRatio=tau / sigma if sigma else NAN, height=height, dilatancy=height / d.height0 - 1, width=width,
+               solidFraction=phi, meanSpin=float(spins.mean()), rmsSpin=float(np.sqrt((spins ** 2).mean())),
+               kineticEnergy=float(0.5 * np.sum(m * (vx ** 2 + vy ** 2))), nDisks=len(d.free), nLost=lost,
+               layerWraps=d.wraps)
+    if weak:
+        counts = bi.failureCounts
+        v_left = float(np.mean([O.bodies[i].state.vel[0] for i in wp.leftIds])) if len(wp.leftIds) else NAN
+        v_right = float(np.mean([O.bodies[i].state.vel[0] for i in wp.rightIds])) if len(wp.rightIds) else NAN
+        row.update(work=wp.work, mismatch=wp.mismatch, mismatchOverV=wp.mismatch / velocity,
+                   sideDifferenceOverV=(v_left - v_right) / velocity, nLeft=wp.nLeft,
+                   nRight=wp.nRight, boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,
+                   nFallback=bi.nFallback, primaryFailures=bi.nIdentify - counts['ok'], keptPrevious=int(bi.keptPrevious))
+        n_fail = bi.nIdentify - counts['ok']
+        if n_fail > state['lastEvent']:
+            events.append(dict(iter=O.iter, strain=gamma, primaryStatus=bi.primaryStatus, status=bi.status,
+                               usedMethod=bi.usedMethod, keptPrevious=int(bi.keptPrevious), failuresSoFar=n_fail))
+            state['lastEvent'] = n_fail
+    else:
+        row.update(work=NAN, mismatch=NAN, mismatchOverV=NAN, sideDifferenceOverV=NAN, nLeft=0, nRight=0, boundaryStatus='', usedMethod='',
+                   nIdentify=0, nFallback=0, primaryFailures=0, keptPrevious=0)
+    # vortices of the fluctuating field on a grid of about 2 mean diameters, inside the layer
+    inside = (y > 0) & (y < height)
+    if not (np.isfinite(x).all() and np.isfinite(vx).all() and width > 0 and height > 0):
+        raise RuntimeError('shear-box: the scene blew up at strain %.4g (non-finite positions or velocities, or a '
+                           'non-positive width %g / height %g)' % (gamma, width, height))
+    found, _ = vortices.detect(x[inside], y[inside], vx[inside], vy[inside],
+                               (xc - width / 2, xc + width / 2, 0, height), 2 * dmean)
+    for k, v in enumerate(found):
+        vortex_rows.append(dict(iter=O.iter, strain=gamma, vortex=k, x=v['x'], y=v['y'], diameter=v['diameter'],
+                                diameterOverD=v['diameter'] / dmean, cells=v['cells'], sign=v['sign']))
+    row.update(nVortices=len(found), vortexDiameter=float(np.mean([v['diameter'] for v in found]) / dmean) if found else NAN)
+    series.append(row)
+    k = np.clip((y / height * NBINS).astype(int), -1, NBINS)
+    for b in range(NBINS):
+        sel = k == b
+        n = int(sel.sum())
+        mean = float(vx[sel].mean()) if n else NAN
+        profile.append(dict(iter=O.iter, strain=gamma, bin=b, yOverH=(b + 0.5) / NBINS, vx=mean, vxOverV=mean / velocity,
+                            count=n))
+    if len(series) % max(1, P.records // 10) == 0:
         el = time.time() - t_shear
         frac = (O.iter - iter0) / total_steps
-        print('shear-box: strain %.3f of %.3f, stress ratio %.3f, mismatch/V %.2e, %.0f s elapsed, about %.0f s left'
-              % (gamma, strain, series[-1]['stressRatio'], wp.mismatch / velocity, el, el * (1 - frac) / max(frac, 1e-9)),
-              flush=True)
+        print('shear-box [%s]: strain %.3f of %.3f, stress ratio %.3f, sigma %.3g Pa, %.0f s elapsed, about %.0f s left'
+              % (P.setup, gamma, P.strain, row['stressRatio'], sigma, el, el * (1 - frac) / max(frac, 1e-9)), flush=True)
 
 
 globals()['record'] = record
+if P.sideKick and not weak:
+    raise ValueError("sideKick needs setup=weakPeriodic")
+if P.sideKick:
+    O.step()  # the first identification finds the sides
+    for i in wp.rightIds:
+        O.bodies[i].state.vel += __import__('yade').Vector3(P.sideKick * velocity, 0, 0)
 O.engines = O.engines + [PyRunner(command='record()', iterPeriod=record_every, label='recorder')]
-print('shear-box: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
-      % (velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
-t_shear, time0, iter0 = time.time(), O.time, O.iter
+print('shear-box [%s]: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
+      % (P.setup, velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
+t_shear, iter0 = time.time(), O.iter
 O.run(total_steps, True)
 wall = time.time() - t_shear
+if series[-1]['iter'] != O.iter:
+    record()  # the last frame is at the final strain
 
 
-def write_csv(path, rows, header):
+def write_csv(path, rows, header, keys=None):
     with open(path, 'w') as f:
         f.write(header)
-        if rows:
-            keys = list(rows[0].keys())
-            f.write(','.join(keys) + '\n')
-            for r in rows:
-                f.write(','.join(('%.9g' % r[k]) if isinstance(r[k], float) else str(r[k]) for k in keys) + '\n')
+        keys = keys or (list(rows[0].keys()) if rows else [])
+        f.write(','.join(keys) + '\n')
+        for r in rows:
+            f.write(','.join(('%.9g' % r[k]) if isinstance(r[k], float) else str(r[k]) for k in keys) + '\n')
 
 
-head = ('# shear box (weak periodic sides), N=%d, V=%.6g m/s, thickness t=%.6g m, YADE %s\n'
-        % (nParticles, velocity, thickness, yade.config.version))
+head = ('# shear %s, N=%d, V=%.6g m/s, thickness t=%.6g m, mean diameter %.6g m, YADE %s\n'
+        % (P.setup, P.nParticles, velocity, comp['thickness'], dmean, yade.config.version))
 write_csv(os.path.join(out, 'series.csv'), series, head)
 write_csv(os.path.join(out, 'profile.csv'), profile, head)
-if not events:
-    events = [dict(iter=-1, strain=float('nan'), primaryStatus='none', status='none', usedMethod='', keptPrevious=0,
-                   failuresSoFar=0)]
-write_csv(os.path.join(out, 'events.csv'), events, head)
-st = shear_box._drive_state
-snapshots.write(out, ids, {'final': bi}, extra_roles={'final': {'drivenTop': sorted(st['top']), 'drivenBottom': sorted(st['bottom']),
-                                                               'weakLeft': list(wp.leftIds), 'weakRight': list(wp.rightIds)}})
+write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head,
+          keys=['iter', 'strain', 'vortex', 'x', 'y', 'diameter', 'diameterOverD', 'cells', 'sign'])
+write_csv(os.path.join(out, 'events.csv'), events, head,
+          keys=['iter', 'strain', 'primaryStatus', 'status', 'usedMethod', 'keptPrevious', 'failuresSoFar'])
+roles = {'drivenTop': list(d.top), 'drivenBottom': list(d.bottom)}  # with the layers' images
+if weak:
+    roles.update(weakLeft=list(wp.leftIds), weakRight=list(wp.rightIds))
+snapshots.write(out, d.free + roles['drivenTop'] + roles['drivenBottom'], {'final': bi} if weak else {},
+                extra_roles={'final': roles})
 
 
 def git_commit():
@@ -174,12 +214,11 @@ def git_commit():
         return ''
 
 
+params = {k: getattr(P, k) for k in sorted(vars(P)) if not k.startswith('_') and isinstance(getattr(P, k), (int, float, str))}
 with open(os.path.join(out, 'params.json'), 'w') as f:
-    json.dump(dict(nParticles=nParticles, seed=seed, strain=strain, inertial=inertial, pressure=pressure,
-                   friction=friction, iterPeriod=iterPeriod, toleranceInRadii=toleranceInRadii, stiffness=stiffness,
-                   positionStiffness=positionStiffness,
-                   records=records, velocity=velocity, shearRate=gamma_dot, dt=O.dt, steps=total_steps,
-                   thickness=thickness, compaction={k: v for k, v in comp.items() if k != 'ids'},
-                   wallSeconds=wall, yadeVersion=yade.config.version, commit=git_commit(),
-                   params=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
-print('shear-box: done in %.0f s (shear %.0f s); results in %s' % (time.time() - t_start, wall, out), flush=True)
+    json.dump(dict(params, velocity=velocity, effectiveServoGain=d.gain() if d.normalStress else 0.0, effectiveServoPeriod=d.servoPeriod, shearRate=gamma_dot, dt=O.dt, steps=total_steps, meanDiameter=dmean,
+                   thickness=comp['thickness'], height0=d.height0, width0=d.width,
+                   compaction={k: v for k, v in comp.items() if k != 'ids'},
+                   wallSeconds=wall, cpuSecondsPerStrain=wall / P.strain, yadeVersion=yade.config.version,
+                   commit=git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
+print('shear-box [%s]: done in %.0f s (shear %.0f s); results in %s' % (P.setup, time.time() - t_start, wall, out), flush=True)

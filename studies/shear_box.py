@@ -1,23 +1,40 @@
-"""Shear box of the paper's section 4 (Fig. 6): a dense 2D layer whose boundary layer is found by
-BoundaryIdentifier; the top segment is driven at +V, the bottom at -V (horizontal velocity imposed,
-vertical position fixed), and the left and right segments are coupled by WeakPeriodicEngine.
+"""Shear box of the paper's section 4 (Fig. 6) and its two references, on the same packing.
+
+Set-ups (the `setup` argument of `build`):
+  weakPeriodic  the paper's box: the driven top and bottom boundary layers impose the shear, the left and
+                right sides of the contour that BoundaryIdentifier re-identifies every iterPeriod steps are
+                coupled by WeakPeriodicEngine;
+  periodicCell  reference (a): YADE's periodic cell sheared through O.cell.velGrad (flipFlippable on), the
+                ground truth for periodicity;
+  walls         reference (b): the same box with plain rigid side walls (the naive alternative).
+
+Driven layers. After compaction in the periodic cell, the disks whose centres lie within `layerDepth`
+of the cell's top (bottom) edge form the top (bottom) boundary layer. They move rigidly: top at +V,
+bottom at -V. Each layer is an x-periodic chain (it was cut from a periodic packing), so it is extended
+by its own image to twice the box width (half a width of overhang on each side) and re-wrapped modulo
+2 x width far outside the box: the box can then be sheared to any strain without the driven layers
+running out. Only these kinematic disks are re-wrapped; no free disk ever crosses from one side to the
+other. The top layer's vertical motion is fixed or servo-controlled to a constant normal stress.
 
 Library (run under YADE: scripts/yade-ext). The study driver is studies/run_shear_box.py.
-Units SI: lengths [m], stresses [Pa], velocities [m/s]. Masses are YADE's (spheres, not disks).
-Stresses are per unit area of the x-y plane divided by a thickness t = mean diameter (stated in the
-CSV header); ratios and solid fractions do not depend on t.
+Units SI: lengths [m], stresses [Pa], velocities [m/s], times [s]. Masses are YADE's (spheres, not
+disks). Stresses are per unit area of the x-y plane divided by a thickness t = nominal mean diameter;
+ratios and solid fractions do not depend on t.
 """
 import math
 import sys
 
+import numpy as np
 from yade import O, utils, pack
-from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, InteractionLoop,
-                          Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
+from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Wall_Aabb, InteractionLoop,
+                          Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
                           Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, FrictMat, PyRunner,
                           BoundaryIdentifier, WeakPeriodicEngine)
 
-FREE_DOFS = 'zXY'     # 2D: no z translation, no rotation about x or y
+FREE_DOFS = 'zXY'       # 2D: no z translation, no rotation about x or y
 DRIVEN_DOFS = 'xyzXYZ'  # driven disks: velocity imposed, no rotation (a rough, rigid boundary layer)
+SETUPS = ('weakPeriodic', 'periodicCell', 'walls')
+FREE_MASK, LID_MASK, WALL_MASK, IDENTIFY_MASK = 5, 1, 4, 4  # groupMask bits: 1 free-lid, 4 free-wall and identified
 
 
 def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, friction=0.5,
@@ -64,27 +81,42 @@ def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, fricti
         s = utils.getStress()
         return -0.5 * (s[0, 0] + s[1, 1]) * zsize / thickness
 
-    iters = 0
-    while True:  # compress until the target, then hold the cell and let it settle
-        p = mean_pressure()
-        if p >= pressure:
-            break
-        O.cell.velGrad = utils.Matrix3(-strain_rate, 0, 0, 0, -strain_rate, 0, 0, 0, 0)
-        O.run(200, True)
-        iters += 200
-        if verbose and iters % 4000 == 0:
-            print('compaction: %d steps, p = %.3g Pa (target %.3g)' % (iters, p, pressure), flush=True)
-        if iters > 400000:
-            raise RuntimeError('compaction did not reach %g Pa in 400000 steps (p = %g)' % (pressure, p))
-    # servo the cell to the target pressure while it relaxes (proportional control of the strain rate)
-    for k in range(200):
-        p = mean_pressure()
-        if k >= 10 and abs(p / pressure - 1) < 0.02:
-            break
-        g = -strain_rate * (1 - p / pressure)
+    # The elastic strain at the target is only about pressure/young (1e-3 by default): compress in chunks
+    # small against it, then servo the cell with a rate that cannot overshoot within one chunk. The
+    # controller runs inside the engine loop (a PyRunner), which is much faster than many short O.run calls.
+    chunk = 20
+    fine_rate = 0.05 * (pressure / young) / (chunk * O.dt)
+    ctl = dict(phase='compress', settled=0, checks=0, p=0.0)
+
+    def control():
+        p = ctl['p'] = mean_pressure()
+        ctl['checks'] += 1
+        if ctl['phase'] == 'compress':
+            if p >= pressure:
+                ctl['phase'], ctl['checks'] = 'servo', 0
+            else:
+                rate_now = strain_rate if p < 0.1 * pressure else min(strain_rate, 4 * fine_rate)
+                O.cell.velGrad = utils.Matrix3(-rate_now, 0, 0, 0, -rate_now, 0, 0, 0, 0)
+                if verbose and O.iter % 4000 < chunk:
+                    print('compaction: %d steps, p = %.3g Pa (target %.3g)' % (O.iter, p, pressure), flush=True)
+                return
+        ctl['settled'] = ctl['settled'] + 1 if abs(p / pressure - 1) < 0.02 else 0
+        if ctl['settled'] >= 10 and ctl['checks'] >= 50:  # settled: 10 checks in a row within 2 %
+            ctl['phase'] = 'done'
+            O.pause()
+            return
+        g = -fine_rate * max(-1.0, min(1.0, 1 - p / pressure))
         O.cell.velGrad = utils.Matrix3(g, 0, 0, 0, g, 0, 0, 0, 0)
-        O.run(200, True)
-        iters += 200
+
+    import __main__
+    __main__._shear_box_compaction = control
+    O.engines = O.engines + [PyRunner(command='_shear_box_compaction()', iterPeriod=chunk, initRun=True)]
+    O.run(400000, True)
+    O.engines = O.engines[:-1]
+    iters = O.iter
+    if ctl['phase'] != 'done':
+        raise RuntimeError('compaction did not settle at %g Pa in %d steps (p = %g, phase %s)'
+                           % (pressure, iters, ctl['p'], ctl['phase']))
     O.cell.velGrad = utils.Matrix3.Zero
     for i in O.materials:
         i.frictionAngle = math.atan(friction)
@@ -93,6 +125,21 @@ def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, fricti
     w, h = O.cell.hSize[0, 0], O.cell.hSize[1, 1]
     solid = sum(math.pi * O.bodies[i].shape.radius ** 2 for i in ids) / (w * h)
     return dict(ids=ids, pressure=mean_pressure(), solidFraction=solid, width=w, height=h, iters=iters, thickness=thickness)
+
+
+def cut_layers(ids, depth):
+    """In the periodic cell, before to_box: split `ids` into the top layer (centre within `depth` [m] of
+    the cell's top edge), the bottom layer (within `depth` of the bottom edge) and the free disks."""
+    if not depth > 0:
+        raise ValueError('layer depth must be > 0, got %r' % depth)
+    h = O.cell.hSize[1, 1]
+    top, bottom, free = [], [], []
+    for i in ids:
+        y = O.cell.wrap(O.bodies[i].state.pos)[1]
+        (top if y >= h - depth else bottom if y < depth else free).append(i)
+    if 2 * depth > 0.5 * h:
+        raise ValueError('layer depth %g m leaves less than half of the cell height %g m free' % (depth, h))
+    return top, bottom, free
 
 
 def to_box(ids):
@@ -104,37 +151,267 @@ def to_box(ids):
     O.periodic = False
 
 
-def build_weak_periodic_box(ids, velocity, tolerance, iter_period=100, method='mostRight',
-                            fallback='smallestDeviation', stiffness=0.05, position_stiffness=0.0, damping=0.0):
-    """Engines of the weak-periodic shear box on the disks `ids` (already placed, O.periodic False).
+class Drive:
+    """State shared by the PyRunners of a set-up (one per scene, module global `drive`).
 
-    velocity [m/s]: the top segment moves at +velocity, the bottom at -velocity (x); their y is fixed.
-    tolerance [m]: BoundaryIdentifier.neighbourTolerance. The driven set follows re-identification
-    every iter_period steps (see drive_segments). position_stiffness: WeakPeriodicEngine.positionStiffness (0: the paper's
-    velocity-only coupling). Returns (identifier, weak_periodic_engine, driver) engines (labelled
-    'boundary', 'weak', 'driver')."""
-    if not velocity > 0:
-        raise ValueError('velocity must be > 0, got %r' % velocity)
-    bi = BoundaryIdentifier(method=method, fallback=fallback, neighbourTolerance=tolerance,
-                            iterPeriod=iter_period, initRun=True, label='boundary')
-    wp = WeakPeriodicEngine(stiffness=stiffness, positionStiffness=position_stiffness, label='weak')
-    driver = PyRunner(command='shear_box.drive_segments()', iterPeriod=iter_period, initRun=True, label='driver')
-    global _drive_state
-    _drive_state = dict(velocity=velocity, driven=set(), top=set(), bottom=set(), lastIdentify=-1)
+    setup: one of SETUPS; shearRate [1/s]; velocity V [m/s] (top +V, bottom -V; periodic cell: the
+    equivalent V = shearRate * height0 / 2); width [m] (box: the periodic width the layers repeat with);
+    thickness t [m]; normalStress [Pa] (servo target, None: vertical motion fixed); servoGain [-]: fraction
+    of the servo's stability bound (see gain); servoPeriod [steps];
+    free, top, bottom: disk ids (top/bottom: the driven layers including their images; empty in the cell);
+    walls: ids of the side walls; height0 [m]: initial distance between the driven layers' mean lines
+    (cell: initial cell height); time0 [s]: O.time when the shear started."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+        self.lastIdentify = -1
+        self.wraps = 0
+        self.vy = 0.0
+
+    def strain(self):
+        return self.shearRate * (O.time - self.time0)
+
+    def layer_lines(self):
+        """Mean y of the top and bottom driven layers [m] (cell: 0 and the cell height)."""
+        if self.setup == 'periodicCell':
+            return 0.0, O.cell.hSize[1, 1]
+        yt = sum(O.bodies[i].state.pos[1] for i in self.top) / len(self.top)
+        yb = sum(O.bodies[i].state.pos[1] for i in self.bottom) / len(self.bottom)
+        return yb, yt
+
+    def stresses(self):
+        """(shear stress, normal stress) [Pa], compression positive, on the driven layers (box: forces of
+        the grains on the layers over width*t; cell: YADE's Love-Weber stress over the cell)."""
+        if self.setup == 'periodicCell':
+            s = utils.getStress() * (O.cell.hSize[2, 2] / self.thickness)
+            return s[0, 1], -s[1, 1]
+        ft = [O.forces.f(i) for i in self.top]
+        fb = [O.forces.f(i) for i in self.bottom]
+        area = self.current_width() * self.thickness
+        tau = 0.5 * (-sum(f[0] for f in ft) + sum(f[0] for f in fb)) / area
+        sigma = 0.5 * (sum(f[1] for f in ft) - sum(f[1] for f in fb)) / area
+        return tau, sigma
+
+    def gain(self):
+        """Servo gain g of dh/dt = g * shearRate * h * (sigma/normalStress - 1) [-]: servoGain times the
+        stability bound of a proportional servo updated every servoPeriod steps, taking the packing's
+        modulus at its upper bound, the disks' Young's modulus: g * shearRate * servoPeriod * dt * young /
+        normalStress <= 1 (at most 10: beyond, the lag is already below 1 % of the dilatancy rate)."""
+        young = O.bodies[self.free[0]].material.young
+        bound = self.normalStress / (self.shearRate * self.servoPeriod * O.dt * young)
+        return min(10.0, self.servoGain * bound)
+
+    def current_width(self):
+        """Width of the layer [m]: weakPeriodic, the packing's period times the relative change of
+        WeakPeriodicEngine.width (held by its position term); walls, the wall gap; cell, the cell width."""
+        if self.setup == 'weakPeriodic':  # the packing's period, scaled by the drift of the side lines' distance
+            w = engine('weak').width
+            if w > 0 and not getattr(self, 'lineWidth0', 0):
+                self.lineWidth0 = w
+            return self.width * (w / self.lineWidth0 if w > 0 else 1.0)
+        if self.setup == 'walls':
+            return O.bodies[self.walls[1]].state.pos[0] - O.bodies[self.walls[0]].state.pos[0]
+        return O.cell.hSize[0, 0]
+
+    def step(self):
+        """Every servoPeriod steps: servo of the top layer (or of the cell height), re-wrap of the layers."""
+        tau, sigma = self.stresses()
+        if self.normalStress is not None:
+            h = self.layer_lines()[1] - self.layer_lines()[0]
+            rate = self.gain() * self.shearRate * (sigma / self.normalStress - 1)
+            rate = max(-0.5 * self.shearRate, min(0.5 * self.shearRate, rate))  # |dh/dt| <= shearRate * h / 2
+            self.vy = rate * h
+        if self.setup == 'periodicCell':
+            O.cell.velGrad = utils.Matrix3(0, self.shearRate, 0, 0, self.vy / O.cell.hSize[1, 1], 0, 0, 0, 0)
+            return
+        lo, hi = self.xc - self.width, self.xc + self.width
+        for ids, vx in ((self.top, self.velocity), (self.bottom, -self.velocity)):
+            for i in ids:
+                s = O.bodies[i].state
+                s.vel = (vx, self.vy if vx > 0 else 0.0, 0)
+                x = s.pos[0]
+                if x >= hi or x < lo:
+                    s.pos = (x - 2 * self.width if x >= hi else x + 2 * self.width, s.pos[1], s.pos[2])
+                    self.wraps += 1
+
+
+drive = None
+
+
+def engine(label):
+    for e in O.engines:
+        if e.label == label:
+            return e
+    raise KeyError(label)
+
+
+def _make_layer(ids, width, vx):
+    """Driven layer from the disks `ids` (x in [0, width)) plus an image of each, shifted by +-width so
+    that the layer covers [-width/2, 3 width/2). Returns all ids."""
+    out = []
+    for i in ids:
+        b = O.bodies[i]
+        x, y, z = b.state.pos
+        image = utils.sphere((x + width if x < 0.5 * width else x - width, y, z), b.shape.radius, material=b.material)
+        for body in (b, image):
+            body.state.blockedDOFs = DRIVEN_DOFS
+            body.groupMask = LID_MASK
+            body.state.vel = (vx, 0, 0)
+            body.state.angVel = (0, 0, 0)
+        out += [i, O.bodies.append(image)]
+    return out
+
+
+def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, servo_gain=0.5, servo_period=0,
+          tolerance=None, iter_period=100, method='mostRight', fallback='smallestDeviation', stiffness=0.05,
+          position_stiffness=0.001, damping=0.0, vertical=False):
+    """Engines and driven layers of one set-up on the compacted packing `ids` (compact_periodic's result
+    `comp`; the scene must still be periodic). shear_rate [1/s] > 0; layer_depth [m] (default 1.5 mean
+    diameters) of the driven layers (boxes only); normal_stress [Pa] or None (vertical motion fixed);
+    servo_gain [-]: fraction of the servo's stability bound (Drive.gain); the top moves at
+    dh/dt = gain * shear_rate * h * (sigma/normal_stress - 1), capped at shear_rate * h / 2; servo_period
+    [steps] between servo updates, 0: the longest (at most 20) that still allows a gain of about 4 (O.dt must
+    be set); tolerance [m]: BoundaryIdentifier.neighbourTolerance (weakPeriodic);
+    stiffness, position_stiffness, vertical: WeakPeriodicEngine's; damping: NewtonIntegrator's. Returns the Drive."""
+    global drive
+    if setup not in SETUPS:
+        raise ValueError('setup must be one of %s, got %r' % (', '.join(SETUPS), setup))
+    if not shear_rate > 0:
+        raise ValueError('shear_rate must be > 0, got %r' % shear_rate)
+    if normal_stress is not None and not normal_stress > 0:
+        raise ValueError('normal_stress must be > 0 or None, got %r' % normal_stress)
+    if not O.periodic:
+        raise ValueError('build() needs the periodic scene that compact_periodic left')
+    rmean = sum(O.bodies[i].shape.radius for i in ids) / len(ids)
+    width, thickness = comp['width'], comp['thickness']
+    if not 0 < servo_gain <= 1:
+        raise ValueError('servo_gain is a fraction of the stability bound: 0 < servo_gain <= 1, got %r' % servo_gain)
+    if servo_period == 0 and normal_stress is not None:  # auto: the period that allows a gain of about 4
+        young = O.bodies[ids[0]].material.young
+        servo_period = max(1, min(20, int(normal_stress / (8 * shear_rate * O.dt * young))))
+    elif servo_period == 0:
+        servo_period = 20
+    if not (isinstance(servo_period, int) and servo_period >= 1):
+        raise ValueError('servo_period must be an integer >= 1, or 0 for automatic, got %r' % servo_period)
+    common = dict(setup=setup, shearRate=shear_rate, width=width, thickness=thickness, normalStress=normal_stress,
+                  servoGain=servo_gain, servoPeriod=servo_period, xc=0.5 * width, walls=[])
     import __main__  # PyRunner commands run in __main__'s namespace (yade's script or pytest)
     __main__.shear_box = sys.modules[__name__]
-    O.engines = [
-        ForceResetter(),
-        InsertionSortCollider([Bo1_Sphere_Aabb()]),
-        InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
-                        [Law2_ScGeom_FrictPhys_CundallStrack()]),
-        bi, driver, wp,
-        NewtonIntegrator(damping=damping, gravity=(0, 0, 0), label='newton'),
-    ]
-    return bi, wp, driver
+    newton = NewtonIntegrator(damping=damping, gravity=(0, 0, 0), label='newton')
+    loop = InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
+                           [Law2_ScGeom_FrictPhys_CundallStrack()])
+    runner = PyRunner(command='shear_box.drive.step()', iterPeriod=servo_period, initRun=True, label='servo')
+    if setup == 'periodicCell':
+        O.cell.trsf = utils.Matrix3.Identity
+        O.cell.flipFlippable = True
+        h0 = O.cell.hSize[1, 1]
+        drive = Drive(free=list(ids), top=[], bottom=[], velocity=0.5 * shear_rate * h0, height0=h0, **common)
+        O.cell.velGrad = utils.Matrix3(0, shear_rate, 0, 0, 0, 0, 0, 0, 0)
+        O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], allowBiggerThanPeriod=False),
+                     loop, runner, newton]
+        drive.time0 = O.time
+        return drive
+    top, bottom, free = cut_layers(ids, layer_depth if layer_depth is not None else 3 * rmean)
+    to_box(ids)
+    for i in free:
+        O.bodies[i].groupMask = FREE_MASK
+    yt = sum(O.bodies[i].state.pos[1] for i in top) / len(top)
+    yb = sum(O.bodies[i].state.pos[1] for i in bottom) / len(bottom)
+    velocity = 0.5 * shear_rate * (yt - yb)
+    top, bottom = _make_layer(top, width, velocity), _make_layer(bottom, width, -velocity)
+    drive = Drive(free=free, top=top, bottom=bottom, velocity=velocity, height0=yt - yb, **common)
+    engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()]), loop]
+    if setup == 'walls':
+        xl = min(O.bodies[i].state.pos[0] - O.bodies[i].shape.radius for i in free)
+        xr = max(O.bodies[i].state.pos[0] + O.bodies[i].shape.radius for i in free)
+        mat = O.bodies[free[0]].material
+        drive.walls = [O.bodies.append(utils.wall(x, axis=0, sense=s, material=mat, mask=WALL_MASK)) for x, s in ((xl, 1), (xr, -1))]
+    else:
+        if tolerance is None:
+            tolerance = 0.3 * rmean
+        bi = BoundaryIdentifier(method=method, fallback=fallback, neighbourTolerance=tolerance, mask=IDENTIFY_MASK,
+                                iterPeriod=iter_period, initRun=True, label='boundary')
+        wp = WeakPeriodicEngine(stiffness=stiffness, positionStiffness=position_stiffness, vertical=vertical, label='weak')
+        engines += [bi, PyRunner(command='shear_box.follow_sides()', iterPeriod=iter_period, initRun=True,
+                                 label='driver'), wp]
+    O.engines = engines + [runner, newton]
+    drive.time0 = O.time
+    return drive
 
 
-_drive_state = None
+def follow_sides():
+    """After each identification: the contour runs between the disks touching the top layer and those
+    touching the bottom layer become WeakPeriodicEngine's left and right sides (side_runs). A failed
+    identification that kept no previous boundary leaves the sides as they were."""
+    bi, wp, d = engine('boundary'), engine('weak'), drive
+    if bi.nIdentify == d.lastIdentify:
+        return
+    d.lastIdentify = bi.nIdentify
+    if bi.status != 'ok' and not bi.keptPrevious:
+        return
+    contour = list(bi.boundary)
+    top, bottom = set(d.top), set(d.bottom)
+    under_top, over_bottom = set(), set()
+    for i in contour:
+        for it in O.interactions.withBody(i):
+            other = it.id2 if it.id1 == i else it.id1
+            if other in top:
+                under_top.add(i)
+            elif other in bottom:
+                over_bottom.add(i)
+    left, right = side_runs(contour, under_top, over_bottom)
+    if len(left) >= 2 and len(right) >= 2:
+        wp.identifier = None
+        wp.leftIds, wp.rightIds = left, right
+    d.underTop, d.overBottom = under_top, over_bottom
+
+
+def free_state():
+    """Free disks as numpy arrays in the layer's frame: x (periodic cell: sheared back by the cell's skew),
+    y from the bottom layer's line, radius, vx relative to the mean field's centre (box: absolute, since
+    the layers move at +-V; cell: minus shearRate*height/2) and vy, mass. Lengths [m], velocities [m/s]."""
+    d = drive
+    n = len(d.free)
+    x, y, r, vx, vy, m = (np.empty(n) for _ in range(6))
+    yb, yt = d.layer_lines()
+    cell = d.setup == 'periodicCell'
+    if cell:
+        hs = O.cell.hSize
+        h, grad = hs[1, 1], O.cell.velGrad
+    for k, i in enumerate(d.free):
+        b = O.bodies[i]
+        p, v = b.state.pos, b.state.vel
+        if cell:
+            w = O.cell.wrap(p)
+            v = v + grad * (w - p)  # the image in the cell moves with the mean field at its own position
+            x[k] = w[0] - hs[0, 1] * w[1] / h
+            y[k] = w[1]
+            vx[k] = v[0] - 0.5 * d.shearRate * h
+        else:
+            x[k], y[k], vx[k] = p[0], p[1] - yb, v[0]
+        vy[k], r[k], m[k] = v[1], b.shape.radius, b.state.mass
+    return x, y, r, vx, vy, m
+
+
+def solid_fraction(x, y, r, x0, x1, y0, y1, period=None, skew=0.0, samples=120):
+    """Fraction of the window [x0, x1] x [y0, y1] covered by disks (centres x, y, radii r), by sampling
+    a samples x samples grid [-]. period [m]: x-period of the disks (periodic cell) or None. skew [-]: the
+    coordinates are those of free_state in a sheared cell (x deskewed, x_true = x + skew * y); coverage is
+    tested in the true frame, where the disks are round (the window is then a parallelogram of the same area)."""
+    gx, gy = np.meshgrid(np.linspace(x0, x1, samples), np.linspace(y0, y1, samples))
+    gy = gy.ravel()
+    gx = gx.ravel() + skew * gy
+    x = x + skew * y
+    covered = np.zeros(gx.size, bool)
+    shifts = (-period, 0.0, period) if period else (0.0,)
+    near = (y > y0 - r) & (y < y1 + r)
+    lo, hi = gx.min(), gx.max()
+    for s in shifts:
+        for xi, yi, ri in zip(x[near] + s, y[near], r[near]):
+            if xi + ri < lo or xi - ri > hi:
+                continue
+            covered |= (gx - xi) ** 2 + (gy - yi) ** 2 < ri * ri
+    return covered.mean()
 
 
 def side_runs(contour, top, bottom):
@@ -161,31 +438,3 @@ def side_runs(contour, top, bottom):
     unique = lambda ids: list(dict.fromkeys(ids))
     return unique(left), unique(right)
 
-
-def drive_segments():
-    """Called by the 'driver' PyRunner after each identification. At the first identification the top and
-    bottom segments become the driven layers (velocity imposed, +V and -V); they move rigidly and stay the
-    driven set. The weakly periodic left and right sides follow every re-identification: the contour runs
-    between the driven layers (side_runs), given to the WeakPeriodicEngine as leftIds and rightIds."""
-    labels = [e.label for e in O.engines]
-    bi, wp = O.engines[labels.index('boundary')], O.engines[labels.index('weak')]
-    st = _drive_state
-    if bi.nIdentify == st['lastIdentify']:
-        return
-    st['lastIdentify'] = bi.nIdentify
-    if not st['driven']:
-        v = st['velocity']
-        st['top'], st['bottom'] = set(bi.top), set(bi.bottom)
-        for ids, vx in ((bi.top, v), (bi.bottom, -v)):
-            for i in ids:
-                b = O.bodies[i]
-                b.state.blockedDOFs = DRIVEN_DOFS
-                b.state.vel = (vx, 0, 0)
-                b.state.angVel = (0, 0, 0)
-        st['driven'] = st['top'] | st['bottom']
-    if bi.status != 'ok' and not bi.keptPrevious:
-        return  # keep the sides of the last good identification
-    left, right = side_runs(list(bi.boundary), st['top'], st['bottom'])
-    if len(left) >= 2 and len(right) >= 2:
-        wp.identifier = None
-        wp.leftIds, wp.rightIds = left, right

@@ -34,6 +34,9 @@ def write(out, ids, identifiers, seconds=None, extra_roles=None):
                 rows.append((label, role, pos, i))
         summary.append((label, bi.status, bi.usedMethod, len(contour), len(bi.excluded), len(bi.detached),
                         len(bi.left), len(bi.bottom), len(bi.right), len(bi.top), (seconds or {}).get(label, float('nan'))))
+    for label, roles in (extra_roles or {}).items():  # roles of a scene without an identifier (references)
+        if label not in identifiers:
+            rows += [(label, role, pos, i) for role, role_ids in roles.items() for pos, i in enumerate(role_ids)]
     with open(os.path.join(out, 'boundary.csv'), 'w') as f:
         f.write('method,role,position,id\n')
         f.writelines('%s,%s,%d,%d\n' % r for r in rows)

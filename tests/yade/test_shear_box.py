@@ -18,51 +18,138 @@ def read_csv(path):
         return list(csv.DictReader(line for line in f if not line.startswith('#')))
 
 
-@pytest.fixture(scope='module')
-def small_run(tmp_path_factory):
-    out = str(tmp_path_factory.mktemp('shear-box'))
+def run_box(out, *args):
     r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'),
-                        out, 'nParticles=200', 'strain=0.1', 'records=20', 'positionStiffness=0.001'],
+                        out, 'nParticles=200', 'records=20'] + list(args),
                        capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
     assert r.returncode == 0 and 'Traceback' not in r.stdout + r.stderr, r.stdout + r.stderr
     return out
 
 
-def test_recorded_columns_and_no_particle_lost(small_run):
-    series = read_csv(os.path.join(small_run, 'series.csv'))
-    assert len(series) >= 20  # records=20, plus the frame at the start
-    for col in ('strain', 'shearStress', 'normalStress', 'stressRatio', 'height', 'width', 'solidFraction', 'work',
-                'mismatch', 'mismatchOverV', 'kineticEnergy', 'nDisks', 'boundaryStatus', 'usedMethod', 'primaryFailures'):
-        assert col in series[0], col
-    assert all(int(r['nDisks']) == 200 for r in series)
-    assert float(series[-1]['strain']) == pytest.approx(0.1, abs=0.01)
-    profile = read_csv(os.path.join(small_run, 'profile.csv'))
-    assert len(profile) == 10 * len(series) and {'yOverH', 'vxOverV'} <= set(profile[0])
-    params = json.load(open(os.path.join(small_run, 'params.json')))
-    assert params['yadeVersion'] and params['nParticles'] == 200
+@pytest.fixture(scope='module')
+def small_runs(tmp_path_factory):
+    """A 200-disk weak-periodic box (strain 0.1, about 2800 steps) and the two references on the same packing."""
+    base = tmp_path_factory.mktemp('shear')
+    return {setup: run_box(str(base / setup), 'setup=%s' % setup, 'strain=0.1')
+            for setup in ('weakPeriodic', 'periodicCell', 'walls')}
 
 
-def test_driven_layers_move_at_plus_minus_V(small_run):
+@pytest.fixture(scope='module')
+def small_run(small_runs):
+    return small_runs['weakPeriodic']
+
+
+def test_recorded_columns_and_no_particle_lost(small_runs):
+    for setup, out in small_runs.items():
+        series = read_csv(os.path.join(out, 'series.csv'))
+        assert len(series) >= 20, setup
+        for col in ('strain', 'shearStress', 'normalStress', 'stressRatio', 'height', 'dilatancy', 'width', 'solidFraction',
+                    'meanSpin', 'rmsSpin', 'work', 'mismatch', 'mismatchOverV', 'kineticEnergy', 'nDisks', 'nLost',
+                    'boundaryStatus', 'usedMethod', 'primaryFailures', 'nVortices', 'vortexDiameter'):
+            assert col in series[0], (setup, col)
+        assert all(int(r['nLost']) == 0 for r in series), setup
+        assert len({r['nDisks'] for r in series}) == 1, setup
+        assert float(series[-1]['strain']) == pytest.approx(0.1, abs=0.005), setup
+        assert 0.7 < float(series[-1]['solidFraction']) < 0.9, setup
+        profile = read_csv(os.path.join(out, 'profile.csv'))
+        assert len(profile) == 10 * len(series) and {'yOverH', 'vxOverV'} <= set(profile[0])
+        params = json.load(open(os.path.join(out, 'params.json')))
+        assert params['yadeVersion'] and params['nParticles'] == 200 and params['setup'] == setup
+        assert abs(params['compaction']['pressure'] / 1e5 - 1) < 0.02  # compaction reached its target
+        assert os.path.exists(os.path.join(out, 'vortices.csv'))
+
+
+def test_servo_holds_the_normal_stress(small_runs):
+    for setup, out in small_runs.items():
+        series = read_csv(os.path.join(out, 'series.csv'))[5:]
+        mean = sum(float(r['normalStress']) for r in series) / len(series)
+        assert abs(mean / 1e5 - 1) < 0.15, (setup, mean)
+        assert max(abs(float(r['dilatancy'])) for r in series) > 1e-3  # the top (or the cell) moved
+
+
+def test_driven_layers_move_at_plus_minus_V_and_rewrap(small_run):
     params = json.load(open(os.path.join(small_run, 'params.json')))
     v = params['velocity']
     parts = {int(r['id']): r for r in read_csv(os.path.join(small_run, 'particles.csv'))}
     roles = read_csv(os.path.join(small_run, 'boundary.csv'))
     top = [int(r['id']) for r in roles if r['role'] == 'drivenTop']
     bottom = [int(r['id']) for r in roles if r['role'] == 'drivenBottom']
-    assert len(top) >= 5 and len(bottom) >= 5
-    assert all(float(parts[i]['vx']) == pytest.approx(v, rel=1e-8) and float(parts[i]['vy']) == 0 for i in top)
-    assert all(float(parts[i]['vx']) == pytest.approx(-v, rel=1e-8) for i in bottom)
+    assert len(top) >= 10 and len(bottom) >= 10
+    assert all(float(parts[i]['vx']) == pytest.approx(v, rel=1e-8) for i in top)
+    assert all(float(parts[i]['vx']) == pytest.approx(-v, rel=1e-8) and float(parts[i]['vy']) == 0 for i in bottom)
+    assert len({float(parts[i]['vy']) for i in top}) == 1  # the top moves rigidly (servo)
+    # the layers span twice the box width (their images) and were re-wrapped inside that span
+    w = params['width0']
+    xs = [float(parts[i]['x']) for i in top]
+    assert max(xs) - min(xs) > 1.8 * w and -0.5 * w - 1e-9 <= min(xs) and max(xs) < 1.5 * w + 1e-9
     # the weakly periodic sides are disjoint from the driven layers
     sides = {int(r['id']) for r in roles if r['role'] in ('weakLeft', 'weakRight')}
     assert sides and not sides & (set(top) | set(bottom))
 
 
-def test_weak_periodic_mismatch_decays_and_width_is_held(small_run):
-    series = read_csv(os.path.join(small_run, 'series.csv'))
+def test_layers_rewrap_modulo_twice_the_width_and_only_they_do():
+    comp = shear_box.compact_periodic(100, seed=2, verbose=False)
+    d = shear_box.build('walls', comp['ids'], comp, 10.0, normal_stress=None)
+    w, xc = d.width, d.xc
+    top, bottom = d.top[0], d.bottom[0]
+    O.bodies[top].state.pos = (xc + w + 1e-7, O.bodies[top].state.pos[1], 0)
+    O.bodies[bottom].state.pos = (xc - w - 1e-7, O.bodies[bottom].state.pos[1], 0)
+    free_before = [tuple(O.bodies[i].state.pos) for i in d.free]
+    d.step()
+    assert O.bodies[top].state.pos[0] == pytest.approx(xc - w + 1e-7, abs=1e-12)
+    assert O.bodies[bottom].state.pos[0] == pytest.approx(xc + w - 1e-7, abs=1e-12)
+    assert d.wraps == 2 and [tuple(O.bodies[i].state.pos) for i in d.free] == free_before
+    assert O.bodies[top].state.vel[0] == pytest.approx(d.velocity) and O.bodies[bottom].state.vel[0] == pytest.approx(-d.velocity)
+    assert len(d.walls) == 2 and not set(d.walls) & set(d.free)
+    O.run(200, True)  # the re-wrapped disks enter no free disk's space: no large overlap appears
+    free = set(d.free)
+    worst = max((i.geom.penetrationDepth for i in O.interactions if i.isReal and {i.id1, i.id2} & free), default=0)
+    assert worst < 0.05 * 2e-3
+
+
+def test_weak_periodic_mismatch_decays_and_width_is_held(tmp_path):
+    out = run_box(str(tmp_path), 'strain=0.02', 'sideKick=2.0')  # right side kicked by 2 V after identification
+    series = read_csv(os.path.join(out, 'series.csv'))
     m = [float(r['mismatchOverV']) for r in series]
-    assert m[0] > 1 and max(m[len(m) // 2:]) < 0.2 * m[0]
+    assert m[0] > 1 and max(m[len(m) // 2:]) < 0.5 * m[0]
     w = [float(r['width']) for r in series]
     assert max(abs(x / w[0] - 1) for x in w) < 0.01  # positionStiffness on: width within 1 %
+
+
+def test_comparison_script_on_the_small_runs(small_runs, tmp_path):
+    import compare_shear
+    table = compare_shear.main(['--from', '0.05', '--to', '0.1', '--out', str(tmp_path)] + list(small_runs.values()))
+    got = set(zip(table.quantity, table.setup.astype(str)))
+    for q in ('stressRatio', 'dilatancy', 'solidFraction', 'shearRateRatio'):
+        for s in ('weakPeriodic', 'periodicCell', 'walls'):
+            assert (q, s) in got, (q, s)
+    ref = table[table.setup.astype(str) == 'periodicCell']
+    assert ref.diffToCellPercent.isna().all()
+    weak = table[(table.setup.astype(str) == 'weakPeriodic') & (table.quantity == 'stressRatio')].iloc[0]
+    cell = ref[ref.quantity == 'stressRatio'].iloc[0]
+    assert weak.diffToCellPercent == pytest.approx(100 * (weak['mean'] - cell['mean']) / abs(cell['mean']))
+    assert (table.stderr.dropna() >= 0).all() and (table.blocks >= 2).all()
+    text = open(os.path.join(str(tmp_path), 'comparison.txt')).read()
+    assert 'N = 200' in text and 'strain 0.05-0.1' in text
+    for f in ('compare-series.png', 'compare-profile.png', 'comparison.csv'):
+        assert os.path.getsize(os.path.join(str(tmp_path), f)) > 1000
+    with pytest.raises(ValueError, match='reaches strain'):
+        compare_shear.compare(list(small_runs.values()), 0.05, 1.0)
+
+
+def test_figures_from_recorded_data(small_run):
+    import fig_shear_box
+    written = fig_shear_box.main(small_run)
+    assert {os.path.basename(p) for p in written} >= {'fig6a.png', 'fig6b.png', 'series.png', 'vortices.png', 'profile.png'}
+    assert all(os.path.getsize(p) > 10000 for p in written)
+
+
+def test_bad_parameters_raise_clear_errors(tmp_path):
+    for arg, message in (('setup=cell', 'setup must be one of'), ('strain=0', 'strain must be > 0'),
+                         ('nParticles=1.5', 'an integer is expected'), ('foo=1', 'unknown parameter')):
+        r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'),
+                            str(tmp_path), 'nParticles=50', arg], capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+        assert message in r.stdout + r.stderr, (arg, r.stdout[-2000:] + r.stderr[-2000:])
 
 
 def test_side_runs_split_a_contour_by_the_driven_layers():

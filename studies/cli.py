@@ -1,0 +1,30 @@
+"""Command-line overrides for the study scripts: `script.py OUT_DIR KEY=VALUE ...` after readParamsFromTable."""
+import ast
+
+
+def apply_overrides(table, args):
+    """Set table.KEY from each 'KEY=VALUE' in args. VALUE is a Python literal ('walls' or walls for a
+    string parameter); the type of the default is kept. Unknown keys and bad values raise ValueError."""
+    known = sorted(k for k in vars(table) if not k.startswith('_'))
+    for arg in args:
+        key, sep, text = arg.partition('=')
+        if not sep or key not in known:
+            raise ValueError('unknown parameter %r (known: %s)' % (arg if not sep else key, ', '.join(known)))
+        old = getattr(table, key)
+        try:
+            value = ast.literal_eval(text)
+        except (ValueError, SyntaxError):
+            if not isinstance(old, str):
+                raise ValueError('%s=%s: not a number' % (key, text))
+            value = text
+        if isinstance(old, str):
+            value = str(value)
+        elif isinstance(old, bool) or isinstance(old, int) and not isinstance(value, int):
+            if not isinstance(value, (int, float)) or (not isinstance(old, bool) and value != int(value)):
+                raise ValueError('%s=%s: an integer is expected' % (key, text))
+            value = type(old)(value)
+        elif isinstance(old, float):
+            if not isinstance(value, (int, float)):
+                raise ValueError('%s=%s: a number is expected' % (key, text))
+            value = float(value)
+        setattr(table, key, value)

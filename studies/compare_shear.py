@@ -1,0 +1,185 @@
+"""Compare shear runs of the three set-ups (weak-periodic box, periodic cell, walls) over a strain window.
+
+Run:  python3.11 studies/compare_shear.py [--from 2] [--to 5] [--out DIR] RUN_DIR [RUN_DIR ...]
+      RUN_DIR: output folders of studies/run_shear_box.py (the set-up is read from params.json). Several
+      folders of one set-up (other seeds) are pooled.
+Writes into DIR (default: the first RUN_DIR's parent):
+  comparison.csv   tidy: quantity, setup, mean, stderr, blocks, runs, diffToCellPercent, diffStderrPercent,
+                   strainFrom, strainTo
+  comparison.txt   the same as a printed table, with the window and N
+  compare-series.png, compare-profile.png   stress ratio and dilatancy against strain; mean velocity profiles
+Means are over the frames with strainFrom <= strain <= strainTo. Standard errors are batch means: the window
+is cut into blocks of 0.1 strain (2.5 decorrelation lengths of the stress ratio, shared/notes), or into 5
+blocks when the window is shorter than 0.5, and the error is std(block means)/sqrt(blocks), pooled over runs.
+Differences are relative to the periodic cell's mean; their error combines both standard errors.
+Quantities: stressRatio, normalStress [Pa], dilatancy (height/height0 - 1), solidFraction, shearRateRatio
+(slope of the mean velocity profile over the central 60 % of the height, over the nominal 2V/H), and for the
+weak-periodic box mismatchOverV (RMS, per frame) and sideDifferenceOverV (mean left minus mean right);
+nLost is the mean number of free disks outside the layer (0 unless the set-up breaks down).
+The reference group is the one named periodicCell (cell runs with an empty variant label).
+"""
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+ORDER = ['weakPeriodic', 'periodicCell', 'walls']
+LABEL = {'weakPeriodic': 'weak periodic box', 'periodicCell': 'periodic cell (a)', 'walls': 'rigid walls (b)'}
+SERIES_Q = ['stressRatio', 'normalStress', 'dilatancy', 'solidFraction', 'nLost', 'mismatchOverV', 'sideDifferenceOverV']
+
+
+def group_of(params):
+    """Runs are grouped by their `variant` label, or by their set-up when it is empty."""
+    return params.get('variant') or params.get('setup', 'weakPeriodic')
+
+
+def load(run):
+    params = json.load(open(os.path.join(run, 'params.json')))
+    series = pd.read_csv(os.path.join(run, 'series.csv'), comment='#')
+    profile = pd.read_csv(os.path.join(run, 'profile.csv'), comment='#')
+    return params, series, profile
+
+
+def block_edges(lo, hi):
+    n = int(round((hi - lo) / 0.1)) if hi - lo >= 0.5 else 5
+    return np.linspace(lo, hi, max(n, 2) + 1)
+
+
+def profile_slope(prof):
+    """Slope of vx/V against y/H over the central 60 % of the height, divided by the nominal 2."""
+    mean = prof.groupby('yOverH').vxOverV.mean()
+    mid = mean[(mean.index > 0.2) & (mean.index < 0.8)].dropna()
+    return np.polyfit(mid.index.values, mid.values, 1)[0] / 2 if len(mid) >= 2 else np.nan
+
+
+def block_means(series, profile, lo, hi):
+    """{quantity: [block means]} of one run."""
+    edges = block_edges(lo, hi)
+    out = {q: [] for q in SERIES_Q + ['shearRateRatio']}
+    for a, b in zip(edges[:-1], edges[1:]):
+        s = series[(series.strain >= a) & (series.strain <= b)]
+        p = profile[(profile.strain >= a) & (profile.strain <= b)]
+        if not len(s):
+            continue
+        for q in SERIES_Q:
+            out[q].append(s[q].mean() if q in s else np.nan)
+        out['shearRateRatio'].append(profile_slope(p))
+    return out
+
+
+def compare(runs, lo, hi):
+    blocks, info = {}, {}
+    for run in runs:
+        params, series, profile = load(run)
+        if series.strain.max() < hi - 0.02 * (hi - lo):
+            raise ValueError('%s reaches strain %.3g only, the window ends at %g' % (run, series.strain.max(), hi))
+        setup = group_of(params)
+        bm = block_means(series, profile, lo, hi)
+        for q, v in bm.items():
+            blocks.setdefault((q, setup), []).extend(v)
+        info.setdefault(setup, []).append(params)
+    rows = []
+    for (q, setup), v in blocks.items():
+        v = np.array(v, float)
+        if np.all(np.isnan(v)):
+            continue
+        v = v[~np.isnan(v)]
+        rows.append(dict(quantity=q, setup=setup, mean=v.mean(), stderr=v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else np.nan,
+                         blocks=len(v), runs=len(info[setup])))
+    table = pd.DataFrame(rows)
+    ref = table[table.setup == 'periodicCell'].set_index('quantity')
+    diff, err = [], []
+    for _, r in table.iterrows():
+        if r.quantity in ref.index and r.setup != 'periodicCell' and ref.loc[r.quantity, 'mean'] != 0:
+            m0, e0 = ref.loc[r.quantity, 'mean'], ref.loc[r.quantity, 'stderr']
+            diff.append(100 * (r['mean'] - m0) / abs(m0))
+            err.append(100 * np.hypot(r.stderr / abs(m0), e0 * abs(r['mean']) / m0 ** 2))
+        else:
+            diff.append(np.nan)
+            err.append(np.nan)
+    table['diffToCellPercent'], table['diffStderrPercent'] = diff, err
+    table['strainFrom'], table['strainTo'] = lo, hi
+    groups = sorted(set(table.setup), key=lambda g: (ORDER.index(g) if g in ORDER else len(ORDER), g))
+    table['setup'] = pd.Categorical(table.setup, groups, ordered=True)
+    return table.sort_values(['quantity', 'setup']).reset_index(drop=True), info
+
+
+def text_table(table, info, lo, hi):
+    n = sorted({p['nParticles'] for ps in info.values() for p in ps})
+    lines = ['Shear comparison over strain %g-%g, N = %s, runs per set-up: %s' % (
+        lo, hi, ','.join(map(str, n)), ', '.join('%s %d' % (s, len(info[s])) for s in sorted(info))),
+        '%-20s %-22s %12s %10s %14s' % ('quantity', 'setup', 'mean', 'stderr', 'vs cell [%]')]
+    for _, r in table.iterrows():
+        d = '' if np.isnan(r.diffToCellPercent) else '%+.1f +- %.1f' % (r.diffToCellPercent, r.diffStderrPercent)
+        lines.append('%-20s %-22s %12.4g %10.2g %14s' % (r.quantity, r.setup, r['mean'], r.stderr, d))
+    return '\n'.join(lines) + '\n'
+
+
+def figures(runs, out, lo, hi):
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4))
+    fig2, ax2 = plt.subplots(figsize=(5, 5))
+    seen = []
+    for run in runs:
+        params, series, profile = load(run)
+        setup = group_of(params)
+        label = LABEL.get(setup, setup) if setup not in seen else None
+        if setup not in seen:
+            seen.append(setup)
+        color = 'C%d' % seen.index(setup)
+        axs[0].plot(series.strain, series.stressRatio.rolling(5, min_periods=1, center=True).mean(), color=color, label=label, lw=1)
+        axs[1].plot(series.strain, series.dilatancy, color=color, label=label, lw=1)
+        late = profile[(profile.strain >= lo) & (profile.strain <= hi)]
+        m = late.groupby('yOverH').vxOverV.agg(['mean', 'sem']).reset_index()
+        ax2.plot(m['mean'], m.yOverH, 'o-', color=color, label=label, ms=3, lw=1, alpha=0.8)
+    for ax in axs:
+        ax.axvspan(lo, hi, color='0.9', zorder=0)
+        ax.set_xlabel('shear strain [-]')
+        ax.grid(alpha=0.3)
+        ax.legend()
+    axs[0].set_ylabel('stress ratio tau/sigma [-] (5-frame running mean)')
+    axs[1].set_ylabel('dilatancy h/h0 - 1 [-]')
+    fig.suptitle('Shear set-ups compared (grey: averaging window)')
+    fig.tight_layout()
+    paths = [os.path.join(out, 'compare-series.png'), os.path.join(out, 'compare-profile.png')]
+    fig.savefig(paths[0], dpi=130)
+    ax2.plot([-1, 1], [0, 1], 'k--', lw=0.8, label='homogeneous shear')
+    ax2.set_xlabel('vx / V [-]')
+    ax2.set_ylabel('y / H [-]')
+    ax2.set_title('Mean velocity profile, strain %g-%g' % (lo, hi))
+    ax2.legend(fontsize=8)
+    fig2.tight_layout()
+    fig2.savefig(paths[1], dpi=130)
+    plt.close(fig)
+    plt.close(fig2)
+    return paths
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('runs', nargs='+')
+    ap.add_argument('--from', dest='lo', type=float, default=2.0, help='window start (shear strain)')
+    ap.add_argument('--to', dest='hi', type=float, default=5.0, help='window end (shear strain)')
+    ap.add_argument('--out', default=None, help='output folder (default: parent of the first run)')
+    a = ap.parse_args(argv)
+    if not a.hi > a.lo >= 0:
+        raise SystemExit('need 0 <= --from < --to')
+    out = a.out or os.path.dirname(os.path.abspath(a.runs[0]))
+    os.makedirs(out, exist_ok=True)
+    table, info = compare(a.runs, a.lo, a.hi)
+    table.to_csv(os.path.join(out, 'comparison.csv'), index=False)
+    text = text_table(table, info, a.lo, a.hi)
+    open(os.path.join(out, 'comparison.txt'), 'w').write(text)
+    sys.stdout.write(text)
+    for p in figures(a.runs, out, a.lo, a.hi) + [os.path.join(out, 'comparison.csv'), os.path.join(out, 'comparison.txt')]:
+        print('wrote', p)
+    return table
+
+
+if __name__ == '__main__':
+    main()

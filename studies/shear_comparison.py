@@ -1,0 +1,66 @@
+"""Shear comparison study: the weak-periodic box against YADE's periodic cell (a) and rigid walls (b).
+
+Run:  python3.11 studies/shear_comparison.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
+Two sweeps through studies/sweep.py (resumable: a rerun skips finished runs), then studies/compare_shear.py:
+  long/    one run per group to strain 5 (quick: 3), compared over strain 2-5 (quick: 1-3), the window the
+           steady state needs (shared/notes/shear-measurement.md)
+  short/   seeds 1-6 (quick: 1-3) of each group to strain 0.6, compared over strain 0.2-0.6 with the seeds
+           pooled: the window in which the weak-periodic box is still a box (it tilts into a parallelogram
+           and loses disks at larger strain, see README)
+Groups: periodicCell, walls, weakPeriodic (the paper's horizontal coupling) and weakPeriodicVertical (vy
+coupled too). N = 400 disks; inertial number 1e-3 (quick: 1e-2). Each folder gets comparison.csv/.txt and
+the comparison figures; the main figures of one weak-periodic run are drawn by fig_shear_box.py.
+Full size: about 16 min on 2 cores; quick: about 2 min.
+"""
+import argparse
+import os
+import sys
+
+import compare_shear
+import sweep
+
+GROUPS = [("'periodicCell'", "''", 0), ("'walls'", "''", 0), ("'weakPeriodic'", "''", 0),
+          ("'weakPeriodic'", "'weakPeriodicVertical'", 1)]
+
+
+def write_table(path, seeds, strain, inertial, records):
+    with open(path, 'w') as f:
+        f.write('description setup variant vertical seed nParticles strain inertial records\n')
+        for setup, variant, vertical in GROUPS:
+            for seed in seeds:
+                name = '%s-s%d' % ((variant.strip("'") or setup.strip("'")), seed)
+                f.write('%s %s %s %d %d 400 %g %g %d\n' % (name, setup, variant, vertical, seed, strain, inertial, records))
+    return path
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('--quick', action='store_true', help='main-job size (inertial number 1e-2, fewer seeds, shorter)')
+    ap.add_argument('--out', default=os.path.join('out', 'shear-comparison'))
+    ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--backend', default='local', choices=['local', 'dask'])
+    a = ap.parse_args(argv)
+    script = os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py')
+    inertial = 1e-2 if a.quick else 1e-3
+    long_strain, window = (3.0, (1.0, 3.0)) if a.quick else (5.0, (2.0, 5.0))
+    seeds = range(1, 4) if a.quick else range(1, 7)
+    tables = []
+    for name, sds, strain, win, records in (('long', [1], long_strain, window, int(100 * long_strain)),
+                                            ('short', seeds, 0.6, (0.2, 0.6), 60)):
+        out = os.path.join(a.out, name)
+        os.makedirs(out, exist_ok=True)
+        table = write_table(os.path.join(out, 'runs.table'), sds, strain, inertial, records)
+        print('shear-comparison: %s sweep (%d runs) into %s' % (name, 4 * len(sds), out), flush=True)
+        res = sweep.sweep(table, script, out, jobs=a.jobs, backend=a.backend)
+        if any(rc != 0 for rc, _ in res.values()):
+            print('shear-comparison: some runs failed, see %s/runs.csv' % out, flush=True)
+            return 1
+        runs = [os.path.join(out, n) for n, _ in sweep.read_table(table)]
+        compare_shear.main(['--from', str(win[0]), '--to', str(win[1]), '--out', out] + runs)
+        tables.append(os.path.join(out, 'comparison.txt'))
+    print('shear-comparison: done; tables %s' % ', '.join(tables), flush=True)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

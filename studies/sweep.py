@@ -1,0 +1,203 @@
+"""Run a yade-batch parameter table as independent, resumable runs; locally, on Dask, or as a SLURM array.
+
+    python3.11 studies/sweep.py TABLE SCRIPT --out DIR [--jobs 2] [--backend local|dask|slurm]
+                               [--scheduler ADDRESS] [--timeout SECONDS] [--only INDEX]
+
+TABLE is a yade-batch table (the same file runs under scripts/yade-ext-batch): a header line of parameter
+names, one line per run, values as Python literals (strings quoted), '#' comments, an optional
+`description` column naming the run. SCRIPT is a YADE script that takes `OUT_DIR KEY=VALUE ...` on its
+command line (studies/run_shear_box.py, studies/boundary_sweep.py) and reads its defaults with
+readParamsFromTable. Each run writes into DIR/<name>/ and gets a DONE marker when it exits with 0.
+
+Resuming: runs with a DONE marker are never repeated; a run folder without one (killed, failed) is wiped
+and run again. DIR/runs.csv (one row per table line: name, parameters, status, seconds, returncode) is
+rebuilt from the markers after every finished run, so rows are never lost or doubled, whatever was killed.
+
+Backends: local (a process pool of --jobs YADE processes, one thread each), dask (distributed: a
+LocalCluster of --jobs single-threaded worker processes, or the scheduler at --scheduler), slurm (writes
+DIR/slurm-array.sh, an sbatch job array with one task per table line, each calling this script with
+--only $SLURM_ARRAY_TASK_ID; submit it with sbatch). Progress with the time left goes to stdout.
+"""
+import argparse
+import ast
+import concurrent.futures as cf
+import json
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..'))
+YADE = os.path.join(ROOT, 'scripts', 'yade-ext')
+
+
+def read_table(path):
+    """Rows of a yade-batch table as a list of (name, {param: value}); values parsed as Python literals."""
+    lines = []
+    with open(path) as f:
+        for raw in f:
+            line = raw.split('#', 1)[0].strip() if not raw.lstrip().startswith('#') else ''
+            if line:
+                lines.append(line)
+    if not lines:
+        raise ValueError('%s: empty table' % path)
+    head = lines[0].split()
+    rows, names = [], set()
+    for k, line in enumerate(lines[1:]):
+        cells = shlex.split(line, posix=False)
+        if len(cells) != len(head):
+            raise ValueError('%s: line %d has %d values for %d columns: %r' % (path, k + 2, len(cells), len(head), line))
+        params = {}
+        for key, cell in zip(head, cells):
+            if key == 'description':  # yade-batch takes the run's name as it is written
+                params[key] = cell.strip('\'"')
+                continue
+            try:
+                params[key] = ast.literal_eval(cell)
+            except (ValueError, SyntaxError):
+                raise ValueError('%s: %s=%s is not a Python literal (quote strings)' % (path, key, cell))
+        name = str(params.pop('description', '')) or '_'.join('%s=%s' % kv for kv in params.items())
+        name = ''.join(c if c.isalnum() or c in '._=-+' else '_' for c in name)
+        if name in names:
+            raise ValueError('%s: two runs are named %r; add a description column' % (path, name))
+        names.add(name)
+        rows.append((name, params))
+    return rows
+
+
+def run_one(script, out, name, params, timeout=None):
+    """Run one table line (a YADE process, one OpenMP thread); returns (name, returncode, seconds).
+    A folder left by a killed or failed attempt is wiped first; DONE is written only on success."""
+    folder = os.path.join(out, name)
+    if os.path.exists(os.path.join(folder, 'DONE')):
+        return name, 0, json.load(open(os.path.join(folder, 'DONE')))['seconds']
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    args = [YADE, '-n', '-x', script, folder] + ['%s=%r' % kv for kv in params.items()]
+    env = dict(os.environ, OMP_NUM_THREADS='1')
+    t0 = time.time()
+    with open(os.path.join(folder, 'log.txt'), 'w') as log:
+        try:
+            rc = subprocess.run(args, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=env,
+                                timeout=timeout).returncode
+        except subprocess.TimeoutExpired:
+            rc = -9
+    seconds = time.time() - t0
+    if rc == 0:
+        tmp = os.path.join(folder, 'DONE.tmp')
+        with open(tmp, 'w') as f:
+            json.dump(dict(seconds=seconds, params=params), f)
+        os.replace(tmp, os.path.join(folder, 'DONE'))  # atomic: a run is done or it is not
+    return name, rc, seconds
+
+
+def write_index(out, rows, failed):
+    """DIR/runs.csv from the DONE markers (rebuilt, never appended)."""
+    keys = sorted({k for _, p in rows for k in p})
+    tmp = os.path.join(out, 'runs.csv.tmp')
+    with open(tmp, 'w') as f:
+        f.write(','.join(['name'] + keys + ['status', 'seconds', 'returncode']) + '\n')
+        for name, params in rows:
+            marker = os.path.join(out, name, 'DONE')
+            if os.path.exists(marker):
+                status, seconds, rc = 'done', json.load(open(marker))['seconds'], 0
+            elif name in failed:
+                status, seconds, rc = 'failed', failed[name][1], failed[name][0]
+            else:
+                status, seconds, rc = 'pending', float('nan'), ''
+            f.write(','.join([name] + [str(params.get(k, '')) for k in keys] + [status, '%.3f' % seconds, str(rc)]) + '\n')
+    os.replace(tmp, os.path.join(out, 'runs.csv'))
+
+
+def slurm_script(table, script, out, n, timeout):
+    path = os.path.join(out, 'slurm-array.sh')
+    minutes = int((timeout or 3600) / 60) + 1
+    with open(path, 'w') as f:
+        f.write('#!/bin/bash\n#SBATCH --job-name=yade-sweep\n#SBATCH --array=0-%d\n#SBATCH --cpus-per-task=1\n'
+                '#SBATCH --time=%d\n#SBATCH --output=%s/slurm-%%a.log\n' % (n - 1, minutes, out))
+        f.write('# one task per line of %s; resumable: finished lines are skipped\n' % table)
+        f.write('exec /usr/bin/python3.11 %s %s %s --out %s --only "${SLURM_ARRAY_TASK_ID:?not in a SLURM array}"%s\n'
+                % tuple(map(shlex.quote, (os.path.abspath(__file__), os.path.abspath(table), os.path.abspath(script),
+                                          os.path.abspath(out)))) + (' --timeout %g' % timeout if timeout else '',))
+    os.chmod(path, 0o755)
+    return path
+
+
+def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=None, only=None, verbose=True):
+    """Run every line of `table` not yet done; returns {name: (returncode, seconds)} of this call's runs."""
+    rows = read_table(table)
+    os.makedirs(out, exist_ok=True)
+    script = os.path.abspath(script)
+    if backend == 'slurm':
+        path = slurm_script(table, script, out, len(rows), timeout)
+        write_index(out, rows, {})
+        if verbose:
+            print('sweep: wrote %s (%d tasks); submit it with: sbatch %s' % (path, len(rows), path), flush=True)
+        return {}
+    if only is not None:
+        if not 0 <= only < len(rows):
+            raise ValueError('--only %d: the table has %d lines' % (only, len(rows)))
+        rows_to_run = [rows[only]]
+    else:
+        rows_to_run = [(n, p) for n, p in rows if not os.path.exists(os.path.join(out, n, 'DONE'))]
+    skipped = len(rows) - len(rows_to_run) if only is None else 0
+    if verbose:
+        print('sweep: %d runs in %s, %d already done, %d to run (%s, %d jobs)'
+              % (len(rows), table, skipped, len(rows_to_run), backend, jobs), flush=True)
+    results, failed = {}, {}
+    t0 = time.time()
+
+    def finished(name, rc, seconds):
+        results[name] = (rc, seconds)
+        if rc != 0:
+            failed[name] = (rc, seconds)
+        write_index(out, rows, failed)
+        if verbose:
+            k = len(results)
+            el = time.time() - t0
+            print('sweep: %s %s in %.0f s; %d of %d, %d failed, %.0f s elapsed, about %.0f s left'
+                  % (name, 'done' if rc == 0 else 'FAILED (rc %s, see %s)' % (rc, os.path.join(out, name, 'log.txt')),
+                     seconds, k, len(rows_to_run), len(failed), el, el / k * (len(rows_to_run) - k)), flush=True)
+
+    if backend == 'local':
+        with cf.ThreadPoolExecutor(max_workers=jobs) as pool:  # threads only wait on YADE processes
+            futures = [pool.submit(run_one, script, out, n, p, timeout) for n, p in rows_to_run]
+            for fut in cf.as_completed(futures):
+                finished(*fut.result())
+    elif backend == 'dask':
+        from distributed import Client, LocalCluster, as_completed
+        cluster = None if scheduler else LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
+                                                      dashboard_address=None)
+        with Client(scheduler or cluster) as client:
+            futures = [client.submit(run_one, script, out, n, p, timeout, key='run-' + n, pure=False) for n, p in rows_to_run]
+            for fut in as_completed(futures):
+                finished(*fut.result())
+        if cluster is not None:
+            cluster.close()
+    else:
+        raise ValueError("backend must be 'local', 'dask' or 'slurm', got %r" % backend)
+    write_index(out, rows, failed)
+    return results
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('table')
+    ap.add_argument('script')
+    ap.add_argument('--out', required=True)
+    ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--backend', default='local', choices=['local', 'dask', 'slurm'])
+    ap.add_argument('--scheduler', default=None, help='address of a running Dask scheduler (dask backend)')
+    ap.add_argument('--timeout', type=float, default=None, help='seconds per run')
+    ap.add_argument('--only', type=int, default=None, help='run only this table line (0-based; SLURM tasks)')
+    a = ap.parse_args(argv)
+    if a.jobs < 1:
+        raise SystemExit('--jobs must be >= 1')
+    res = sweep(a.table, a.script, a.out, a.jobs, a.backend, a.scheduler, a.timeout, a.only)
+    return 1 if any(rc != 0 for rc, _ in res.values()) else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
