@@ -15,7 +15,8 @@ Parameters (defaults in readParamsFromTable below):
                     servoPeriod: steps between servo updates (and re-wraps of the layers), 0: automatic
                     (the longest period, at most 20, that allows a gain of about 4)
   friction, damping (NewtonIntegrator), layerDepthInRadii (depth of the driven layers / mean radius)
-  iterPeriod        re-identification period [steps]; toleranceInRadii: neighbourTolerance / mean radius
+  iterPeriod        re-identification period [steps]; toleranceInRadii: neighbourTolerance / mean radius;
+  method, fallback  BoundaryIdentifier's (fallback '' or none: no secondary method)
   stiffness, positionStiffness, vertical   WeakPeriodicEngine's (positionStiffness 0: the paper's velocity-only
                     coupling; vertical 1, the default here: also couple vy, see README for why)
   sideKick          test aid: after the first identification the right side's disks get vx += sideKick * V,
@@ -34,7 +35,8 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
                 nVortices and vortexDiameter (mean, in mean diameters)
   profile.csv   one row per frame and height bin: mean horizontal velocity [m/s] and over V
   vortices.csv  one row per vortex per frame: centre [m], diameter [m] and over the mean diameter, sign
-  events.csv    one row per boundary identification that did not end 'ok' with the primary method
+  events.csv    one row per boundary identification whose primary method failed: failure kind, final status,
+                method used, action taken (fallback, keptPrevious, keptSides)
   particles.csv, boundary.csv   final snapshot (positions, radii, velocities, spins; contour and segments)
   params.json   parameters, compaction result, YADE version, git commit
 """
@@ -58,7 +60,7 @@ import vortices
 
 readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, strain=1.0, inertial=1e-2, pressure=1e5,
                     normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
-                    iterPeriod=100, toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100,
+                    iterPeriod=100, method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100,
                     noTableOk=True)
 import yade.params.table as P  # noqa: E402
 cli.apply_overrides(P, sys.argv[2:])
@@ -91,7 +93,8 @@ gamma_dot = P.inertial / (dmean * math.sqrt(density / P.pressure))
 O.dt = 0.5 * __import__('yade').utils.PWaveTimeStep()  # before build: the servo's period depends on it
 d = shear_box.build(P.setup, ids, comp, gamma_dot, layer_depth=P.layerDepthInRadii * rmean,
                     normal_stress=P.pressure if P.normalControl == 'servo' else None, servo_gain=P.servoGain, servo_period=P.servoPeriod,
-                    tolerance=P.toleranceInRadii * rmean, iter_period=P.iterPeriod, stiffness=P.stiffness,
+                    tolerance=P.toleranceInRadii * rmean, iter_period=P.iterPeriod, method=P.method,
+                    fallback='' if P.fallback in ('', 'none') else P.fallback, stiffness=P.stiffness,
                     position_stiffness=P.positionStiffness, damping=P.damping, vertical=bool(P.vertical))
 velocity = d.velocity
 weak = P.setup == 'weakPeriodic'
@@ -99,9 +102,8 @@ bi = shear_box.engine('boundary') if weak else None
 wp = shear_box.engine('weak') if weak else None
 total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
 record_every = max(1, total_steps // P.records)
-series, profile, vortex_rows, events = [], [], [], []
+series, profile, vortex_rows = [], [], []
 NBINS = 10
-state = dict(lastEvent=0)
 NAN = float('nan')
 
 
@@ -131,19 +133,14 @@ def record():
                    sideDifferenceOverV=(v_left - v_right) / velocity, nLeft=wp.nLeft,
                    nRight=wp.nRight, boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,
                    nFallback=bi.nFallback, primaryFailures=bi.nIdentify - counts['ok'], keptPrevious=int(bi.keptPrevious))
-        n_fail = bi.nIdentify - counts['ok']
-        if n_fail > state['lastEvent']:
-            events.append(dict(iter=O.iter, strain=gamma, primaryStatus=bi.primaryStatus, status=bi.status,
-                               usedMethod=bi.usedMethod, keptPrevious=int(bi.keptPrevious), failuresSoFar=n_fail))
-            state['lastEvent'] = n_fail
     else:
         row.update(work=NAN, mismatch=NAN, mismatchOverV=NAN, sideDifferenceOverV=NAN, nLeft=0, nRight=0, boundaryStatus='', usedMethod='',
                    nIdentify=0, nFallback=0, primaryFailures=0, keptPrevious=0)
     # vortices of the fluctuating field on a grid of about 2 mean diameters, inside the layer
     inside = (y > 0) & (y < height)
-    if not (np.isfinite(x).all() and np.isfinite(vx).all() and width > 0 and height > 0):
-        raise RuntimeError('shear-box: the scene blew up at strain %.4g (non-finite positions or velocities, or a '
-                           'non-positive width %g / height %g)' % (gamma, width, height))
+    if not (np.isfinite(x).all() and np.isfinite(vx).all() and 0 < width < 2 * d.width and 0 < height < 2 * d.height0):
+        raise RuntimeError('shear-box: the scene blew up at strain %.4g (non-finite positions or velocities, or the '
+                           'width %g m / height %g m left (0, 2 x initial))' % (gamma, width, height))
     found, _ = vortices.detect(x[inside], y[inside], vx[inside], vy[inside],
                                (xc - width / 2, xc + width / 2, 0, height), 2 * dmean)
     for k, v in enumerate(found):
@@ -175,9 +172,9 @@ if P.sideKick:
 O.engines = O.engines + [PyRunner(command='record()', iterPeriod=record_every, label='recorder')]
 print('shear-box [%s]: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
       % (P.setup, velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
-t_shear, iter0 = time.time(), O.iter
+t_shear, iter0, cpu0 = time.time(), O.iter, time.process_time()
 O.run(total_steps, True)
-wall = time.time() - t_shear
+wall, cpu = time.time() - t_shear, time.process_time() - cpu0
 if series[-1]['iter'] != O.iter:
     record()  # the last frame is at the final strain
 
@@ -197,8 +194,8 @@ write_csv(os.path.join(out, 'series.csv'), series, head)
 write_csv(os.path.join(out, 'profile.csv'), profile, head)
 write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head,
           keys=['iter', 'strain', 'vortex', 'x', 'y', 'diameter', 'diameterOverD', 'cells', 'sign'])
-write_csv(os.path.join(out, 'events.csv'), events, head,
-          keys=['iter', 'strain', 'primaryStatus', 'status', 'usedMethod', 'keptPrevious', 'failuresSoFar'])
+write_csv(os.path.join(out, 'events.csv'), d.events, head,
+          keys=['iter', 'strain', 'primaryStatus', 'status', 'usedMethod', 'action', 'keptPrevious'])
 roles = {'drivenTop': list(d.top), 'drivenBottom': list(d.bottom)}  # with the layers' images
 if weak:
     roles.update(weakLeft=list(wp.leftIds), weakRight=list(wp.rightIds))
@@ -219,6 +216,6 @@ with open(os.path.join(out, 'params.json'), 'w') as f:
     json.dump(dict(params, velocity=velocity, effectiveServoGain=d.gain() if d.normalStress else 0.0, effectiveServoPeriod=d.servoPeriod, shearRate=gamma_dot, dt=O.dt, steps=total_steps, meanDiameter=dmean,
                    thickness=comp['thickness'], height0=d.height0, width0=d.width,
                    compaction={k: v for k, v in comp.items() if k != 'ids'},
-                   wallSeconds=wall, cpuSecondsPerStrain=wall / P.strain, yadeVersion=yade.config.version,
+                   wallSeconds=wall, cpuSeconds=cpu, cpuSecondsPerStrain=cpu / P.strain, yadeVersion=yade.config.version,
                    commit=git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
 print('shear-box [%s]: done in %.0f s (shear %.0f s); results in %s' % (P.setup, time.time() - t_start, wall, out), flush=True)

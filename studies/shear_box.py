@@ -165,6 +165,7 @@ class Drive:
     def __init__(self, **kw):
         self.__dict__.update(kw)
         self.lastIdentify = -1
+        self.events = []  # one dict per identification whose primary method failed (follow_sides)
         self.wraps = 0
         self.vy = 0.0
 
@@ -342,12 +343,23 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
 def follow_sides():
     """After each identification: the contour runs between the disks touching the top layer and those
     touching the bottom layer become WeakPeriodicEngine's left and right sides (side_runs). A failed
-    identification that kept no previous boundary leaves the sides as they were."""
+    identification that kept no previous boundary leaves the sides as they were; when the very first one
+    fails there are none, and RuntimeError says so. Every failure of the primary method is appended to
+    drive.events with the action taken: fallback (the secondary method succeeded), keptPrevious (the
+    identifier kept its last boundary) or keptSides (the engine kept its last sides)."""
     bi, wp, d = engine('boundary'), engine('weak'), drive
     if bi.nIdentify == d.lastIdentify:
         return
     d.lastIdentify = bi.nIdentify
+    if bi.primaryStatus != 'ok':  # every failure of the primary method, and what the simulation did about it
+        action = ('fallback' if bi.status == 'ok' else 'keptPrevious' if bi.keptPrevious else 'keptSides')
+        d.events.append(dict(iter=O.iter, strain=d.strain(), primaryStatus=bi.primaryStatus, status=bi.status,
+                             usedMethod=bi.usedMethod, action=action, keptPrevious=int(bi.keptPrevious)))
     if bi.status != 'ok' and not bi.keptPrevious:
+        if not len(wp.leftIds):
+            raise RuntimeError('the first boundary identification failed (%s, method %s, fallback %r): there are no '
+                               'sides to couple; choose a fallback method or another tolerance'
+                               % (bi.status, bi.method, bi.fallback))
         return
     contour = list(bi.boundary)
     top, bottom = set(d.top), set(d.bottom)

@@ -1,0 +1,132 @@
+"""Stability of the shear box where the boundary methods fail: every method setting, driven to large strain.
+
+Run:  python3.11 studies/boundary_stability.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
+A sweep (studies/sweep.py, resumable) of studies/run_shear_box.py: the weak-periodic box (N = 400, inertial
+number 1e-2, strain 1; quick: N = 200, strain 0.4) with each setting - mostRight and smallestDeviation alone
+and each as primary with the other as fallback - at neighbour tolerances 0.3, 1.0 and 1.5 mean radii. Every
+identification whose primary method fails is in the run's events.csv with what the simulation did about it
+(fallback, keptPrevious, keptSides). Writes into DIR:
+  stability.csv   one row per run: setting, tolerance, outcome (completed, or aborted and why), strain
+                  reached, identifications, primary failures per kind, actions taken, disks lost (max),
+                  kinetic energy (mean, max) [J], weak-periodic mismatch / V (mean)
+  stability.png   kinetic energy, mismatch / V and disks lost against strain, failures marked as ticks
+Full size: about 3 min on 2 cores; quick: about 30 s.
+"""
+import argparse
+import json
+import os
+import re
+import sys
+
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import sweep  # noqa: E402
+
+SETTINGS = [('mostRight', 'none'), ('smallestDeviation', 'none'), ('mostRight', 'smallestDeviation'),
+            ('smallestDeviation', 'mostRight')]
+TOLERANCES = [0.3, 1.0, 1.5]
+
+
+def label(method, fallback):
+    return method + ('' if fallback == 'none' else '+' + fallback)
+
+
+def write_table(path, n, strain):
+    with open(path, 'w') as f:
+        f.write('description method fallback toleranceInRadii nParticles strain inertial records\n')
+        for m, fb in SETTINGS:
+            for tol in TOLERANCES:
+                f.write("%s-t%g '%s' '%s' %g %d %g 1e-2 100\n" % (label(m, fb), tol, m, fb, tol, n, strain))
+    return path
+
+
+def collect(out, rows):
+    recs = []
+    for name, params in rows:
+        folder = os.path.join(out, name)
+        rec = dict(run=name, setting=label(params['method'], params['fallback']), method=params['method'],
+                   fallback=params['fallback'], toleranceInRadii=params['toleranceInRadii'])
+        if not os.path.exists(os.path.join(folder, 'DONE')):
+            log = open(os.path.join(folder, 'log.txt'), errors='replace').read() if os.path.exists(os.path.join(folder, 'log.txt')) else ''
+            why = re.findall(r'(the first boundary identification failed \([^)]*\))', log)
+            rec.update(outcome='aborted: ' + (why[-1] if why else 'see %s/log.txt' % name), strainReached=0.0)
+            recs.append(rec)
+            continue
+        series = pd.read_csv(os.path.join(folder, 'series.csv'), comment='#')
+        events = pd.read_csv(os.path.join(folder, 'events.csv'), comment='#')
+        rec.update(outcome='completed', strainReached=float(series.strain.iloc[-1]), identifications=int(series.nIdentify.iloc[-1]),
+                   primaryFailures=len(events), maxLost=int(series.nLost.max()), meanKineticEnergy=series.kineticEnergy.mean(),
+                   maxKineticEnergy=series.kineticEnergy.max(), meanMismatchOverV=series.mismatchOverV.mean())
+        for kind, k in events.primaryStatus.value_counts().items():
+            rec['fail_' + kind] = int(k)
+        for act, k in events.action.value_counts().items():
+            rec['action_' + act] = int(k)
+        recs.append(rec)
+    table = pd.DataFrame(recs).fillna({c: 0 for c in [c for r in recs for c in r if c.startswith(('fail_', 'action_'))]})
+    table.to_csv(os.path.join(out, 'stability.csv'), index=False)
+    return table
+
+
+def chart(out, table):
+    done = table[table.outcome == 'completed']
+    fig, axs = plt.subplots(4, 1, figsize=(9, 10), sharex=True, gridspec_kw=dict(height_ratios=[2, 2, 1.4, 2]))
+    colours = {}
+    for k, (_, r) in enumerate(done.iterrows()):
+        folder = os.path.join(out, r.run)
+        s = pd.read_csv(os.path.join(folder, 'series.csv'), comment='#')
+        e = pd.read_csv(os.path.join(folder, 'events.csv'), comment='#')
+        c = colours.setdefault(r.run, 'C%d' % (k % 10))
+        ls = '-' if r.toleranceInRadii < 1 else '--'
+        axs[0].plot(s.strain, s.kineticEnergy, ls, color=c, lw=1, label=r.run)
+        axs[1].plot(s.strain, s.mismatchOverV, ls, color=c, lw=1)
+        axs[2].plot(s.strain, s.nLost, ls, color=c, lw=1)
+        for act, marker in (('fallback', '|'), ('keptPrevious', 'x'), ('keptSides', 'x')):
+            sel = e[e.action == act]
+            axs[3].plot(sel.strain, [k] * len(sel), marker, color=c, ms=7 if marker == '|' else 5)
+    axs[3].set_yticks(range(len(done)))
+    axs[3].set_yticklabels(list(done.run), fontsize=7)
+    axs[0].set_ylabel('kinetic energy [J]')
+    axs[0].set_yscale('log')
+    axs[1].set_ylabel('mismatch / V [-]')
+    axs[2].set_ylabel('disks lost [-]')
+    axs[3].set_ylabel('primary failures\n(| fallback, x kept)')
+    axs[3].set_xlabel('shear strain [-]')
+    for ax in axs:
+        ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=7, ncol=2)
+    aborted = table[table.outcome != 'completed']
+    fig.suptitle('Shear box with each boundary setting (dashed: tolerance 1.5 r)%s'
+                 % ('; aborted at start: ' + ', '.join(aborted.run) if len(aborted) else ''), fontsize=9)
+    fig.tight_layout()
+    path = os.path.join(out, 'stability.png')
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('--quick', action='store_true')
+    ap.add_argument('--out', default=os.path.join('out', 'boundary-stability'))
+    ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--backend', default='local', choices=['local', 'dask'])
+    a = ap.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    n, strain = (200, 0.4) if a.quick else (400, 1.0)
+    table_path = write_table(os.path.join(a.out, 'runs.table'), n, strain)
+    sweep.sweep(table_path, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs, backend=a.backend)
+    table = collect(a.out, sweep.read_table(table_path))
+    cols = [c for c in ['run', 'outcome', 'strainReached', 'identifications', 'primaryFailures', 'action_fallback',
+                        'action_keptPrevious', 'action_keptSides', 'maxLost', 'meanMismatchOverV'] if c in table]
+    with pd.option_context('display.width', 220, 'display.max_colwidth', 90):
+        print(table[cols].to_string(index=False, float_format=lambda v: '%.3g' % v))
+    print('wrote', chart(a.out, table))
+    print('wrote', os.path.join(a.out, 'stability.csv'))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

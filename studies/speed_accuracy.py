@@ -1,0 +1,152 @@
+"""Speed against accuracy of the shear set-ups: cost (CPU seconds per unit shear strain) and error against
+the best reference, for the knobs that trade one for the other, with the Pareto front.
+
+Run:  python3.11 studies/speed_accuracy.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
+Settings (each a `variant` of studies/run_shear_box.py, seeds 1-4; quick: seeds 1-2, fewer settings):
+  weak-periodic box (vertical coupling) with iterPeriod 10 / 100 (default) / 1000, stiffness 0.01 / 0.05 /
+  0.2, N 200 / 400 / 800; periodic cell with N 200 / 400 / 800; rigid walls with N 400.
+All at inertial number 1e-2, strain 0.6, compared over strain 0.2-0.6 (the weak box's valid window, see
+README). Reference: the periodic cell at the largest N, seeds pooled. Error of a setting: the RMS over
+stress ratio and dilatancy of its relative error against the reference [%]. Cost: CPU seconds of the shear
+phase per unit strain, measured in this one sweep on this machine (two runs at a time on 2 cores).
+Writes DIR/speed-accuracy.csv (setting, knob, value, cost, its spread, errors, Pareto flag) and
+DIR/speed-accuracy.png. Full size: about 6 min on 2 cores; quick: about 1.5 min.
+"""
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import compare_shear  # noqa: E402
+import sweep  # noqa: E402
+
+DEFAULT = dict(setup='weakPeriodic', vertical=1, iterPeriod=100, stiffness=0.05, nParticles=400)
+
+
+def settings(quick):
+    s = [('weak-default', 'default', 0, {})]
+    for ip in ([10, 1000] if not quick else [1000]):
+        s.append(('weak-iterPeriod%d' % ip, 'iterPeriod', ip, dict(iterPeriod=ip)))
+    for k in ([0.01, 0.2] if not quick else [0.2]):
+        s.append(('weak-stiffness%g' % k, 'stiffness', k, dict(stiffness=k)))
+    ns = [200, 800] if not quick else [200]
+    for n in ns:
+        s.append(('weak-N%d' % n, 'N', n, dict(nParticles=n)))
+    for n in [200, 400] + ([800] if not quick else []):
+        s.append(('cell-N%d' % n, 'setup', n, dict(setup='periodicCell', nParticles=n)))
+    s.append(('walls-N400', 'setup', 400, dict(setup='walls')))
+    return s
+
+
+def write_table(path, sets, seeds):
+    cols = ['description', 'variant', 'setup', 'vertical', 'iterPeriod', 'stiffness', 'nParticles', 'seed', 'strain', 'inertial', 'records']
+    with open(path, 'w') as f:
+        f.write(' '.join(cols) + '\n')
+        for name, _, _, over in sets:
+            p = dict(DEFAULT, **over)
+            for seed in seeds:
+                f.write("%s-s%d '%s' '%s' %d %d %g %d %d 0.6 1e-2 60\n" % (name, seed, name, p['setup'], p['vertical'],
+                                                                            p['iterPeriod'], p['stiffness'], p['nParticles'], seed))
+    return path
+
+
+def pareto(cost, err):
+    """True for the points no other point beats in both cost and error."""
+    flags = []
+    for c, e in zip(cost, err):
+        flags.append(not any((c2 <= c and e2 <= e) and (c2 < c or e2 < e) for c2, e2 in zip(cost, err)))
+    return flags
+
+
+def analyse(out, sets, rows):
+    runs, failed = {}, set()
+    for name, params in rows:
+        if os.path.exists(os.path.join(out, name, 'DONE')):
+            runs.setdefault(params['variant'], []).append(os.path.join(out, name))
+        else:
+            failed.add(params['variant'])
+    for v in failed:  # a setting with a failed (blown-up) run is reported as unstable, not averaged
+        runs.pop(v, None)
+    table, _ = compare_shear.compare([r for v in runs.values() for r in v], 0.2, 0.6)
+    table['setup'] = table.setup.astype(str)
+    ref_name = max((n for n, knob, v, o in sets if n.startswith('cell-')), key=lambda n: int(n.split('N')[1]))
+    ref = table[table.setup == ref_name].set_index('quantity')
+    recs = []
+    for name, knob, value, _ in sets:
+        if name in failed:
+            recs.append(dict(setting=name, knob=knob, value=value, runs=0, cpuSecondsPerStrain=np.nan, cpuSpread=np.nan,
+                             errorPercent=np.nan, outcome='unstable: a run blew up (see its log.txt)', reference=ref_name))
+            continue
+        t = table[table.setup == name].set_index('quantity')
+        errs = {}
+        for q in ('stressRatio', 'dilatancy'):
+            m, m0 = t.loc[q, 'mean'], ref.loc[q, 'mean']
+            errs[q] = 100 * abs(m - m0) / abs(m0)
+            errs[q + 'Stderr'] = 100 * np.hypot(t.loc[q, 'stderr'] / abs(m0), ref.loc[q, 'stderr'] * abs(m) / m0 ** 2)
+        costs = [json.load(open(os.path.join(r, 'params.json')))['cpuSecondsPerStrain'] for r in runs[name]]
+        recs.append(dict(setting=name, knob=knob, value=value, runs=len(costs), cpuSecondsPerStrain=float(np.mean(costs)),
+                         cpuSpread=float(np.std(costs)), errorPercent=float(np.sqrt(0.5 * (errs['stressRatio'] ** 2 + errs['dilatancy'] ** 2))),
+                         stressRatioErrorPercent=errs['stressRatio'], stressRatioErrorStderr=errs['stressRatioStderr'],
+                         dilatancyErrorPercent=errs['dilatancy'], dilatancyErrorStderr=errs['dilatancyStderr'],
+                         outcome='completed', reference=ref_name))
+    res = pd.DataFrame(recs)
+    ok = res.outcome == 'completed'
+    res['pareto'] = False
+    res.loc[ok, 'pareto'] = pareto(res[ok].cpuSecondsPerStrain, res[ok].errorPercent)
+    res.to_csv(os.path.join(out, 'speed-accuracy.csv'), index=False)
+    return res
+
+
+def chart(out, res):
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    marker = {'default': 'o', 'iterPeriod': 's', 'stiffness': '^', 'N': 'D', 'setup': 'P'}
+    for _, r in res[res.outcome == 'completed'].iterrows():
+        colour = 'C0' if r.setting.startswith('weak') else 'C1' if r.setting.startswith('cell') else 'C2'
+        ax.errorbar(r.cpuSecondsPerStrain, r.errorPercent, xerr=r.cpuSpread, fmt=marker[r.knob], color=colour, ms=7,
+                    mfc=colour if r.pareto else 'white')
+        ax.annotate(r.setting, (r.cpuSecondsPerStrain, r.errorPercent), textcoords='offset points', xytext=(5, 4), fontsize=7)
+    front = res[res.pareto].sort_values('cpuSecondsPerStrain')
+    ax.step(front.cpuSecondsPerStrain, front.errorPercent, where='post', color='k', lw=1, alpha=0.6, label='Pareto front (filled)')
+    ax.set_xscale('log')
+    ax.set_xlabel('CPU seconds per unit shear strain (one thread)')
+    ax.set_ylabel('error against %s [%%] (RMS of stress ratio and dilatancy)' % res.reference.iloc[0])
+    ax.grid(alpha=0.3, which='both')
+    ax.legend(fontsize=8)
+    bad = res[res.outcome != 'completed']
+    ax.set_title('Speed against accuracy (blue: weak-periodic box, orange: periodic cell, green: walls)%s'
+                 % ('\nunstable, not shown: ' + ', '.join(bad.setting) if len(bad) else ''), fontsize=9)
+    fig.tight_layout()
+    path = os.path.join(out, 'speed-accuracy.png')
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('--quick', action='store_true')
+    ap.add_argument('--out', default=os.path.join('out', 'speed-accuracy'))
+    ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--backend', default='local', choices=['local', 'dask'])
+    a = ap.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    sets = settings(a.quick)
+    table_path = write_table(os.path.join(a.out, 'runs.table'), sets, [1, 2] if a.quick else [1, 2, 3, 4])
+    res = sweep.sweep(table_path, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs, backend=a.backend)
+    if any(rc != 0 for rc, _ in res.values()):
+        print('speed-accuracy: some runs failed (reported as unstable), see %s/runs.csv' % a.out)
+    out = analyse(a.out, sets, sweep.read_table(table_path))
+    print(out.drop(columns=['reference']).to_string(index=False, float_format=lambda v: '%.3g' % v))
+    print('wrote', chart(a.out, out))
+    print('wrote', os.path.join(a.out, 'speed-accuracy.csv'))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
