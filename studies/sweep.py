@@ -118,9 +118,9 @@ def slurm_script(table, script, out, n, timeout):
         f.write('#!/bin/bash\n#SBATCH --job-name=yade-sweep\n#SBATCH --array=0-%d\n#SBATCH --cpus-per-task=1\n'
                 '#SBATCH --time=%d\n#SBATCH --output=%s/slurm-%%a.log\n' % (n - 1, minutes, out))
         f.write('# one task per line of %s; resumable: finished lines are skipped\n' % table)
+        args = [shlex.quote(os.path.abspath(p)) for p in (__file__, table, script, out)]
         f.write('exec /usr/bin/python3.11 %s %s %s --out %s --only "${SLURM_ARRAY_TASK_ID:?not in a SLURM array}"%s\n'
-                % tuple(map(shlex.quote, (os.path.abspath(__file__), os.path.abspath(table), os.path.abspath(script),
-                                          os.path.abspath(out)))) + (' --timeout %g' % timeout if timeout else '',))
+                % tuple(args + [' --timeout %g' % timeout if timeout else '']))
     os.chmod(path, 0o755)
     return path
 

@@ -1,0 +1,201 @@
+"""Issue 5's studies: the referee, the sweep runner (resume, Dask, SLURM) and each study at its quick size."""
+import math
+import os
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import ROOT
+import referee
+import sweep
+
+JOB = os.path.join(ROOT, 'tests', 'yade', 'sweep_job.py')
+
+
+def hexagon(rings=3, radius=0.99):
+    pts = [(2 * (i + 0.5 * j), math.sqrt(3) * j) for i in range(-rings, rings + 1) for j in range(-rings, rings + 1)
+           if abs(i + j) <= rings]
+    x, y = np.array(pts).T
+    return x, y, np.full(len(x), radius)
+
+
+def test_referee_finds_the_outer_ring_of_a_hexagonal_patch_counter_clockwise():
+    x, y, r = hexagon()
+    b = referee.true_boundary(x, y, r, 0.1)
+    ring = {k for k in range(len(x)) if math.hypot(x[k], y[k]) > 4.5}
+    assert set(b) == ring and len(b) == len(ring) == 18
+    assert b[0] == int(np.argmin(x - r))
+    assert 0.5 * np.sum(x[b] * np.roll(y[b], -1) - np.roll(x[b], -1) * y[b]) > 0  # counter-clockwise
+
+
+def test_referee_tolerance_decides_whether_the_probe_passes_a_gap():
+    # gap between neighbours 0.02; a probe of diameter 0.01 enters every gap: each disk is alone, and the
+    # largest "group" is the left-most disk; with 0.03 the patch is one group again
+    x, y, r = hexagon()
+    assert referee.true_boundary(x, y, r, 0.01) == [int(np.argmin(x - r))]
+    assert len(referee.true_boundary(x, y, r, 0.03)) == 18
+    # remove the ring disk at (6, 0): a notch 2.02 wide opens onto the inner disk at (4, 0); a probe of
+    # diameter 0.1 reaches that disk, one of diameter 2.5 cannot enter the notch
+    keep = ~(np.isclose(x, 6) & np.isclose(y, 0))
+    xs, ys, rs = x[keep], y[keep], r[keep]
+    inner = int(np.nonzero(np.isclose(xs, 4) & np.isclose(ys, 0))[0][0])
+    assert inner in referee.true_boundary(xs, ys, rs, 0.1)
+    assert inner not in referee.true_boundary(xs, ys, rs, 2.5)
+
+
+def test_referee_goes_out_and_back_along_a_dangling_chain():
+    x, y, r = hexagon()
+    k = int(np.argmin(x))
+    xs = np.concatenate([x, x[k] - 2 * np.arange(1, 4)])
+    ys = np.concatenate([y, np.full(3, y[k])])
+    b = referee.true_boundary(xs, ys, np.full(len(xs), 0.99), 0.1)
+    n = len(x)
+    assert b[0] == n + 2 and b[:3] == [n + 2, n + 1, n] and b[-2:] == [n, n + 1]  # tip first, back at the end
+    assert len(b) == 18 + 3 + 2 + 1  # ring, chain out, chain back, the base disk met twice
+
+
+def test_referee_score_and_bad_input():
+    truth = [1, 2, 3, 4, 5]
+    assert referee.score([3, 4, 5, 1, 2], truth) == dict(found=5, missed=0, wrong=0, trueSize=5, order=1.0)
+    s = referee.score([1, 2, 9, 4, 5], truth)
+    assert (s['missed'], s['wrong'], s['order']) == (1, 1, 0.8)
+    with pytest.raises(ValueError):
+        referee.true_boundary([0, 1], [0], [1, 1], 0.1)
+    with pytest.raises(ValueError):
+        referee.true_boundary([0], [0], [-1], 0.1)
+    with pytest.raises(ValueError):
+        referee.true_boundary([0], [0], [1], -0.1)
+
+
+def write_table(path, rows):
+    with open(path, 'w') as f:
+        f.write('description value sleep fail\n')
+        for name, value, sleep, fail in rows:
+            f.write('%s %g %g %d\n' % (name, value, sleep, fail))
+    return path
+
+
+def test_sweep_reads_yade_batch_tables_and_rejects_bad_ones(tmp_path):
+    t = tmp_path / 't.table'
+    t.write_text("# a comment\nvalue  setup   description\n1  'walls'  first\n2.5 'cell' second  # trailing\n")
+    assert sweep.read_table(str(t)) == [('first', {'value': 1, 'setup': 'walls'}), ('second', {'value': 2.5, 'setup': 'cell'})]
+    t.write_text("value setup\n1 walls\n")
+    with pytest.raises(ValueError, match='quote strings'):
+        sweep.read_table(str(t))
+    t.write_text("value\n1\n1\n")
+    with pytest.raises(ValueError, match='two runs are named'):
+        sweep.read_table(str(t))
+
+
+def test_killed_sweep_resumes_without_repeats_or_lost_rows(tmp_path):
+    table = write_table(str(tmp_path / 'jobs.table'), [('a', 1, 0, 0), ('b', 2, 4, 0), ('c', 3, 0, 0), ('d', 4, 0, 1)])
+    out = str(tmp_path / 'out')
+    cmd = ['/usr/bin/python3.11', os.path.join(ROOT, 'studies', 'sweep.py'), table, JOB, '--out', out, '--jobs', '1']
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+    deadline = time.time() + 120
+    while not os.path.exists(os.path.join(out, 'a', 'DONE')) and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(1.0)  # b is now running (it sleeps 4 s)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    assert os.path.exists(os.path.join(out, 'a', 'DONE')) and not os.path.exists(os.path.join(out, 'b', 'DONE'))
+    stamp = os.path.getmtime(os.path.join(out, 'a', 'DONE'))
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 1 and '1 already done' in r.stdout  # d fails on purpose
+    assert os.path.getmtime(os.path.join(out, 'a', 'DONE')) == stamp
+    starts = open(os.path.join(out, 'starts.log')).read().split()
+    assert starts.count('a') == 1 and starts.count('c') == 1 and starts.count('b') == 2  # b was killed once
+    runs = pd.read_csv(os.path.join(out, 'runs.csv'))
+    assert sorted(runs.name) == ['a', 'b', 'c', 'd']
+    assert dict(zip(runs.name, runs.status)) == {'a': 'done', 'b': 'done', 'c': 'done', 'd': 'failed'}
+    assert open(os.path.join(out, 'c', 'result.txt')).read().strip() == '6'
+    assert 'about' in r.stdout and 'left' in r.stdout  # progress with the time left
+
+
+def test_sweep_on_a_local_dask_cluster(tmp_path):
+    table = write_table(str(tmp_path / 'jobs.table'), [('x%d' % k, k, 0, 0) for k in range(4)])
+    out = str(tmp_path / 'out')
+    res = sweep.sweep(table, JOB, out, jobs=2, backend='dask', verbose=False)
+    assert sorted(res) == ['x0', 'x1', 'x2', 'x3'] and all(rc == 0 for rc, _ in res.values())
+    assert [open(os.path.join(out, 'x%d' % k, 'result.txt')).read().strip() for k in range(4)] == ['0', '2', '4', '6']
+    assert (pd.read_csv(os.path.join(out, 'runs.csv')).status == 'done').all()
+
+
+def test_sweep_writes_a_slurm_array_whose_tasks_run_one_line(tmp_path):
+    table = write_table(str(tmp_path / 'jobs.table'), [('p', 1, 0, 0), ('q', 2, 0, 0), ('s', 3, 0, 0)])
+    out = str(tmp_path / 'out')
+    sweep.sweep(table, JOB, out, backend='slurm', verbose=False)
+    script = open(os.path.join(out, 'slurm-array.sh')).read()
+    assert '#SBATCH --array=0-2' in script and '--only "${SLURM_ARRAY_TASK_ID' in script
+    r = subprocess.run(['bash', os.path.join(out, 'slurm-array.sh')], env=dict(os.environ, SLURM_ARRAY_TASK_ID='1'),
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert os.path.exists(os.path.join(out, 'q', 'DONE')) and not os.path.exists(os.path.join(out, 'p'))
+    r = subprocess.run(['bash', os.path.join(out, 'slurm-array.sh')], env={k: v for k, v in os.environ.items() if k != 'SLURM_ARRAY_TASK_ID'},
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode != 0 and 'not in a SLURM array' in r.stderr
+
+
+def test_boundary_sweep_script_agrees_with_the_referee_on_a_dense_packing(tmp_path):
+    r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'boundary_sweep.py'),
+                        str(tmp_path), 'scene=dense', 'nParticles=120', "tolerances='0.1,0.3'"],
+                       capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    res = pd.read_csv(os.path.join(str(tmp_path), 'results.csv'))
+    assert len(res) == 2 * 4 and set(res.setting) == {'mostRight', 'smallestDeviation', 'mostRight+smallestDeviation',
+                                                        'smallestDeviation+mostRight'}
+    mr = res[res.setting == 'mostRight']
+    assert (mr.status == 'ok').all() and (mr.exact == 1).all() and (mr.order == 1).all()  # engine and referee agree
+    c = pd.read_csv(os.path.join(str(tmp_path), 'contours.csv'))
+    assert {'referee', 'mostRight'} <= set(c.setting)
+
+
+def test_boundary_study_quick(tmp_path):
+    import boundary_study
+    assert boundary_study.main(['--quick', '--out', str(tmp_path)]) == 0
+    summary = pd.read_csv(os.path.join(str(tmp_path), 'boundary-summary.csv'))
+    assert {'setting', 'tolInRadii', 'failureRate', 'exactRate', 'missedPerRun', 'wrongPerRun', 'order'} <= set(summary)
+    rate = summary.groupby('setting').failureRate.mean()
+    assert rate['smallestDeviation'] > rate['mostRight']  # what the sweep found; a pair is never worse than its primary
+    assert rate['mostRight+smallestDeviation'] <= rate['mostRight'] and rate['smallestDeviation+mostRight'] <= rate['smallestDeviation']
+    table = pd.read_csv(os.path.join(str(tmp_path), 'boundary-sweep.csv'))
+    assert set(table.scene) == {'dense', 'loose', 'eroded', 'dangling', 'sheared'}
+    for f in ('failure-rate.png', 'accuracy.png', 'fig3-large-tolerance.png', 'fig4-dangling.png'):
+        assert os.path.getsize(os.path.join(str(tmp_path), f)) > 20000, f
+
+
+def test_stability_study_quick(tmp_path):
+    import boundary_stability
+    boundary_stability.main(['--quick', '--out', str(tmp_path)])
+    t = pd.read_csv(os.path.join(str(tmp_path), 'stability.csv'))
+    assert len(t) == 12
+    done = t[t.outcome == 'completed']
+    assert len(done) >= 3 and (done.maxLost == 0).all()
+    pair = done[done.run == 'smallestDeviation+mostRight-t0.3'].iloc[0]
+    assert pair.primaryFailures > 0 and pair.action_fallback == pair.primaryFailures  # every failure recovered
+    assert t[t.outcome != 'completed'].outcome.str.contains('first boundary identification failed').all()
+    assert os.path.getsize(os.path.join(str(tmp_path), 'stability.png')) > 20000
+
+
+def test_speed_accuracy_quick(tmp_path):
+    import speed_accuracy
+    assert speed_accuracy.main(['--quick', '--out', str(tmp_path)]) == 0
+    t = pd.read_csv(os.path.join(str(tmp_path), 'speed-accuracy.csv'))
+    done = t[t.outcome == 'completed']
+    ref = done[done.setting == done.reference.iloc[0]].iloc[0]
+    assert ref.errorPercent == 0 and ref.pareto  # the reference is exact by definition, and on the front
+    assert (done.cpuSecondsPerStrain > 0).all() and done.pareto.any()
+    assert os.path.getsize(os.path.join(str(tmp_path), 'speed-accuracy.png')) > 20000
+
+
+def test_shear_comparison_quick(tmp_path):
+    import shear_comparison
+    assert shear_comparison.main(['--quick', '--out', str(tmp_path)]) == 0
+    for window in ('long', 'short'):
+        t = pd.read_csv(os.path.join(str(tmp_path), window, 'comparison.csv'))
+        assert {'weakPeriodic', 'weakPeriodicVertical', 'periodicCell', 'walls'} <= set(t.setup)
+        assert open(os.path.join(str(tmp_path), window, 'comparison.txt')).read().startswith('Shear comparison over strain')
