@@ -12,7 +12,6 @@ identification whose primary method fails is in the run's events.csv with what t
   stability.png   kinetic energy, mismatch / V and disks lost against strain, failures marked as ticks
 Full size: about 3 min on 2 cores; quick: about 30 s.
 """
-import argparse
 import json
 import os
 import re
@@ -108,13 +107,7 @@ def chart(out, table):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    ap.add_argument('--quick', action='store_true')
-    ap.add_argument('--out', default=os.path.join('out', 'boundary-stability'))
-    ap.add_argument('--jobs', type=int, default=2)
-    ap.add_argument('--backend', default='local', choices=['local', 'dask'])
-    a = ap.parse_args(argv)
-    os.makedirs(a.out, exist_ok=True)
+    a = sweep.study_arguments(__doc__, os.path.join('out', 'boundary-stability'), argv)
     n, strain = (200, 0.4) if a.quick else (400, 1.0)
     table_path = write_table(os.path.join(a.out, 'runs.table'), n, strain)
     sweep.sweep(table_path, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs, backend=a.backend)

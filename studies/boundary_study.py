@@ -14,7 +14,6 @@ Run:  python3.11 studies/boundary_study.py [--quick] [--out DIR] [--jobs 2] [--b
    kind), fig3-large-tolerance.png and fig4-dangling.png (the paper's Fig. 3 and 4, drawn from real runs).
 Full size: about 6 min on 2 cores; quick: about 1 min.
 """
-import argparse
 import os
 import sys
 
@@ -191,13 +190,7 @@ def paper_figures(out, table):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    ap.add_argument('--quick', action='store_true')
-    ap.add_argument('--out', default=os.path.join('out', 'boundary-study'))
-    ap.add_argument('--jobs', type=int, default=2)
-    ap.add_argument('--backend', default='local', choices=['local', 'dask'])
-    a = ap.parse_args(argv)
-    os.makedirs(a.out, exist_ok=True)
+    a = sweep.study_arguments(__doc__, os.path.join('out', 'boundary-study'), argv)
     scene_levels, strains, seeds, n = levels(a.quick)
     sheared = make_sheared(a.out, strains, seeds[:3], a.jobs, a.backend)
     table_path = write_table(os.path.join(a.out, 'runs.table'), scene_levels, sheared, seeds, n)

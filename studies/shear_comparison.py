@@ -12,7 +12,6 @@ coupled too). N = 400 disks; inertial number 1e-3 (quick: 1e-2). Each folder get
 the comparison figures; the main figures of one weak-periodic run are drawn by fig_shear_box.py.
 Full size: about 16 min on 2 cores; quick: about 2 min.
 """
-import argparse
 import os
 import sys
 
@@ -34,12 +33,7 @@ def write_table(path, seeds, strain, inertial, records):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    ap.add_argument('--quick', action='store_true', help='main-job size (inertial number 1e-2, fewer seeds, shorter)')
-    ap.add_argument('--out', default=os.path.join('out', 'shear-comparison'))
-    ap.add_argument('--jobs', type=int, default=2)
-    ap.add_argument('--backend', default='local', choices=['local', 'dask'])
-    a = ap.parse_args(argv)
+    a = sweep.study_arguments(__doc__, os.path.join('out', 'shear-comparison'), argv)
     script = os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py')
     inertial = 1e-2 if a.quick else 1e-3
     long_strain, window = (3.0, (1.0, 3.0)) if a.quick else (5.0, (2.0, 5.0))

@@ -12,7 +12,6 @@ phase per unit strain, measured in this one sweep on this machine (two runs at a
 Writes DIR/speed-accuracy.csv (setting, knob, value, cost, its spread, errors, Pareto flag) and
 DIR/speed-accuracy.png. Full size: about 6 min on 2 cores; quick: about 1.5 min.
 """
-import argparse
 import json
 import os
 import sys
@@ -129,13 +128,7 @@ def chart(out, res):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    ap.add_argument('--quick', action='store_true')
-    ap.add_argument('--out', default=os.path.join('out', 'speed-accuracy'))
-    ap.add_argument('--jobs', type=int, default=2)
-    ap.add_argument('--backend', default='local', choices=['local', 'dask'])
-    a = ap.parse_args(argv)
-    os.makedirs(a.out, exist_ok=True)
+    a = sweep.study_arguments(__doc__, os.path.join('out', 'speed-accuracy'), argv)
     sets = settings(a.quick)
     table_path = write_table(os.path.join(a.out, 'runs.table'), sets, [1, 2] if a.quick else [1, 2, 3, 4])
     res = sweep.sweep(table_path, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs, backend=a.backend)

@@ -182,6 +182,20 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
     return results
 
 
+def study_arguments(doc, default_out, argv=None):
+    """The command line every study driver shares: --quick, --out, --jobs, --backend (local or dask)."""
+    ap = argparse.ArgumentParser(description=doc.split('\n')[0])
+    ap.add_argument('--quick', action='store_true', help='the small size that CI runs')
+    ap.add_argument('--out', default=default_out, help='output folder (default %(default)s)')
+    ap.add_argument('--jobs', type=int, default=2, help='runs at a time (default 2)')
+    ap.add_argument('--backend', default='local', choices=['local', 'dask'])
+    a = ap.parse_args(argv)
+    if a.jobs < 1:
+        raise SystemExit('--jobs must be >= 1')
+    os.makedirs(a.out, exist_ok=True)
+    return a
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('table')

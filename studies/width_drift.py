@@ -1,8 +1,9 @@
 """Width drift of the weak-periodic shear box with and without WeakPeriodicEngine's position term.
 
 Run:  scripts/yade-ext -n -x studies/width_drift.py [STRAIN]        (default strain 0.6, about 40 s)
-Runs studies/run_shear_box.py (400 disks, inertial number 1e-3, p0 = 100 kPa) for positionStiffness
-0 (the paper's velocity-only coupling), 0.001 and 0.01, each in its own YADE process, and prints the
+Runs studies/run_shear_box.py (400 disks, inertial number 1e-3, p0 = 100 kPa, the top's height fixed:
+constant volume, horizontal coupling only as in the paper) for positionStiffness 0 (the paper's
+velocity-only coupling), 0.001 and 0.01, each in its own YADE process, and prints the
 relative width change and the normal stress at strain 0.15, 0.3, 0.45 and the end. Writes
 studies/results/width-drift.csv (tidy: one row per setting and strain).
 """
@@ -19,7 +20,8 @@ for ps in (0.0, 0.001, 0.01):
     out = os.path.join('out', 'width-drift', 'ps%g' % ps)
     t = time.time()
     subprocess.run([os.path.join(root, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(root, 'studies', 'run_shear_box.py'),
-                    out, 'positionStiffness=%r' % ps, 'inertial=1e-3', 'strain=%r' % strain],
+                    out, 'positionStiffness=%r' % ps, 'inertial=1e-3', 'strain=%r' % strain, 'normalControl=fixed',
+                    'vertical=0'],
                    check=True, stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
     series = list(csv.DictReader(line for line in open(os.path.join(out, 'series.csv')) if not line.startswith('#')))
     w0 = float(series[0]['width'])
@@ -31,7 +33,7 @@ for ps in (0.0, 0.001, 0.01):
     print('width-drift: positionStiffness %g done in %.0f s' % (ps, time.time() - t), flush=True)
 os.makedirs(os.path.join('studies', 'results'), exist_ok=True)
 with open(os.path.join('studies', 'results', 'width-drift.csv'), 'w', newline='') as f:
-    f.write('# width drift, shear box N=400, I=1e-3, p0=1e5 Pa, %s\n' % time.strftime('%Y-%m-%d'))
+    f.write('# width drift, shear box N=400, I=1e-3, p0=1e5 Pa, height fixed, horizontal coupling, %s\n' % time.strftime('%Y-%m-%d'))
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
     w.writeheader()
     w.writerows(rows)
