@@ -14,7 +14,10 @@ blocks when the window is shorter than 0.5, and the error is std(block means)/sq
 Differences are relative to the periodic cell's mean; their error combines both standard errors.
 Quantities: stressRatio, normalStress [Pa], dilatancy (height/height0 - 1), solidFraction, shearRateRatio
 (slope of the mean velocity profile over the central 60 % of the height, over the nominal 2V/H), and for the
-weak-periodic box mismatchOverV (RMS, per frame) and sideDifferenceOverV (mean left minus mean right);
+weak-periodic box mismatchOverV (WeakPeriodicEngine.mismatch: RMS over the coupled disks of each frame,
+fluctuations included), sideDifferenceOverV (mean vx of all left minus all right disks) and
+sideMismatchOverV: the time-averaged left minus right velocity in each of 10 height bins (sides.csv),
+RMS over the bins; its stderr is the RMS of the bins' standard errors (the noise floor);
 nLost is the mean number of free disks outside the layer (0 unless the set-up breaks down).
 The reference group is the one named periodicCell (cell runs with an empty variant label).
 """
@@ -22,6 +25,7 @@ import argparse
 import json
 import os
 import sys
+import warnings
 
 import matplotlib
 matplotlib.use('Agg')
@@ -73,8 +77,24 @@ def block_means(series, profile, lo, hi):
     return out
 
 
+def side_mismatch(run, lo, hi):
+    """Per-block, per-height-bin mean of (vx left - vx right) / V of a weak-periodic run (sides.csv), or None."""
+    path = os.path.join(run, 'sides.csv')
+    if not os.path.exists(path):
+        return None
+    s = pd.read_csv(path, comment='#')
+    edges = block_edges(lo, hi)
+    out = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        w = s[(s.strain >= a) & (s.strain <= b)]
+        if len(w):
+            m = w.groupby('bin')[['vLeftOverV', 'vRightOverV']].mean()
+            out.append((m.vLeftOverV - m.vRightOverV).values)
+    return np.array(out)
+
+
 def compare(runs, lo, hi):
-    blocks, info = {}, {}
+    blocks, info, sides = {}, {}, {}
     for run in runs:
         params, series, profile = load(run)
         if series.strain.max() < hi - 0.02 * (hi - lo):
@@ -84,6 +104,9 @@ def compare(runs, lo, hi):
         for q, v in bm.items():
             blocks.setdefault((q, setup), []).extend(v)
         info.setdefault(setup, []).append(params)
+        sm = side_mismatch(run, lo, hi)
+        if sm is not None and len(sm):
+            sides.setdefault(setup, []).append(sm)
     rows = []
     for (q, setup), v in blocks.items():
         v = np.array(v, float)
@@ -92,6 +115,15 @@ def compare(runs, lo, hi):
         v = v[~np.isnan(v)]
         rows.append(dict(quantity=q, setup=setup, mean=v.mean(), stderr=v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else np.nan,
                          blocks=len(v), runs=len(info[setup])))
+    for setup, arrays in sides.items():  # left/right mismatch of the mean flow, RMS over height bins
+        d = np.concatenate(arrays)
+        with warnings.catch_warnings():  # a height bin without side disks in every block is NaN, and skipped
+            warnings.simplefilter('ignore', RuntimeWarning)
+            mean = np.nanmean(d, axis=0)
+            se = np.nanstd(d, axis=0, ddof=1) / np.sqrt(np.sum(~np.isnan(d), axis=0))
+        ok = ~np.isnan(mean) & ~np.isnan(se)
+        rows.append(dict(quantity='sideMismatchOverV', setup=setup, mean=float(np.sqrt(np.mean(mean[ok] ** 2))),
+                         stderr=float(np.sqrt(np.mean(se[ok] ** 2))), blocks=len(d), runs=len(arrays)))
     table = pd.DataFrame(rows)
     ref = table[table.setup == 'periodicCell'].set_index('quantity')
     diff, err = [], []

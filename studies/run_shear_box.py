@@ -35,6 +35,8 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
                 nVortices and vortexDiameter (mean, in mean diameters)
   profile.csv   one row per frame and height bin: mean horizontal velocity [m/s] and over V
   vortices.csv  one row per vortex per frame: centre [m], diameter [m] and over the mean diameter, sign
+  sides.csv     weakPeriodic only: one row per frame and height bin: mean vx / V of the left and of the right
+                side's coupled disks in that bin (the left/right mismatch of the mean flow)
   events.csv    one row per boundary identification whose primary method failed: failure kind, final status,
                 method used, action taken (fallback, keptPrevious, keptSides)
   particles.csv, boundary.csv   final snapshot (positions, radii, velocities, spins; contour and segments)
@@ -102,7 +104,9 @@ bi = shear_box.engine('boundary') if weak else None
 wp = shear_box.engine('weak') if weak else None
 total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
 record_every = max(1, total_steps // P.records)
-series, profile, vortex_rows = [], [], []
+series, profile, vortex_rows, side_profile = [], [], [], []
+side_sums = {'left': [0.0] * 10, 'right': [0.0] * 10}
+side_counts = {'left': [0] * 10, 'right': [0] * 10}
 NBINS = 10
 NAN = float('nan')
 
@@ -129,6 +133,20 @@ def record():
         counts = bi.failureCounts
         v_left = float(np.mean([O.bodies[i].state.vel[0] for i in wp.leftIds])) if len(wp.leftIds) else NAN
         v_right = float(np.mean([O.bodies[i].state.vel[0] for i in wp.rightIds])) if len(wp.rightIds) else NAN
+        for side, sid in (('left', wp.leftIds), ('right', wp.rightIds)):  # side velocity by height bin
+            for i in sid:
+                s_ = O.bodies[i].state
+                b_ = int((s_.pos[1] - yb) / height * NBINS)
+                if 0 <= b_ < NBINS:
+                    side_sums[side][b_] += s_.vel[0]
+                    side_counts[side][b_] += 1
+        for b_ in range(NBINS):
+            nl, nr = side_counts['left'][b_], side_counts['right'][b_]
+            side_profile.append(dict(iter=O.iter, strain=gamma, bin=b_, yOverH=(b_ + 0.5) / NBINS,
+                                     vLeftOverV=side_sums['left'][b_] / nl / velocity if nl else NAN,
+                                     vRightOverV=side_sums['right'][b_] / nr / velocity if nr else NAN, nLeft=nl, nRight=nr))
+            side_sums['left'][b_] = side_sums['right'][b_] = 0.0
+            side_counts['left'][b_] = side_counts['right'][b_] = 0
         row.update(work=wp.work, mismatch=wp.mismatch, mismatchOverV=wp.mismatch / velocity,
                    sideDifferenceOverV=(v_left - v_right) / velocity, nLeft=wp.nLeft,
                    nRight=wp.nRight, boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,
@@ -192,6 +210,8 @@ head = ('# shear %s, N=%d, V=%.6g m/s, thickness t=%.6g m, mean diameter %.6g m,
         % (P.setup, P.nParticles, velocity, comp['thickness'], dmean, yade.config.version))
 write_csv(os.path.join(out, 'series.csv'), series, head)
 write_csv(os.path.join(out, 'profile.csv'), profile, head)
+if weak:
+    write_csv(os.path.join(out, 'sides.csv'), side_profile, head)
 write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head,
           keys=['iter', 'strain', 'vortex', 'x', 'y', 'diameter', 'diameterOverD', 'cells', 'sign'])
 write_csv(os.path.join(out, 'events.csv'), d.events, head,

@@ -57,6 +57,7 @@ def test_recorded_columns_and_no_particle_lost(small_runs):
         assert params['yadeVersion'] and params['nParticles'] == 200 and params['setup'] == setup
         assert abs(params['compaction']['pressure'] / 1e5 - 1) < 0.02  # compaction reached its target
         assert os.path.exists(os.path.join(out, 'vortices.csv'))
+        assert os.path.exists(os.path.join(out, 'sides.csv')) == (setup == 'weakPeriodic')
 
 
 def test_servo_holds_the_normal_stress(small_runs):
@@ -123,6 +124,7 @@ def test_comparison_script_on_the_small_runs(small_runs, tmp_path):
     for q in ('stressRatio', 'dilatancy', 'solidFraction', 'shearRateRatio'):
         for s in ('weakPeriodic', 'periodicCell', 'walls'):
             assert (q, s) in got, (q, s)
+    assert ('sideMismatchOverV', 'weakPeriodic') in got and ('sideMismatchOverV', 'walls') not in got
     ref = table[table.setup.astype(str) == 'periodicCell']
     assert ref.diffToCellPercent.isna().all()
     weak = table[(table.setup.astype(str) == 'weakPeriodic') & (table.quantity == 'stressRatio')].iloc[0]
