@@ -56,8 +56,8 @@ def main(out):
     fx = vortices.fluctuation(free.y.values, free.vx.values)
     fig, ax = plt.subplots(figsize=(8, 6))
     vort, ex, ey = field['omega'], field['ex'], field['ey']
-    lim = np.abs(vort).max() or 1.0
-    im = ax.pcolormesh(ex, ey, vort.T, cmap='RdBu_r', vmin=-lim, vmax=lim, shading='flat')
+    lim = np.nanmax(np.abs(vort)) if np.isfinite(vort).any() else 1.0
+    im = ax.pcolormesh(ex, ey, np.ma.masked_invalid(vort).T, cmap='RdBu_r', vmin=-lim, vmax=lim, shading='flat')
     fig.colorbar(im, ax=ax, label='vorticity of the fluctuating velocity [1/s]')
     speed = np.hypot(fx, free.vy).max()
     ax.quiver(free.x, free.y, fx, free.vy, angles='xy', scale_units='xy', scale=speed / (2 * free.r.mean()) if speed else 1,
