@@ -1,7 +1,8 @@
 """One scene of the boundary-method sweep: every tolerance x every method setting, scored by the referee.
 
 Run alone:       scripts/yade-ext -n -x studies/boundary_sweep.py OUT_DIR [KEY=VALUE ...]
-In a sweep:      python3.11 studies/sweep.py TABLE studies/boundary_sweep.py --out DIR (or yade-batch)
+In a sweep:      python3.11 studies/sweep.py TABLE studies/boundary_sweep.py --out DIR, or
+                 scripts/yade-ext-batch TABLE studies/boundary_sweep.py (outputs in out/boundary-sweep/<description>)
 Parameters (readParamsFromTable defaults below): scene (dense, loose, eroded, dangling, sheared; see
 studies/boundary_scenes.py), disorder (the scene's disorder: polydispersity, solid fraction, erosion
 fraction, number of chains; ignored for sheared), source (sheared: a run_shear_box.py output folder),
@@ -40,7 +41,12 @@ except ValueError:
     raise ValueError('tolerances must be comma-separated numbers, got %r' % P.tolerances)
 if not tolerances or min(tolerances) < 0:
     raise ValueError('tolerances must be >= 0 and not empty, got %r' % P.tolerances)
-out = sys.argv[1] if len(sys.argv) > 1 else os.path.join('out', 'boundary-sweep')
+if len(sys.argv) > 1:
+    out = sys.argv[1]
+elif os.environ.get('YADE_BATCH'):  # under yade-batch: one folder per table line, named by its description
+    out = os.path.join('out', 'boundary-sweep', O.tags['description'])
+else:
+    out = os.path.join('out', 'boundary-sweep')
 os.makedirs(out, exist_ok=True)
 
 t0 = time.time()

@@ -3,10 +3,11 @@
 Run alone:         scripts/yade-ext -n -x studies/run_shear_box.py [OUT_DIR [KEY=VALUE ...]]
                    (default OUT_DIR out/shear-box; KEY=VALUE overrides a parameter, e.g. strain=5)
 Under yade-batch:  scripts/yade-ext-batch TABLE studies/run_shear_box.py (columns = the parameters below;
-                   outputs then go to out/shear-box/<O.tags['d.id']>).
+                   outputs then go to out/shear-box/<description>).
 Parameters (defaults in readParamsFromTable below):
   setup             weakPeriodic (the paper's box), periodicCell (reference a), walls (reference b)
-  nParticles, seed  packing (radii uniform in 1 mm +-30 %); the same seed gives the same packing in every set-up
+  nParticles, seed  packing (radii uniform in 1 mm * (1 +- polydispersity)); the same seed gives the same packing
+                    in every set-up; young [Pa], density [kg/m3] of the disks
   strain            total shear strain; inertial: inertial number I = gdot d sqrt(rho/p)
   pressure [Pa]     compaction pressure, and the normal stress the servo holds
   normalControl     servo (top layer / cell height servo-controlled to `pressure`) or fixed
@@ -60,7 +61,7 @@ import shear_box
 import snapshots
 import vortices
 
-readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, strain=1.0, inertial=1e-2, pressure=1e5,
+readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, polydispersity=0.3, young=1e8, density=2600.0, strain=1.0, inertial=1e-2, pressure=1e5,
                     normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
                     iterPeriod=100, method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100,
                     noTableOk=True)
@@ -76,15 +77,16 @@ for _name in ('strain', 'inertial', 'records', 'nParticles'):
 
 if len(sys.argv) > 1:
     out = sys.argv[1]
-elif os.environ.get('PARAM_TABLE') and 'd.id' in O.tags.keys():
-    out = os.path.join('out', 'shear-box', O.tags['d.id'])
+elif os.environ.get('YADE_BATCH'):  # under yade-batch: one folder per table line, named by its description
+    out = os.path.join('out', 'shear-box', O.tags['description'])
 else:
     out = os.path.join('out', 'shear-box')
 os.makedirs(out, exist_ok=True)
 t_start = time.time()
 radius = 1e-3
 print('shear-box [%s]: compacting %d disks to %.3g Pa ...' % (P.setup, P.nParticles, P.pressure), flush=True)
-comp = shear_box.compact_periodic(P.nParticles, radius=radius, seed=P.seed, pressure=P.pressure, friction=P.friction)
+comp = shear_box.compact_periodic(P.nParticles, radius=radius, rel_fuzz=P.polydispersity, seed=P.seed, young=P.young,
+                                  density=P.density, pressure=P.pressure, friction=P.friction)
 ids = comp['ids']
 print('shear-box [%s]: compacted in %.1f s: p = %.4g Pa, solid fraction %.4f, %d steps'
       % (P.setup, time.time() - t_start, comp['pressure'], comp['solidFraction'], comp['iters']), flush=True)

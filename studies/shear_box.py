@@ -38,19 +38,22 @@ FREE_MASK, LID_MASK, WALL_MASK, IDENTIFY_MASK = 5, 1, 4, 4  # groupMask bits: 1 
 
 
 def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, friction=0.5,
-                     compaction_friction=0.0, pressure=1e5, rate=0.5, verbose=True):
+                     compaction_friction=0.0, pressure=1e5, rate=0.5, verbose=True, density=2600.0):
     """Isotropic compaction of n disks in YADE's periodic cell to a mean in-plane pressure [Pa].
 
-    radius [m] mean, radii uniform in radius*(1 +- rel_fuzz); rate: compaction strain rate relative to
+    radius [m] mean, radii uniform in radius*(1 +- rel_fuzz) (0 <= rel_fuzz < 1); young [Pa], density [kg/m3]
+    of the disks' FrictMat (Poisson 0.3); rate: compaction strain rate relative to
     sqrt(pressure/density)/radius [-]. Friction is `compaction_friction` during compaction (denser packing)
     and `friction` afterwards. Stresses use the thickness t = 2*radius (the nominal mean diameter).
     Returns dict(ids, pressure, solidFraction, width, height, iters). O.periodic stays True.
     """
-    for name, value in (('n', n), ('radius', radius), ('young', young), ('pressure', pressure)):
+    for name, value in (('n', n), ('radius', radius), ('young', young), ('pressure', pressure), ('density', density)):
         if not (value > 0):
             raise ValueError('%s must be > 0, got %r' % (name, value))
+    if not 0 <= rel_fuzz < 1:
+        raise ValueError('rel_fuzz (polydispersity) must be in [0, 1), got %r' % rel_fuzz)
     O.reset()
-    mat = O.materials.append(FrictMat(young=young, poisson=0.3, density=2600.0,
+    mat = O.materials.append(FrictMat(young=young, poisson=0.3, density=density,
                                       frictionAngle=math.atan(compaction_friction), label='grains'))
     area = n * math.pi * radius ** 2 * (1 + rel_fuzz ** 2 / 3) / 0.45  # loose: solid fraction about 0.45
     side = math.sqrt(area)
@@ -75,7 +78,7 @@ def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, fricti
         NewtonIntegrator(damping=0.4, gravity=(0, 0, 0), label='newton'),
     ]
     O.dt = 0.5 * utils.PWaveTimeStep()
-    strain_rate = rate * math.sqrt(pressure / 2600.0) / radius * 1e-2
+    strain_rate = rate * math.sqrt(pressure / density) / radius * 1e-2
 
     def mean_pressure():
         s = utils.getStress()

@@ -199,3 +199,14 @@ def test_shear_comparison_quick(tmp_path):
         t = pd.read_csv(os.path.join(str(tmp_path), window, 'comparison.csv'))
         assert {'weakPeriodic', 'weakPeriodicVertical', 'periodicCell', 'walls'} <= set(t.setup)
         assert open(os.path.join(str(tmp_path), window, 'comparison.txt')).read().startswith('Shear comparison over strain')
+
+
+def test_a_sweep_table_also_runs_under_yade_batch(tmp_path):
+    (tmp_path / 't.table').write_text("description scene nParticles tolerances\nd80 'dense' 80 '0.1,0.5'\nl80 'loose' 80 '0.1'\n")
+    r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext-batch'), '--job-threads=1', '--log', '@.log', 't.table',
+                        os.path.join(ROOT, 'studies', 'boundary_sweep.py')], cwd=str(tmp_path), capture_output=True,
+                       text=True, timeout=600, stdin=subprocess.DEVNULL)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    for name, rows in (('d80', 8), ('l80', 4)):
+        res = pd.read_csv(str(tmp_path / 'out' / 'boundary-sweep' / name / 'results.csv'))
+        assert len(res) == rows and (res.nDisks <= 80).all()
