@@ -7,10 +7,12 @@ Two sweeps through studies/sweep.py (resumable: a rerun skips finished runs), th
   short/   seeds 1-6 (quick: 1-3) of each group to strain 0.6, compared over strain 0.2-0.6 with the seeds
            pooled: the window in which the weak-periodic box is still a box (it tilts into a parallelogram
            and loses disks at larger strain, see README)
+  short-I1e-2/  (full size only) the same at inertial number 1e-2: the velocity penalty's forces scale
+           with V, so the coupling is weaker at the quasi-static end
 Groups: periodicCell, walls, weakPeriodic (the paper's horizontal coupling) and weakPeriodicVertical (vy
-coupled too). N = 400 disks; inertial number 1e-3 (quick: 1e-2). Each folder gets comparison.csv/.txt and
+coupled too). N = 400 disks; inertial number 1e-3 (quick: 1e-2) unless stated. Each folder gets comparison.csv/.txt and
 the comparison figures; the main figures of one weak-periodic run are drawn by fig_shear_box.py.
-Full size: about 16 min on 2 cores; quick: about 2 min.
+Full size: about 18 min on 2 cores; quick: about 1.5 min.
 """
 import os
 import sys
@@ -35,15 +37,17 @@ def write_table(path, seeds, strain, inertial, records):
 def main(argv=None):
     a = sweep.study_arguments(__doc__, os.path.join('out', 'shear-comparison'), argv)
     script = os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py')
-    inertial = 1e-2 if a.quick else 1e-3
-    long_strain, window = (3.0, (1.0, 3.0)) if a.quick else (5.0, (2.0, 5.0))
-    seeds = range(1, 4) if a.quick else range(1, 7)
+    if a.quick:  # (folder, seeds, strain, window, inertial number)
+        plan = [('long', [1], 3.0, (1.0, 3.0), 1e-2), ('short', [1, 2, 3], 0.6, (0.2, 0.6), 1e-2)]
+    else:
+        six = [1, 2, 3, 4, 5, 6]
+        plan = [('long', [1], 5.0, (2.0, 5.0), 1e-3), ('short', six, 0.6, (0.2, 0.6), 1e-3),
+                ('short-I1e-2', six, 0.6, (0.2, 0.6), 1e-2)]
     tables = []
-    for name, sds, strain, win, records in (('long', [1], long_strain, window, int(100 * long_strain)),
-                                            ('short', seeds, 0.6, (0.2, 0.6), 60)):
+    for name, sds, strain, win, inertial in plan:
         out = os.path.join(a.out, name)
         os.makedirs(out, exist_ok=True)
-        table = write_table(os.path.join(out, 'runs.table'), sds, strain, inertial, records)
+        table = write_table(os.path.join(out, 'runs.table'), sds, strain, inertial, int(100 * strain))
         print('shear-comparison: %s sweep (%d runs) into %s' % (name, 4 * len(sds), out), flush=True)
         res = sweep.sweep(table, script, out, jobs=a.jobs, backend=a.backend)
         if any(rc != 0 for rc, _ in res.values()):
