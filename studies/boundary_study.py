@@ -28,6 +28,7 @@ from matplotlib.patches import Circle  # noqa: E402
 import sweep  # noqa: E402
 
 SETTING_ORDER = ['mostRight', 'smallestDeviation', 'mostRight+smallestDeviation', 'smallestDeviation+mostRight']
+STYLE = dict(zip(SETTING_ORDER, ['o-', 'x-', 's--', '^:']))  # the pairs often coincide with mostRight
 
 
 def levels(quick):
@@ -90,22 +91,23 @@ def aggregate(out, rows):
 def charts(out, table):
     scenes = sorted(table.scene.unique())
     paths = []
-    for name, col, label in (('failure-rate.png', 'ok', 'failure rate [-]'), ('accuracy.png', 'exact', 'exact boundaries [-]')):
+    for name, col, label in (('failure-rate.png', 'ok', 'failure rate [-]'), ('accuracy.png', 'exact', 'exact boundaries (ok, none missed or wrong) [-]')):
         fig, axs = plt.subplots(1, len(scenes), figsize=(3.2 * len(scenes), 3.4), sharey=True, squeeze=False)
         for ax, sc in zip(axs[0], scenes):
             sub = table[table.scene == sc]
             for k, setting in enumerate(SETTING_ORDER):
                 s = sub[sub.setting == setting].groupby('tolInRadii')[col].mean()
                 y = 1 - s if col == 'ok' else s
-                ax.plot(s.index, y, 'o-', ms=3, color='C%d' % k, label=setting, lw=2.5 if '+' in setting else 1,
-                        alpha=0.85)
+                ax.plot(s.index, y, STYLE[setting], ms=5, color='C%d' % k, label=setting, lw=(4, 1, 1.5, 1.5)[k],
+                        alpha=(0.45, 0.9, 0.9, 0.9)[k], mfc='none')
             ax.set_xscale('log')
             ax.set_title(sc)
             ax.set_xlabel('tolerance / mean radius')
             ax.grid(alpha=0.3)
-        axs[0, 0].set_ylabel(label + ('' if col == 'ok' else ' (ok, nothing missed or wrong)'))
+        axs[0, 0].set_ylabel(label)
         axs[0, -1].legend(fontsize=7, loc='best')
-        fig.suptitle('%s against the neighbour tolerance (%d runs)' % (label.split(' [')[0], table.run.nunique()))
+        fig.suptitle('%s against the neighbour tolerance (%d scenes; where lines overlap, the pairs equal mostRight)'
+                     % (label.split(' [')[0], table.run.nunique()))
         fig.tight_layout()
         paths.append(os.path.join(out, name))
         fig.savefig(paths[-1], dpi=130)

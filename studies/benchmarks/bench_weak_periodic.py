@@ -80,15 +80,14 @@ for n in (10, 30, 100, 300, 1000):
     t_py = timed_run([ForceResetter(), py, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))], 300)['python']
     print('%8d %12.2f %14.1f %10.1f %15.0fx' % (n, t_engine, 1e3 * t_engine / (2 * n), t_py, t_py / t_engine))
 
-print('# 3: share of a step of the default shear box (400 disks, identifier at iterPeriod=100, weak periodic every step)')
+print('# 3: share of a step of the default shear box (400 disks, identifier at iterPeriod=100, weak periodic every step, servo)')
 import shear_box  # noqa: E402
 O.reset()
 comp = shear_box.compact_periodic(400, seed=1, verbose=False)
-shear_box.to_box(comp['ids'])
-rmean = sum(O.bodies[i].shape.radius for i in comp['ids']) / len(comp['ids'])
-bi, wp, driver = shear_box.build_weak_periodic_box(comp['ids'], 0.6, 0.3 * rmean, iter_period=100, position_stiffness=0.001)
 from yade import utils  # noqa: E402
 O.dt = 0.5 * utils.PWaveTimeStep()
+drive = shear_box.build('weakPeriodic', comp['ids'], comp, 31.0, normal_stress=1e5, vertical=True)  # I = 1e-2
+wp = shear_box.engine('weak')
 timed_run(O.engines, 3000)
 per_step = {e.label or e.__class__.__name__: e.execTime for e in O.engines}
 total = sum(per_step.values())
