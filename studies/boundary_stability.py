@@ -97,8 +97,8 @@ def chart(out, table):
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=7, ncol=2)
     aborted = table[table.outcome != 'completed']
-    fig.suptitle('Shear box with each boundary setting (dashed: tolerance 1.5 r)%s'
-                 % ('; aborted at start: ' + ', '.join(aborted.run) if len(aborted) else ''), fontsize=9)
+    fig.suptitle('Shear box with each boundary setting (dashed: tolerance >= 1 r)%s'
+                 % ('\naborted at start: ' + ', '.join(aborted.run) if len(aborted) else ''), fontsize=9)
     fig.tight_layout()
     path = os.path.join(out, 'stability.png')
     fig.savefig(path, dpi=130)
