@@ -34,7 +34,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 ORDER = ['weakPeriodic', 'periodicCell', 'walls']
-LABEL = {'weakPeriodic': 'weak periodic box', 'periodicCell': 'periodic cell (a)', 'walls': 'rigid walls (b)'}
+LABEL = {'weakPeriodic': 'weak periodic box (vx coupled, as in the paper)', 'periodicCell': 'periodic cell (a)',
+         'walls': 'rigid walls (b)', 'weakPeriodicVertical': 'weak periodic box (vx and vy coupled)'}
 SERIES_Q = ['stressRatio', 'normalStress', 'dilatancy', 'solidFraction', 'nLost', 'mismatchOverV', 'sideDifferenceOverV']
 
 
