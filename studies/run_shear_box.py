@@ -14,7 +14,7 @@ Parameters (defaults in readParamsFromTable below):
   servoGain         fraction of the servo's stability bound (shear_box.Drive.gain): the top (cell height) moves at
                     dh/dt = g * gdot * h * (sigma/pressure - 1), g = servoGain * bound, capped at gdot * h / 2;
                     servoPeriod: steps between servo updates (and re-wraps of the layers), 0: automatic
-                    (the longest period, at most 20, that allows a gain of about 4)
+                    (the longest period, at most 20, that allows a gain of about 2)
   friction, damping (NewtonIntegrator), layerDepthInRadii (depth of the driven layers / mean radius)
   iterPeriod        re-identification period [steps]; toleranceInRadii: neighbourTolerance / mean radius;
   method, fallback  BoundaryIdentifier's (fallback '' or none: no secondary method)

@@ -29,7 +29,7 @@ from yade import O, utils, pack
 from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Wall_Aabb, InteractionLoop,
                           Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
                           Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, FrictMat, PyRunner,
-                          BoundaryIdentifier, WeakPeriodicEngine)
+                          TranslationEngine, BoundaryIdentifier, WeakPeriodicEngine)
 
 FREE_DOFS = 'zXY'       # 2D: no z translation, no rotation about x or y
 DRIVEN_DOFS = 'xyzXYZ'  # driven disks: velocity imposed, no rotation (a rough, rigid boundary layer)
@@ -179,9 +179,11 @@ class Drive:
         """Mean y of the top and bottom driven layers [m] (cell: 0 and the cell height)."""
         if self.setup == 'periodicCell':
             return 0.0, O.cell.hSize[1, 1]
-        yt = sum(O.bodies[i].state.pos[1] for i in self.top) / len(self.top)
-        yb = sum(O.bodies[i].state.pos[1] for i in self.bottom) / len(self.bottom)
-        return yb, yt
+        if not hasattr(self, '_lineOffsets'):  # the layers are rigid: one disk each tells where they are
+            self._lineOffsets = [sum(O.bodies[i].state.pos[1] for i in ids) / len(ids) - O.bodies[ids[0]].state.pos[1]
+                                 for ids in (self.bottom, self.top)]
+        return (O.bodies[self.bottom[0]].state.pos[1] + self._lineOffsets[0],
+                O.bodies[self.top[0]].state.pos[1] + self._lineOffsets[1])
 
     def stresses(self):
         """(shear stress, normal stress) [Pa], compression positive, on the driven layers (box: forces of
@@ -189,11 +191,10 @@ class Drive:
         if self.setup == 'periodicCell':
             s = utils.getStress() * (O.cell.hSize[2, 2] / self.thickness)
             return s[0, 1], -s[1, 1]
-        ft = [O.forces.f(i) for i in self.top]
-        fb = [O.forces.f(i) for i in self.bottom]
+        ex, ey = utils.Vector3(1, 0, 0), utils.Vector3(0, 1, 0)
         area = self.current_width() * self.thickness
-        tau = 0.5 * (-sum(f[0] for f in ft) + sum(f[0] for f in fb)) / area
-        sigma = 0.5 * (sum(f[1] for f in ft) - sum(f[1] for f in fb)) / area
+        tau = 0.5 * (-utils.sumForces(self.top, ex) + utils.sumForces(self.bottom, ex)) / area
+        sigma = 0.5 * (utils.sumForces(self.top, ey) - utils.sumForces(self.bottom, ey)) / area
         return tau, sigma
 
     def gain(self):
@@ -205,11 +206,18 @@ class Drive:
         bound = self.normalStress / (self.shearRate * self.servoPeriod * O.dt * young)
         return min(10.0, self.servoGain * bound)
 
+    def normal_stress(self):
+        """The normal stress alone [Pa], as in stresses() (the servo's measurement, kept cheap)."""
+        if self.setup == 'periodicCell':
+            return self.stresses()[1]
+        ey = utils.Vector3(0, 1, 0)
+        return 0.5 * (utils.sumForces(self.top, ey) - utils.sumForces(self.bottom, ey)) / (self.current_width() * self.thickness)
+
     def current_width(self):
         """Width of the layer [m]: weakPeriodic, the packing's period times the relative change of
         WeakPeriodicEngine.width (held by its position term); walls, the wall gap; cell, the cell width."""
         if self.setup == 'weakPeriodic':  # the packing's period, scaled by the drift of the side lines' distance
-            w = engine('weak').width
+            w = self.weakEngine.width
             if w > 0 and not getattr(self, 'lineWidth0', 0):
                 self.lineWidth0 = w
             return self.width * (w / self.lineWidth0 if w > 0 else 1.0)
@@ -218,31 +226,40 @@ class Drive:
         return O.cell.hSize[0, 0]
 
     def step(self):
-        """Every servoPeriod steps: servo of the top layer (or of the cell height), re-wrap of the layers."""
-        tau, sigma = self.stresses()
+        """Every servoPeriod steps: servo of the top layer (or of the cell height). The layers' velocities
+        are imposed every step by two TranslationEngines (labels topLayer, bottomLayer); the servo only
+        turns the top one's direction."""
         if self.normalStress is not None:
-            h = self.layer_lines()[1] - self.layer_lines()[0]
+            sigma = self.normal_stress()
+            yb, yt = self.layer_lines()
+            h = yt - yb
             rate = self.gain() * self.shearRate * (sigma / self.normalStress - 1)
             rate = max(-0.5 * self.shearRate, min(0.5 * self.shearRate, rate))  # |dh/dt| <= shearRate * h / 2
             self.vy = rate * h
         if self.setup == 'periodicCell':
             O.cell.velGrad = utils.Matrix3(0, self.shearRate, 0, 0, self.vy / O.cell.hSize[1, 1], 0, 0, 0, 0)
             return
+        top = self.topEngine
+        top.translationAxis = utils.Vector3(self.velocity, self.vy, 0)  # normalised by the engine
+        top.velocity = math.hypot(self.velocity, self.vy)
+
+    def wrap(self):
+        """Every 50 steps: re-wrap the layers' disks that left [xc - width, xc + width) by 2 * width. The
+        bound is half a width outside the box, far more than the layers move in 50 steps."""
         lo, hi = self.xc - self.width, self.xc + self.width
-        for ids, vx in ((self.top, self.velocity), (self.bottom, -self.velocity)):
-            for i in ids:
-                s = O.bodies[i].state
-                s.vel = (vx, self.vy if vx > 0 else 0.0, 0)
-                x = s.pos[0]
-                if x >= hi or x < lo:
-                    s.pos = (x - 2 * self.width if x >= hi else x + 2 * self.width, s.pos[1], s.pos[2])
-                    self.wraps += 1
+        for i in self.top + self.bottom:
+            s = O.bodies[i].state
+            x = s.pos[0]
+            if x >= hi or x < lo:
+                s.pos = (x - 2 * self.width if x >= hi else x + 2 * self.width, s.pos[1], s.pos[2])
+                self.wraps += 1
 
 
 drive = None
 
 
 def engine(label):
+    """The engine of O.engines with this label."""
     for e in O.engines:
         if e.label == label:
             return e
@@ -274,7 +291,7 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     diameters) of the driven layers (boxes only); normal_stress [Pa] or None (vertical motion fixed);
     servo_gain [-]: fraction of the servo's stability bound (Drive.gain); the top moves at
     dh/dt = gain * shear_rate * h * (sigma/normal_stress - 1), capped at shear_rate * h / 2; servo_period
-    [steps] between servo updates, 0: the longest (at most 20) that still allows a gain of about 4 (O.dt must
+    [steps] between servo updates, 0: the longest (at most 20) that still allows a gain of about 2 (O.dt must
     be set); tolerance [m]: BoundaryIdentifier.neighbourTolerance (weakPeriodic);
     stiffness, position_stiffness, vertical: WeakPeriodicEngine's; damping: NewtonIntegrator's. Returns the Drive."""
     global drive
@@ -290,9 +307,9 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     width, thickness = comp['width'], comp['thickness']
     if not 0 < servo_gain <= 1:
         raise ValueError('servo_gain is a fraction of the stability bound: 0 < servo_gain <= 1, got %r' % servo_gain)
-    if servo_period == 0 and normal_stress is not None:  # auto: the period that allows a gain of about 4
+    if servo_period == 0 and normal_stress is not None:  # auto: the period that allows a gain of about 2
         young = O.bodies[ids[0]].material.young
-        servo_period = max(1, min(20, int(normal_stress / (8 * shear_rate * O.dt * young))))
+        servo_period = max(1, min(20, int(normal_stress / (4 * shear_rate * O.dt * young))))
     elif servo_period == 0:
         servo_period = 20
     if not (isinstance(servo_period, int) and servo_period >= 1):
@@ -338,7 +355,12 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
         wp = WeakPeriodicEngine(stiffness=stiffness, positionStiffness=position_stiffness, vertical=vertical, label='weak')
         engines += [bi, PyRunner(command='shear_box.follow_sides()', iterPeriod=iter_period, initRun=True,
                                  label='driver'), wp]
-    O.engines = engines + [runner, newton]
+    layers = [TranslationEngine(ids=top, velocity=velocity, translationAxis=(1, 0, 0), label='topLayer'),
+              TranslationEngine(ids=bottom, velocity=velocity, translationAxis=(-1, 0, 0), label='bottomLayer'),
+              PyRunner(command='shear_box.drive.wrap()', iterPeriod=50, label='wrap')]
+    O.engines = engines + [runner] + layers + [newton]
+    drive.topEngine = layers[0]
+    drive.weakEngine = wp if setup == 'weakPeriodic' else None
     drive.time0 = O.time
     return drive
 

@@ -96,10 +96,11 @@ def test_layers_rewrap_modulo_twice_the_width_and_only_they_do():
     O.bodies[top].state.pos = (xc + w + 1e-7, O.bodies[top].state.pos[1], 0)
     O.bodies[bottom].state.pos = (xc - w - 1e-7, O.bodies[bottom].state.pos[1], 0)
     free_before = [tuple(O.bodies[i].state.pos) for i in d.free]
-    d.step()
+    d.wrap()
     assert O.bodies[top].state.pos[0] == pytest.approx(xc - w + 1e-7, abs=1e-12)
     assert O.bodies[bottom].state.pos[0] == pytest.approx(xc + w - 1e-7, abs=1e-12)
     assert d.wraps == 2 and [tuple(O.bodies[i].state.pos) for i in d.free] == free_before
+    O.step()
     assert O.bodies[top].state.vel[0] == pytest.approx(d.velocity) and O.bodies[bottom].state.vel[0] == pytest.approx(-d.velocity)
     assert len(d.walls) == 2 and not set(d.walls) & set(d.free)
     O.run(200, True)  # the re-wrapped disks enter no free disk's space: no large overlap appears
