@@ -6,7 +6,8 @@ number 1e-2, strain 1; quick: N = 200, strain 0.4) with each setting - mostRight
 and each as primary with the other as fallback - at neighbour tolerances 0.3, 1.0 and 1.5 mean radii. Every
 identification whose primary method fails is in the run's events.csv with what the simulation did about it
 (fallback, keptPrevious, keptSides). Writes into DIR:
-  stability.csv   one row per run: setting, tolerance, outcome (completed, or aborted and why), strain
+  stability.csv   one row per run: setting, tolerance, outcome (completed, aborted at start and why, or
+                  failed during the run and why), strain
                   reached, identifications, primary failures per kind, actions taken, disks lost (max),
                   kinetic energy (mean, max) [J], weak-periodic mismatch / V (mean)
   stability.png   kinetic energy, mismatch / V and disks lost against strain, failures marked as ticks
@@ -48,10 +49,16 @@ def collect(out, rows):
         folder = os.path.join(out, name)
         rec = dict(run=name, setting=label(params['method'], params['fallback']), method=params['method'],
                    fallback=params['fallback'], toleranceInRadii=params['toleranceInRadii'])
-        if not os.path.exists(os.path.join(folder, 'DONE')):
+        if not sweep.is_done(out, name, params):
             log = open(os.path.join(folder, 'log.txt'), errors='replace').read() if os.path.exists(os.path.join(folder, 'log.txt')) else ''
-            why = re.findall(r'(the first boundary identification failed \([^)]*\))', log)
-            rec.update(outcome='aborted: ' + (why[-1] if why else 'see %s/log.txt' % name), strainReached=0.0)
+            start = re.findall(r'(the first boundary identification failed \([^)]*\))', log)
+            if start:
+                rec.update(outcome='aborted at start: ' + start[-1], strainReached=0.0)
+            else:  # blew up, timed out, or anything else: the last progress line says how far it got
+                reached = re.findall(r'strain ([0-9.]+) of', log)
+                why = re.findall(r'RuntimeError: ([^\n]*)', log)
+                rec.update(outcome='failed: ' + (why[-1][:120] if why else 'see %s/log.txt' % name),
+                           strainReached=float(reached[-1]) if reached else 0.0)
             recs.append(rec)
             continue
         series = pd.read_csv(os.path.join(folder, 'series.csv'), comment='#')
@@ -96,9 +103,11 @@ def chart(out, table):
     for ax in axs:
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=7, ncol=2)
-    aborted = table[table.outcome != 'completed']
-    fig.suptitle('Shear box with each boundary setting (dashed: tolerance >= 1 r)%s'
-                 % ('\naborted at start: ' + ', '.join(aborted.run) if len(aborted) else ''), fontsize=9)
+    aborted = table[table.outcome.str.startswith('aborted at start')]
+    failed = table[table.outcome.str.startswith('failed')]
+    fig.suptitle('Shear box with each boundary setting (dashed: tolerance >= 1 r)%s%s'
+                 % ('\naborted at start: ' + ', '.join(aborted.run) if len(aborted) else '',
+                    '\nfailed during the run: ' + ', '.join(failed.run) if len(failed) else ''), fontsize=9)
     fig.tight_layout()
     path = os.path.join(out, 'stability.png')
     fig.savefig(path, dpi=130)

@@ -67,12 +67,13 @@ def write_table(path, scene_levels, sheared, seeds, n):
 
 def aggregate(out, rows):
     frames = []
-    for name, _ in rows:
-        path = os.path.join(out, name, 'results.csv')
-        if os.path.exists(os.path.join(out, name, 'DONE')):
-            df = pd.read_csv(path)
+    for name, params in rows:
+        if sweep.is_done(out, name, params):
+            df = pd.read_csv(os.path.join(out, name, 'results.csv'))
             df.insert(0, 'run', name)
             frames.append(df)
+    if not frames:
+        raise SystemExit('boundary-study: no run finished; see the log.txt files under %s' % out)
     table = pd.concat(frames, ignore_index=True)
     table.to_csv(os.path.join(out, 'boundary-sweep.csv'), index=False)
     g = table.groupby(['setting', 'tolInRadii'])

@@ -10,7 +10,8 @@ Writes into DIR (default: the first RUN_DIR's parent):
   compare-series.png, compare-profile.png   stress ratio and dilatancy against strain; mean velocity profiles
 Means are over the frames with strainFrom <= strain <= strainTo. Standard errors are batch means: the window
 is cut into blocks of 0.1 strain (2.5 decorrelation lengths of the stress ratio, shared/notes), or into 5
-blocks when the window is shorter than 0.5, and the error is std(block means)/sqrt(blocks), pooled over runs.
+blocks when the window is shorter than 0.5 (0.08 strain for 0.2-0.6, two decorrelation lengths), and the
+error is std(block means)/sqrt(blocks), pooled over runs (blocks of different seeds are independent).
 Differences are relative to the periodic cell's mean; their error combines both standard errors.
 Quantities: stressRatio, normalStress [Pa], dilatancy (height/height0 - 1), solidFraction, shearRateRatio
 (slope of the mean velocity profile over the central 60 % of the height, over the nominal 2V/H), and for the
@@ -52,8 +53,14 @@ def load(run):
 
 
 def block_edges(lo, hi):
+    """Edges of the averaging blocks: 0.1 strain each, or 5 equal blocks when the window is shorter than 0.5."""
     n = int(round((hi - lo) / 0.1)) if hi - lo >= 0.5 else 5
     return np.linspace(lo, hi, max(n, 2) + 1)
+
+
+def in_block(strain, a, b, hi):
+    """Frames of the block [a, b): half-open, so a frame on an edge counts once; the last block includes hi."""
+    return (strain >= a) & ((strain < b) | ((b >= hi) & (strain <= b)))
 
 
 def profile_slope(prof):
@@ -68,8 +75,8 @@ def block_means(series, profile, lo, hi):
     edges = block_edges(lo, hi)
     out = {q: [] for q in SERIES_Q + ['shearRateRatio']}
     for a, b in zip(edges[:-1], edges[1:]):
-        s = series[(series.strain >= a) & (series.strain <= b)]
-        p = profile[(profile.strain >= a) & (profile.strain <= b)]
+        s = series[in_block(series.strain, a, b, hi)]
+        p = profile[in_block(profile.strain, a, b, hi)]
         if not len(s):
             continue
         for q in SERIES_Q:
@@ -87,7 +94,7 @@ def side_mismatch(run, lo, hi):
     edges = block_edges(lo, hi)
     out = []
     for a, b in zip(edges[:-1], edges[1:]):
-        w = s[(s.strain >= a) & (s.strain <= b)]
+        w = s[in_block(s.strain, a, b, hi)]
         if len(w):
             m = w.groupby('bin')[['vLeftOverV', 'vRightOverV']].mean()
             out.append((m.vLeftOverV - m.vRightOverV).values)
@@ -204,7 +211,10 @@ def main(argv=None):
         raise SystemExit('need 0 <= --from < --to')
     out = a.out or os.path.dirname(os.path.abspath(a.runs[0]))
     os.makedirs(out, exist_ok=True)
-    table, info = compare(a.runs, a.lo, a.hi)
+    try:
+        table, info = compare(a.runs, a.lo, a.hi)
+    except (ValueError, OSError) as e:  # a run too short for the window, or not a run folder
+        raise SystemExit('compare_shear: %s' % e)
     table.to_csv(os.path.join(out, 'comparison.csv'), index=False)
     text = text_table(table, info, a.lo, a.hi)
     open(os.path.join(out, 'comparison.txt'), 'w').write(text)

@@ -13,7 +13,7 @@ Parameters (defaults in readParamsFromTable below):
   normalControl     servo (top layer / cell height servo-controlled to `pressure`) or fixed
   servoGain         fraction of the servo's stability bound (shear_box.Drive.gain): the top (cell height) moves at
                     dh/dt = g * gdot * h * (sigma/pressure - 1), g = servoGain * bound, capped at gdot * h / 2;
-                    servoPeriod: steps between servo updates (and re-wraps of the layers), 0: automatic
+                    servoPeriod: steps between servo updates, 0: automatic
                     (the longest period, at most 20, that allows a gain of about 2)
   friction, damping (NewtonIntegrator), layerDepthInRadii (depth of the driven layers / mean radius)
   iterPeriod        re-identification period [steps]; toleranceInRadii: neighbourTolerance / mean radius;
@@ -71,9 +71,21 @@ if P.setup not in shear_box.SETUPS:
     raise ValueError("setup must be one of %s, got %r" % (", ".join(shear_box.SETUPS), P.setup))
 if P.normalControl not in ('servo', 'fixed'):
     raise ValueError("normalControl must be 'servo' or 'fixed', got %r" % P.normalControl)
-for _name in ('strain', 'inertial', 'records', 'nParticles'):
+for _name in ('strain', 'inertial', 'records', 'nParticles', 'pressure', 'young', 'density', 'layerDepthInRadii'):
     if not getattr(P, _name) > 0:
         raise ValueError('%s must be > 0, got %r' % (_name, getattr(P, _name)))
+for _name, _lo, _hi in (('servoGain', 0, 1), ('polydispersity', 0, 0.99), ('friction', 0, 10), ('damping', 0, 0.99),
+                        ('toleranceInRadii', 0, 10), ('stiffness', 0, 0.25), ('positionStiffness', 0, 0.25)):
+    if not _lo <= getattr(P, _name) <= _hi or (_name == 'servoGain' and P.servoGain == 0):
+        raise ValueError('%s must be in %s%g, %g], got %r' % (_name, '(' if _name == 'servoGain' else '[', _lo, _hi, getattr(P, _name)))
+if P.servoPeriod < 0 or P.iterPeriod < 1:
+    raise ValueError('servoPeriod must be >= 0 (0: automatic) and iterPeriod >= 1, got %r, %r' % (P.servoPeriod, P.iterPeriod))
+if P.method not in ('mostRight', 'smallestDeviation') or P.fallback not in ('', 'none', 'mostRight', 'smallestDeviation') \
+        or P.fallback == P.method:
+    raise ValueError("method must be mostRight or smallestDeviation and fallback none or the other one, got %r, %r"
+                     % (P.method, P.fallback))
+if P.sideKick and P.setup != 'weakPeriodic':
+    raise ValueError('sideKick needs setup=weakPeriodic')
 
 if len(sys.argv) > 1:
     out = sys.argv[1]
@@ -120,7 +132,7 @@ def record():
     tau, sigma = d.stresses()
     x, y, r, vx, vy, m = shear_box.free_state()
     spins = np.array([O.bodies[i].state.angVel[2] for i in d.free])
-    xc = d.xc if not weak else 0.5 * (min(x) + max(x))
+    xc = d.xc if not weak else float(np.median(x))  # the layer's centre; escaped disks do not move it
     cell = P.setup == 'periodicCell'
     phi = shear_box.solid_fraction(x, y, r, xc - width / 4, xc + width / 4, height / 4, 3 * height / 4,
                                    period=width if cell else None, skew=O.cell.hSize[0, 1] / height if cell else 0.0)
@@ -183,8 +195,6 @@ def record():
 
 
 globals()['record'] = record
-if P.sideKick and not weak:
-    raise ValueError("sideKick needs setup=weakPeriodic")
 if P.sideKick:
     O.step()  # the first identification finds the sides
     for i in wp.rightIds:

@@ -136,12 +136,12 @@ def cut_layers(ids, depth):
     if not depth > 0:
         raise ValueError('layer depth must be > 0, got %r' % depth)
     h = O.cell.hSize[1, 1]
+    if 2 * depth > 0.5 * h:
+        raise ValueError('layer depth %g m leaves less than half of the cell height %g m free' % (depth, h))
     top, bottom, free = [], [], []
     for i in ids:
         y = O.cell.wrap(O.bodies[i].state.pos)[1]
         (top if y >= h - depth else bottom if y < depth else free).append(i)
-    if 2 * depth > 0.5 * h:
-        raise ValueError('layer depth %g m leaves less than half of the cell height %g m free' % (depth, h))
     return top, bottom, free
 
 
@@ -163,7 +163,8 @@ class Drive:
     of the servo's stability bound (see gain); servoPeriod [steps];
     free, top, bottom: disk ids (top/bottom: the driven layers including their images; empty in the cell);
     walls: ids of the side walls; height0 [m]: initial distance between the driven layers' mean lines
-    (cell: initial cell height); time0 [s]: O.time when the shear started."""
+    (cell: initial cell height); xc [m]: x of the box's centre (layers re-wrap within xc +- width);
+    time0 [s]: O.time when the shear started."""
 
     def __init__(self, **kw):
         self.__dict__.update(kw)
@@ -332,7 +333,10 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
                      loop, runner, newton]
         drive.time0 = O.time
         return drive
-    top, bottom, free = cut_layers(ids, layer_depth if layer_depth is not None else 3 * rmean)
+    depth = layer_depth if layer_depth is not None else 3 * rmean
+    top, bottom, free = cut_layers(ids, depth)
+    if not top or not bottom:
+        raise ValueError('layer depth %g m leaves the top or the bottom driven layer empty' % depth)
     to_box(ids)
     for i in free:
         O.bodies[i].groupMask = FREE_MASK

@@ -66,15 +66,17 @@ def pareto(cost, err):
 def analyse(out, sets, rows):
     runs, failed = {}, set()
     for name, params in rows:
-        if os.path.exists(os.path.join(out, name, 'DONE')):
+        if sweep.is_done(out, name, params):
             runs.setdefault(params['variant'], []).append(os.path.join(out, name))
         else:
             failed.add(params['variant'])
     for v in failed:  # a setting with a failed (blown-up) run is reported as unstable, not averaged
         runs.pop(v, None)
+    ref_name = max((n for n, knob, v, o in sets if n.startswith('cell-')), key=lambda n: int(n.split('N')[1]))
+    if ref_name not in runs:
+        raise SystemExit('speed-accuracy: the reference %s did not finish; see its log.txt under %s' % (ref_name, out))
     table, _ = compare_shear.compare([r for v in runs.values() for r in v], 0.2, 0.6)
     table['setup'] = table.setup.astype(str)
-    ref_name = max((n for n, knob, v, o in sets if n.startswith('cell-')), key=lambda n: int(n.split('N')[1]))
     ref = table[table.setup == ref_name].set_index('quantity')
     recs = []
     for name, knob, value, _ in sets:

@@ -9,46 +9,58 @@ names, one line per run, values as Python literals (strings quoted), '#' comment
 command line (studies/run_shear_box.py, studies/boundary_sweep.py) and reads its defaults with
 readParamsFromTable. Each run writes into DIR/<name>/ and gets a DONE marker when it exits with 0.
 
-Resuming: runs with a DONE marker are never repeated; a run folder without one (killed, failed) is wiped
-and run again. DIR/runs.csv (one row per table line: name, parameters, status, seconds, returncode) is
-rebuilt from the markers after every finished run, so rows are never lost or doubled, whatever was killed.
+Resuming: a run whose DONE marker holds the same parameters is never repeated; any other folder of that
+name (killed, failed, or done with other parameters, e.g. at the --quick size) is wiped and run again.
+A failed run leaves a FAILED marker. DIR/runs.csv (one row per table line: name, parameters, status,
+seconds, returncode) is rebuilt from the markers after every finished run, so rows are never lost or
+doubled, whatever was killed. Ctrl-C stops the running YADE processes and starts no queued run.
 
 Backends: local (a process pool of --jobs YADE processes, one thread each), dask (distributed: a
 LocalCluster of --jobs single-threaded worker processes, or the scheduler at --scheduler), slurm (writes
 DIR/slurm-array.sh, an sbatch job array with one task per table line, each calling this script with
---only $SLURM_ARRAY_TASK_ID; submit it with sbatch). Progress with the time left goes to stdout.
+--only $SLURM_ARRAY_TASK_ID; submit it with sbatch; --time is requested only with --timeout). Progress
+with the time left goes to stdout.
 """
 import argparse
 import ast
 import concurrent.futures as cf
+import csv
 import json
 import os
 import shlex
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..'))
 YADE = os.path.join(ROOT, 'scripts', 'yade-ext')
 
 
+def _cells(raw):
+    """Whitespace-separated cells of one table line, quotes kept, '#' outside quotes starting a comment."""
+    lex = shlex.shlex(raw, posix=False)
+    lex.whitespace_split = True
+    lex.commenters = '#'
+    return list(lex)
+
+
 def read_table(path):
     """Rows of a yade-batch table as a list of (name, {param: value}); values parsed as Python literals."""
     lines = []
     with open(path) as f:
-        for raw in f:
-            line = raw.split('#', 1)[0].strip() if not raw.lstrip().startswith('#') else ''
-            if line:
-                lines.append(line)
+        for number, raw in enumerate(f, 1):
+            cells = _cells(raw)
+            if cells:
+                lines.append((number, cells))
     if not lines:
         raise ValueError('%s: empty table' % path)
-    head = lines[0].split()
+    head = lines[0][1]
     rows, names = [], set()
-    for k, line in enumerate(lines[1:]):
-        cells = shlex.split(line, posix=False)
+    for number, cells in lines[1:]:
         if len(cells) != len(head):
-            raise ValueError('%s: line %d has %d values for %d columns: %r' % (path, k + 2, len(cells), len(head), line))
+            raise ValueError('%s: line %d has %d values for %d columns: %s' % (path, number, len(cells), len(head), ' '.join(cells)))
         params = {}
         for key, cell in zip(head, cells):
             if key == 'description':  # yade-batch takes the run's name as it is written
@@ -57,7 +69,9 @@ def read_table(path):
             try:
                 params[key] = ast.literal_eval(cell)
             except (ValueError, SyntaxError):
-                raise ValueError('%s: %s=%s is not a Python literal (quote strings)' % (path, key, cell))
+                raise ValueError('%s: line %d: %s=%s is not a Python literal (quote strings)' % (path, number, key, cell))
+            if not isinstance(params[key], (int, float, str, bool)):
+                raise ValueError('%s: line %d: %s=%s: only numbers and strings are parameters' % (path, number, key, cell))
         name = str(params.pop('description', '')) or '_'.join('%s=%s' % kv for kv in params.items())
         name = ''.join(c if c.isalnum() or c in '._=-+' else '_' for c in name)
         if name in names:
@@ -67,12 +81,38 @@ def read_table(path):
     return rows
 
 
+def _marker(folder, kind):
+    path = os.path.join(folder, kind)
+    if not os.path.exists(path):
+        return None
+    try:
+        return json.load(open(path))
+    except (OSError, ValueError):
+        return None
+
+
+def is_done(out, name, params):
+    """True when DIR/name finished with exactly these parameters (a DONE marker from another table
+    line of the same name, e.g. a --quick size, does not count)."""
+    m = _marker(os.path.join(out, name), 'DONE')
+    return m is not None and m.get('params') == params
+
+
+def _write_marker(folder, kind, data):
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=kind + '.', suffix='.tmp')
+    with os.fdopen(fd, 'w') as f:
+        json.dump(data, f)
+    os.replace(tmp, os.path.join(folder, kind))  # atomic: a run is done (or failed) or it is not
+
+
 def run_one(script, out, name, params, timeout=None):
     """Run one table line (a YADE process, one OpenMP thread); returns (name, returncode, seconds).
-    A folder left by a killed or failed attempt is wiped first; DONE is written only on success."""
+    A run done with these parameters is not repeated; any other folder of that name (killed, failed,
+    other parameters) is wiped first. DONE is written only on success, FAILED (with the return code)
+    otherwise."""
     folder = os.path.join(out, name)
-    if os.path.exists(os.path.join(folder, 'DONE')):
-        return name, 0, json.load(open(os.path.join(folder, 'DONE')))['seconds']
+    if is_done(out, name, params):
+        return name, 0, _marker(folder, 'DONE')['seconds']
     shutil.rmtree(folder, ignore_errors=True)
     os.makedirs(folder)
     args = [YADE, '-n', '-x', script, folder] + ['%s=%r' % kv for kv in params.items()]
@@ -85,42 +125,44 @@ def run_one(script, out, name, params, timeout=None):
         except subprocess.TimeoutExpired:
             rc = -9
     seconds = time.time() - t0
-    if rc == 0:
-        tmp = os.path.join(folder, 'DONE.tmp')
-        with open(tmp, 'w') as f:
-            json.dump(dict(seconds=seconds, params=params), f)
-        os.replace(tmp, os.path.join(folder, 'DONE'))  # atomic: a run is done or it is not
+    _write_marker(folder, 'DONE' if rc == 0 else 'FAILED', dict(seconds=seconds, params=params, returncode=rc))
     return name, rc, seconds
 
 
-def write_index(out, rows, failed):
-    """DIR/runs.csv from the DONE markers (rebuilt, never appended)."""
+def write_index(out, rows):
+    """DIR/runs.csv rebuilt from the DONE and FAILED markers (never appended; safe when several
+    processes, e.g. SLURM tasks, rebuild it at once)."""
     keys = sorted({k for _, p in rows for k in p})
-    tmp = os.path.join(out, 'runs.csv.tmp')
-    with open(tmp, 'w') as f:
-        f.write(','.join(['name'] + keys + ['status', 'seconds', 'returncode']) + '\n')
+    fd, tmp = tempfile.mkstemp(dir=out, prefix='runs.csv.', suffix='.tmp')
+    with os.fdopen(fd, 'w', newline='') as f:
+        w = csv.writer(f)
+        w.writerow(['name'] + keys + ['status', 'seconds', 'returncode'])
         for name, params in rows:
-            marker = os.path.join(out, name, 'DONE')
-            if os.path.exists(marker):
-                status, seconds, rc = 'done', json.load(open(marker))['seconds'], 0
-            elif name in failed:
-                status, seconds, rc = 'failed', failed[name][1], failed[name][0]
+            folder = os.path.join(out, name)
+            done, failed = _marker(folder, 'DONE'), _marker(folder, 'FAILED')
+            if done is not None and done.get('params') == params:
+                status, seconds, rc = 'done', done['seconds'], 0
+            elif failed is not None and failed.get('params') == params:
+                status, seconds, rc = 'failed', failed['seconds'], failed['returncode']
             else:
                 status, seconds, rc = 'pending', float('nan'), ''
-            f.write(','.join([name] + [str(params.get(k, '')) for k in keys] + [status, '%.3f' % seconds, str(rc)]) + '\n')
+            w.writerow([name] + [params.get(k, '') for k in keys] + [status, '%.3f' % seconds, rc])
     os.replace(tmp, os.path.join(out, 'runs.csv'))
 
 
 def slurm_script(table, script, out, n, timeout):
+    """DIR/slurm-array.sh: one array task per table line. Without `timeout` no --time is requested (the
+    partition's default limit applies); with it, --time is the timeout plus a minute."""
     path = os.path.join(out, 'slurm-array.sh')
-    minutes = int((timeout or 3600) / 60) + 1
+    args = [shlex.quote(os.path.abspath(p)) for p in (__file__, table, script, out)]
     with open(path, 'w') as f:
-        f.write('#!/bin/bash\n#SBATCH --job-name=yade-sweep\n#SBATCH --array=0-%d\n#SBATCH --cpus-per-task=1\n'
-                '#SBATCH --time=%d\n#SBATCH --output=%s/slurm-%%a.log\n' % (n - 1, minutes, out))
+        f.write('#!/bin/bash\n#SBATCH --job-name=yade-sweep\n#SBATCH --array=0-%d\n#SBATCH --cpus-per-task=1\n' % (n - 1))
+        if timeout:
+            f.write('#SBATCH --time=%d\n' % (int(timeout / 60) + 1))
+        f.write('#SBATCH --output=%s\n' % shlex.quote(os.path.join(os.path.abspath(out), 'slurm-%a.log')))
         f.write('# one task per line of %s; resumable: finished lines are skipped\n' % table)
-        args = [shlex.quote(os.path.abspath(p)) for p in (__file__, table, script, out)]
-        f.write('exec /usr/bin/python3.11 %s %s %s --out %s --only "${SLURM_ARRAY_TASK_ID:?not in a SLURM array}"%s\n'
-                % tuple(args + [' --timeout %g' % timeout if timeout else '']))
+        f.write('exec %s %s %s %s --out %s --only "${SLURM_ARRAY_TASK_ID:?not in a SLURM array}"%s\n'
+                % tuple([shlex.quote(sys.executable)] + args + [' --timeout %g' % timeout if timeout else '']))
     os.chmod(path, 0o755)
     return path
 
@@ -132,7 +174,7 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
     script = os.path.abspath(script)
     if backend == 'slurm':
         path = slurm_script(table, script, out, len(rows), timeout)
-        write_index(out, rows, {})
+        write_index(out, rows)
         if verbose:
             print('sweep: wrote %s (%d tasks); submit it with: sbatch %s' % (path, len(rows), path), flush=True)
         return {}
@@ -141,7 +183,7 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
             raise ValueError('--only %d: the table has %d lines' % (only, len(rows)))
         rows_to_run = [rows[only]]
     else:
-        rows_to_run = [(n, p) for n, p in rows if not os.path.exists(os.path.join(out, n, 'DONE'))]
+        rows_to_run = [(n, p) for n, p in rows if not is_done(out, n, p)]
     skipped = len(rows) - len(rows_to_run) if only is None else 0
     if verbose:
         print('sweep: %d runs in %s, %d already done, %d to run (%s, %d jobs)'
@@ -153,7 +195,7 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
         results[name] = (rc, seconds)
         if rc != 0:
             failed[name] = (rc, seconds)
-        write_index(out, rows, failed)
+        write_index(out, rows)
         if verbose:
             k = len(results)
             el = time.time() - t0
@@ -162,23 +204,32 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
                      seconds, k, len(rows_to_run), len(failed), el, el / k * (len(rows_to_run) - k)), flush=True)
 
     if backend == 'local':
-        with cf.ThreadPoolExecutor(max_workers=jobs) as pool:  # threads only wait on YADE processes
+        pool = cf.ThreadPoolExecutor(max_workers=jobs)  # threads only wait on YADE processes
+        try:
             futures = [pool.submit(run_one, script, out, n, p, timeout) for n, p in rows_to_run]
             for fut in cf.as_completed(futures):
                 finished(*fut.result())
+        finally:  # on Ctrl-C, queued runs are dropped instead of started
+            pool.shutdown(wait=True, cancel_futures=True)
     elif backend == 'dask':
         from distributed import Client, LocalCluster, as_completed
         cluster = None if scheduler else LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
                                                       dashboard_address=None)
-        with Client(scheduler or cluster) as client:
-            futures = [client.submit(run_one, script, out, n, p, timeout, key='run-' + n, pure=False) for n, p in rows_to_run]
-            for fut in as_completed(futures):
-                finished(*fut.result())
-        if cluster is not None:
-            cluster.close()
+        try:
+            with Client(scheduler or cluster) as client:
+                futures = [client.submit(run_one, script, out, n, p, timeout, key='run-' + n, pure=False)
+                           for n, p in rows_to_run]
+                try:
+                    for fut in as_completed(futures):
+                        finished(*fut.result())
+                finally:
+                    client.cancel([f for f in futures if not f.done()])
+        finally:
+            if cluster is not None:
+                cluster.close()
     else:
         raise ValueError("backend must be 'local', 'dask' or 'slurm', got %r" % backend)
-    write_index(out, rows, failed)
+    write_index(out, rows)
     return results
 
 

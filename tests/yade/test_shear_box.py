@@ -138,6 +138,8 @@ def test_comparison_script_on_the_small_runs(small_runs, tmp_path):
         assert os.path.getsize(os.path.join(str(tmp_path), f)) > 1000
     with pytest.raises(ValueError, match='reaches strain'):
         compare_shear.compare(list(small_runs.values()), 0.05, 1.0)
+    with pytest.raises(SystemExit, match='reaches strain'):
+        compare_shear.main(['--from', '0.05', '--to', '1.0', '--out', str(tmp_path)] + list(small_runs.values()))
 
 
 def test_figures_from_recorded_data(small_run):
@@ -149,10 +151,13 @@ def test_figures_from_recorded_data(small_run):
 
 def test_bad_parameters_raise_clear_errors(tmp_path):
     for arg, message in (('setup=cell', 'setup must be one of'), ('strain=0', 'strain must be > 0'),
-                         ('nParticles=1.5', 'an integer is expected'), ('foo=1', 'unknown parameter')):
+                         ('nParticles=1.5', 'an integer is expected'), ('foo=1', 'unknown parameter'),
+                         ('servoGain=2', 'servoGain must be in'), ('fallback=mostRight', 'fallback none or the other'),
+                         ('layerDepthInRadii=0', 'layerDepthInRadii must be > 0')):
         r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'),
                             str(tmp_path), 'nParticles=50', arg], capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
         assert message in r.stdout + r.stderr, (arg, r.stdout[-2000:] + r.stderr[-2000:])
+        assert 'compacting' not in r.stdout, arg  # rejected before anything runs
 
 
 def test_side_runs_split_a_contour_by_the_driven_layers():

@@ -83,12 +83,23 @@ def test_sweep_reads_yade_batch_tables_and_rejects_bad_ones(tmp_path):
     t = tmp_path / 't.table'
     t.write_text("# a comment\nvalue  setup   description\n1  'walls'  first\n2.5 'cell' second  # trailing\n")
     assert sweep.read_table(str(t)) == [('first', {'value': 1, 'setup': 'walls'}), ('second', {'value': 2.5, 'setup': 'cell'})]
+    t.write_text("value tolerances label\n1 '0.1,0.5' 'a#b'  # a comment\n")
+    assert sweep.read_table(str(t)) == [("value=1_tolerances=0.1_0.5_label=a_b", {'value': 1, 'tolerances': '0.1,0.5', 'label': 'a#b'})]
     t.write_text("value setup\n1 walls\n")
     with pytest.raises(ValueError, match='quote strings'):
         sweep.read_table(str(t))
     t.write_text("value\n1\n1\n")
     with pytest.raises(ValueError, match='two runs are named'):
         sweep.read_table(str(t))
+
+
+def test_a_run_done_with_other_parameters_is_run_again(tmp_path):
+    out = str(tmp_path / 'out')
+    sweep.sweep(write_table(str(tmp_path / 'a.table'), [('x', 1, 0, 0)]), JOB, out, jobs=1, verbose=False)
+    assert open(os.path.join(out, 'x', 'result.txt')).read().strip() == '2'
+    res = sweep.sweep(write_table(str(tmp_path / 'b.table'), [('x', 5, 0, 0)]), JOB, out, jobs=1, verbose=False)
+    assert list(res) == ['x'] and open(os.path.join(out, 'x', 'result.txt')).read().strip() == '10'
+    assert sweep.sweep(str(tmp_path / 'b.table'), JOB, out, jobs=1, verbose=False) == {}  # now it is done
 
 
 def test_killed_sweep_resumes_without_repeats_or_lost_rows(tmp_path):
@@ -99,7 +110,9 @@ def test_killed_sweep_resumes_without_repeats_or_lost_rows(tmp_path):
     deadline = time.time() + 120
     while not os.path.exists(os.path.join(out, 'a', 'DONE')) and time.time() < deadline:
         time.sleep(0.2)
-    time.sleep(1.0)  # b is now running (it sleeps 4 s)
+    starts = os.path.join(out, 'starts.log')
+    while 'b' not in (open(starts).read().split() if os.path.exists(starts) else []) and time.time() < deadline:
+        time.sleep(0.1)  # wait until b has started (it then sleeps 4 s)
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
     assert os.path.exists(os.path.join(out, 'a', 'DONE')) and not os.path.exists(os.path.join(out, 'b', 'DONE'))
@@ -110,7 +123,7 @@ def test_killed_sweep_resumes_without_repeats_or_lost_rows(tmp_path):
     starts = open(os.path.join(out, 'starts.log')).read().split()
     assert starts.count('a') == 1 and starts.count('c') == 1 and starts.count('b') == 2  # b was killed once
     runs = pd.read_csv(os.path.join(out, 'runs.csv'))
-    assert sorted(runs.name) == ['a', 'b', 'c', 'd']
+    assert sorted(runs.name) == ['a', 'b', 'c', 'd'] and os.path.exists(os.path.join(out, 'd', 'FAILED'))
     assert dict(zip(runs.name, runs.status)) == {'a': 'done', 'b': 'done', 'c': 'done', 'd': 'failed'}
     assert open(os.path.join(out, 'c', 'result.txt')).read().strip() == '6'
     assert 'about' in r.stdout and 'left' in r.stdout  # progress with the time left
@@ -170,14 +183,15 @@ def test_boundary_study_quick(tmp_path):
 
 def test_stability_study_quick(tmp_path):
     import boundary_stability
-    boundary_stability.main(['--quick', '--out', str(tmp_path)])
+    assert boundary_stability.main(['--quick', '--out', str(tmp_path)]) == 0
     t = pd.read_csv(os.path.join(str(tmp_path), 'stability.csv'))
     assert len(t) == 12
     done = t[t.outcome == 'completed']
     assert len(done) >= 3 and (done.maxLost == 0).all()
     pair = done[done.run == 'smallestDeviation+mostRight-t0.3'].iloc[0]
     assert pair.primaryFailures > 0 and pair.action_fallback == pair.primaryFailures  # every failure recovered
-    assert t[t.outcome != 'completed'].outcome.str.contains('first boundary identification failed').all()
+    sd = t[t.setting == 'smallestDeviation']  # pure smallestDeviation cannot start a box (what the study found)
+    assert len(sd) == 3 and sd.outcome.str.startswith('aborted at start: the first boundary identification failed').all()
     assert os.path.getsize(os.path.join(str(tmp_path), 'stability.png')) > 20000
 
 
@@ -189,6 +203,8 @@ def test_speed_accuracy_quick(tmp_path):
     ref = done[done.setting == done.reference.iloc[0]].iloc[0]
     assert ref.errorPercent == 0 and ref.pareto  # the reference is exact by definition, and on the front
     assert (done.cpuSecondsPerStrain > 0).all() and done.pareto.any()
+    s = done.set_index('setting')  # the cell at N = 400 beats the default box on both axes (what the study found)
+    assert s.loc['cell-N400', 'errorPercent'] < s.loc['weak-default', 'errorPercent']
     assert os.path.getsize(os.path.join(str(tmp_path), 'speed-accuracy.png')) > 20000
 
 
