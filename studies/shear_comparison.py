@@ -12,7 +12,7 @@ Two sweeps through studies/sweep.py (resumable: a rerun skips finished runs), th
 Groups: periodicCell, walls, weakPeriodic (the paper's horizontal coupling) and weakPeriodicVertical (vy
 coupled too). N = 400 disks; inertial number 1e-3 (quick: 1e-2) unless stated. Each folder gets comparison.csv/.txt and
 the comparison figures; the main figures of one weak-periodic run are drawn by fig_shear_box.py.
-Full size: about 18 min on 2 cores; quick: about 1.5 min.
+Full size: about 10 min on 2 cores; quick: about 1.5 min.
 """
 import os
 import sys
