@@ -11,7 +11,7 @@ identification whose primary method fails is in the run's events.csv with what t
                   reached, identifications, primary failures per kind, actions taken, disks lost (max),
                   kinetic energy (mean, max) [J], weak-periodic mismatch / V (mean)
   stability.png   kinetic energy, mismatch / V and disks lost against strain, failures marked as ticks
-Full size: about 1.5 min on 2 cores; quick: about 30 s.
+Full size: about 1 min on 2 cores; quick: about 30 s.
 """
 import json
 import os

@@ -12,7 +12,7 @@ Run:  python3.11 studies/boundary_study.py [--quick] [--out DIR] [--jobs 2] [--b
    wrong disks per run, mean order score, failure kinds), printed;
 4. figures: failure-rate.png and accuracy.png against tolerance (one line per setting, one panel per scene
    kind), fig3-large-tolerance.png and fig4-dangling.png (the paper's Fig. 3 and 4, drawn from real runs).
-Full size: about 3 min on 2 cores; quick: about 40 s.
+Full size: about 3.5 min on 2 cores; quick: about 40 s.
 """
 import os
 import sys

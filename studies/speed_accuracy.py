@@ -10,7 +10,7 @@ README). Reference: the periodic cell at the largest N, seeds pooled. Error of a
 stress ratio and dilatancy of its relative error against the reference [%]. Cost: CPU seconds of the shear
 phase per unit strain, measured in this one sweep on this machine (two runs at a time on 2 cores).
 Writes DIR/speed-accuracy.csv (setting, knob, value, cost, its spread, errors, Pareto flag) and
-DIR/speed-accuracy.png. Full size: about 3.5 min on 2 cores; quick: about 1 min.
+DIR/speed-accuracy.png. Full size: about 3 min on 2 cores; quick: about 1 min.
 """
 import json
 import os

@@ -9,6 +9,7 @@ studies/results/width-drift.csv (tidy: one row per setting and strain).
 """
 import csv
 import os
+import re
 import subprocess
 import sys
 import time
@@ -19,17 +20,23 @@ rows = []
 for ps in (0.0, 0.001, 0.01):
     out = os.path.join('out', 'width-drift', 'ps%g' % ps)
     t = time.time()
-    subprocess.run([os.path.join(root, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(root, 'studies', 'run_shear_box.py'),
-                    out, 'positionStiffness=%r' % ps, 'inertial=1e-3', 'strain=%r' % strain, 'normalControl=fixed',
-                    'vertical=0'],
-                   check=True, stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
+    r = subprocess.run([os.path.join(root, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(root, 'studies', 'run_shear_box.py'),
+                        out, 'positionStiffness=%r' % ps, 'inertial=1e-3', 'strain=%r' % strain, 'normalControl=fixed',
+                        'vertical=0'], capture_output=True, text=True, stdin=subprocess.DEVNULL)
+    if r.returncode != 0:  # a setting that blows up is a result too
+        why = re.findall(r'blew up at strain ([0-9.]+)', r.stdout + r.stderr)
+        rows.append(dict(positionStiffness=ps, strain=float(why[-1]) if why else float('nan'), widthChangePercent=float('nan'),
+                         normalStress=float('nan'), stressRatio=float('nan'), mismatchOverV=float('nan'),
+                         wallSeconds=time.time() - t, outcome='blew up' if why else 'failed (rc %d)' % r.returncode))
+        print('width-drift: positionStiffness %g %s' % (ps, rows[-1]['outcome'] + (' at strain %s' % why[-1] if why else '')), flush=True)
+        continue
     series = list(csv.DictReader(line for line in open(os.path.join(out, 'series.csv')) if not line.startswith('#')))
     w0 = float(series[0]['width'])
     for target in (0.15, 0.3, 0.45, strain):
         r = min(series, key=lambda r: abs(float(r['strain']) - target))
         rows.append(dict(positionStiffness=ps, strain=float(r['strain']), widthChangePercent=100 * (float(r['width']) / w0 - 1),
                          normalStress=float(r['normalStress']), stressRatio=float(r['stressRatio']),
-                         mismatchOverV=float(r['mismatchOverV']), wallSeconds=time.time() - t))
+                         mismatchOverV=float(r['mismatchOverV']), wallSeconds=time.time() - t, outcome='completed'))
     print('width-drift: positionStiffness %g done in %.0f s' % (ps, time.time() - t), flush=True)
 os.makedirs(os.path.join('studies', 'results'), exist_ok=True)
 with open(os.path.join('studies', 'results', 'width-drift.csv'), 'w', newline='') as f:
@@ -37,7 +44,8 @@ with open(os.path.join('studies', 'results', 'width-drift.csv'), 'w', newline=''
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
     w.writeheader()
     w.writerows(rows)
-print('%18s %8s %14s %16s %12s %12s' % ('positionStiffness', 'strain', 'width change %', 'normalStress Pa', 'stressRatio', 'mismatch/V'))
+print('%18s %8s %14s %16s %12s %12s  %s' % ('positionStiffness', 'strain', 'width change %', 'normalStress Pa', 'stressRatio',
+                                            'mismatch/V', 'outcome'))
 for r in rows:
-    print('%18g %8.3f %14.2f %16.4g %12.3f %12.3f' % (r['positionStiffness'], r['strain'], r['widthChangePercent'],
-                                                   r['normalStress'], r['stressRatio'], r['mismatchOverV']))
+    print('%18g %8.3f %14.2f %16.4g %12.3f %12.3f  %s' % (r['positionStiffness'], r['strain'], r['widthChangePercent'],
+                                                       r['normalStress'], r['stressRatio'], r['mismatchOverV'], r['outcome']))
