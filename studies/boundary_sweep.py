@@ -41,13 +41,7 @@ except ValueError:
     raise ValueError('tolerances must be comma-separated numbers, got %r' % P.tolerances)
 if not tolerances or min(tolerances) < 0:
     raise ValueError('tolerances must be >= 0 and not empty, got %r' % P.tolerances)
-if len(sys.argv) > 1:
-    out = sys.argv[1]
-elif os.environ.get('YADE_BATCH'):  # under yade-batch: one folder per table line, named by its description
-    out = os.path.join('out', 'boundary-sweep', O.tags['description'])
-else:
-    out = os.path.join('out', 'boundary-sweep')
-os.makedirs(out, exist_ok=True)
+out = cli.output_folder(sys.argv, 'boundary-sweep', O.tags)
 
 t0 = time.time()
 if P.scene == 'sheared':

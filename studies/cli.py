@@ -28,3 +28,17 @@ def apply_overrides(table, args):
                 raise ValueError('%s=%s: a number is expected' % (key, text))
             value = float(value)
         setattr(table, key, value)
+
+
+def output_folder(argv, default, tags):
+    """The run's output folder, created: argv[1] when given; under yade-batch (YADE_BATCH set)
+    out/<default>/<the table line's description>; else out/<default>. tags: O.tags."""
+    import os
+    if len(argv) > 1:
+        out = argv[1]
+    elif os.environ.get('YADE_BATCH'):  # one folder per table line, named by its description
+        out = os.path.join('out', default, tags['description'])
+    else:
+        out = os.path.join('out', default)
+    os.makedirs(out, exist_ok=True)
+    return out

@@ -87,13 +87,7 @@ if P.method not in ('mostRight', 'smallestDeviation') or P.fallback not in ('', 
 if P.sideKick and P.setup != 'weakPeriodic':
     raise ValueError('sideKick needs setup=weakPeriodic')
 
-if len(sys.argv) > 1:
-    out = sys.argv[1]
-elif os.environ.get('YADE_BATCH'):  # under yade-batch: one folder per table line, named by its description
-    out = os.path.join('out', 'shear-box', O.tags['description'])
-else:
-    out = os.path.join('out', 'shear-box')
-os.makedirs(out, exist_ok=True)
+out = cli.output_folder(sys.argv, 'shear-box', O.tags)
 t_start = time.time()
 radius = 1e-3
 print('shear-box [%s]: compacting %d disks to %.3g Pa ...' % (P.setup, P.nParticles, P.pressure), flush=True)
