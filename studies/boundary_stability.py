@@ -13,7 +13,6 @@ identification whose primary method fails is in the run's events.csv with what t
   stability.png   kinetic energy, mismatch / V and disks lost against strain, failures marked as ticks
 Full size: about 1 min on 2 cores; quick: about 30 s.
 """
-import json
 import os
 import re
 import sys

@@ -16,7 +16,6 @@ Writes into OUT_DIR:
                  wrong), identify() time [s] and the referee's time [s]
   particles.csv  id, x, y, r [m];  contours.csv: tolerance, setting, role (contour, failedContour, referee), position, id
 """
-import math
 import os
 import sys
 import time

@@ -192,11 +192,10 @@ class Drive:
         if self.setup == 'periodicCell':
             s = utils.getStress() * (O.cell.hSize[2, 2] / self.thickness)
             return s[0, 1], -s[1, 1]
-        ex, ey = utils.Vector3(1, 0, 0), utils.Vector3(0, 1, 0)
+        ex = utils.Vector3(1, 0, 0)
         area = self.current_width() * self.thickness
         tau = 0.5 * (-utils.sumForces(self.top, ex) + utils.sumForces(self.bottom, ex)) / area
-        sigma = 0.5 * (utils.sumForces(self.top, ey) - utils.sumForces(self.bottom, ey)) / area
-        return tau, sigma
+        return tau, self.normal_stress()
 
     def gain(self):
         """Servo gain g of dh/dt = g * shearRate * h * (sigma/normalStress - 1) [-]: servoGain times the
@@ -208,7 +207,7 @@ class Drive:
         return min(10.0, self.servoGain * bound)
 
     def normal_stress(self):
-        """The normal stress alone [Pa], as in stresses() (the servo's measurement, kept cheap)."""
+        """The normal stress alone [Pa], compression positive (the servo's measurement, kept cheap)."""
         if self.setup == 'periodicCell':
             return self.stresses()[1]
         ey = utils.Vector3(0, 1, 0)
