@@ -48,8 +48,10 @@ def make_sheared(out, strains, seeds, jobs, backend):
                 f.write('sheared-g%g-s%d 400 %d %g 1e-2 20\n' % (s, seed, seed, s))
     folder = os.path.join(out, 'sheared')
     res = sweep.sweep(table, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), folder, jobs=jobs, backend=backend)
-    if any(rc != 0 for rc, _ in res.values()):
-        raise RuntimeError('a shear run failed; see %s/runs.csv' % folder)
+    bad = sorted(name for name, (rc, _) in res.items() if rc != 0)
+    if bad:
+        raise RuntimeError('shear runs failed (%s); see %s/runs.csv\n%s'
+                           % (', '.join(bad), folder, '\n'.join(sweep.log_tail(folder, name) for name in bad)))
     return {(s, seed): os.path.join(folder, 'sheared-g%g-s%d' % (s, seed)) for s in strains for seed in seeds}
 
 

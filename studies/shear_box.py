@@ -37,6 +37,25 @@ SETUPS = ('weakPeriodic', 'periodicCell', 'walls')
 FREE_MASK, LID_MASK, WALL_MASK, IDENTIFY_MASK = 5, 1, 4, 4  # groupMask bits: 1 free-lid, 4 free-wall and identified
 
 
+def stop_after_this_step():
+    """From inside a step (a PyRunner): end the current O.run after this step is complete.
+
+    O.pause() is not safe there: it only clears the loop's flag, so O.run(n, True) in the main thread
+    returns while the simulation thread is still inside the step, and what the script does next (change
+    O.engines, move bodies) races with the rest of the step. An O.engines assigned then is queued until
+    the next step and O.engines still reads the old list; that is how a box once lost its boundary engine.
+    O.stopAtIter ends the loop only after the whole step."""
+    O.stopAtIter = O.iter + 1
+
+
+def run_to_stop(steps):
+    """O.run(steps, True) that returns only with the step complete (O.subStep == -1); RuntimeError if not."""
+    O.run(steps, True)
+    if O.subStep != -1:
+        raise RuntimeError('the simulation loop stopped inside a step (O.subStep = %d); a PyRunner called O.pause()? '
+                           'use shear_box.stop_after_this_step()' % O.subStep)
+
+
 def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, friction=0.5,
                      compaction_friction=0.0, pressure=1e5, rate=0.5, verbose=True, density=2600.0):
     """Isotropic compaction of n disks in YADE's periodic cell to a mean in-plane pressure [Pa].
@@ -106,7 +125,7 @@ def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, fricti
         ctl['settled'] = ctl['settled'] + 1 if abs(p / pressure - 1) < 0.02 else 0
         if ctl['settled'] >= 10 and ctl['checks'] >= 50:  # settled: 10 checks in a row within 2 %
             ctl['phase'] = 'done'
-            O.pause()
+            stop_after_this_step()
             return
         g = -fine_rate * max(-1.0, min(1.0, 1 - p / pressure))
         O.cell.velGrad = utils.Matrix3(g, 0, 0, 0, g, 0, 0, 0, 0)
@@ -114,7 +133,7 @@ def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, fricti
     import __main__
     __main__._shear_box_compaction = control
     O.engines = O.engines + [PyRunner(command='_shear_box_compaction()', iterPeriod=chunk, initRun=True)]
-    O.run(400000, True)
+    run_to_stop(400000)
     O.engines = O.engines[:-1]
     iters = O.iter
     if ctl['phase'] != 'done':

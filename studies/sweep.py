@@ -129,6 +129,17 @@ def run_one(script, out, name, params, timeout=None):
     return name, rc, seconds
 
 
+def log_tail(out, name, lines=12):
+    """The last `lines` lines of DIR/name/log.txt, indented, headed by the file's path (for failure reports)."""
+    path = os.path.join(out, name, 'log.txt')
+    try:
+        with open(path, errors='replace') as f:
+            tail = f.read().splitlines()[-lines:]
+    except OSError as e:
+        return '  (no log: %s)' % e
+    return '  last lines of %s:\n' % path + '\n'.join('  | ' + t for t in tail)
+
+
 def write_index(out, rows):
     """DIR/runs.csv rebuilt from the DONE and FAILED markers (never appended; safe when several
     processes, e.g. SLURM tasks, rebuild it at once)."""
@@ -202,6 +213,8 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
             print('sweep: %s %s in %.0f s; %d of %d, %d failed, %.0f s elapsed, about %.0f s left'
                   % (name, 'done' if rc == 0 else 'FAILED (rc %s, see %s)' % (rc, os.path.join(out, name, 'log.txt')),
                      seconds, k, len(rows_to_run), len(failed), el, el / k * (len(rows_to_run) - k)), flush=True)
+            if rc != 0:  # the reason, where a batch log (CI's, a cluster's) shows it
+                print(log_tail(out, name), flush=True)
 
     if backend == 'local':
         pool = cf.ThreadPoolExecutor(max_workers=jobs)  # threads only wait on YADE processes

@@ -5,8 +5,8 @@ import os
 import subprocess
 
 import pytest
-from yade import O
-from yade.wrapper import WeakPeriodicEngine, ForceResetter, NewtonIntegrator
+from yade import O, utils
+from yade.wrapper import WeakPeriodicEngine, ForceResetter, NewtonIntegrator, PyRunner
 
 from conftest import ROOT
 from scenes import two_columns
@@ -199,3 +199,32 @@ def test_changing_sides_does_not_kick_the_spring():
     O.step()
     assert wp.targetWidth != target              # re-based by the jump of the measured width
     assert wp.springEnergy < 10 * before + 1e-12
+
+
+def test_a_run_stopped_from_inside_a_step_returns_only_after_the_step():
+    """compact_periodic ends its run from a PyRunner. O.pause() there lets O.run(n, True) return while the
+    step's later engines still run (CI once lost the box's engines that way); stop_after_this_step does not."""
+    import time
+    import __main__
+    O.reset()
+    O.bodies.append(utils.sphere((0, 0, 0), 1e-3))
+    O.dt = 1e-6
+
+    def stop_at(k, how):
+        if O.iter == k:
+            how()
+    __main__._stop_at, __main__._time = stop_at, time
+    for how, label in ((shear_box.stop_after_this_step, 'shear_box.stop_after_this_step'), (O.pause, 'O.pause')):
+        __main__._how = how
+        O.engines = [ForceResetter(), PyRunner(command='_stop_at(%d, _how)' % (O.iter + 5), iterPeriod=1),
+                     PyRunner(command='_time.sleep(0.05)', iterPeriod=1), NewtonIntegrator()]
+        start = O.iter
+        if label == 'O.pause':  # the race, made certain by the sleeping engine after the stop
+            with pytest.raises(RuntimeError, match='inside a step'):
+                shear_box.run_to_stop(100)
+            deadline = time.time() + 5
+            while O.subStep != -1 and time.time() < deadline:
+                time.sleep(0.01)  # let the abandoned step finish before the next test
+        else:
+            shear_box.run_to_stop(100)
+            assert O.iter == start + 6 and O.subStep == -1, label

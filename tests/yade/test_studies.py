@@ -127,6 +127,7 @@ def test_killed_sweep_resumes_without_repeats_or_lost_rows(tmp_path):
     assert dict(zip(runs.name, runs.status)) == {'a': 'done', 'b': 'done', 'c': 'done', 'd': 'failed'}
     assert open(os.path.join(out, 'c', 'result.txt')).read().strip() == '6'
     assert 'about' in r.stdout and 'left' in r.stdout  # progress with the time left
+    assert '| RuntimeError: failing on request' in r.stdout  # a failed run's reason is printed, not only its path
 
 
 def test_sweep_on_a_local_dask_cluster(tmp_path):
