@@ -1,0 +1,230 @@
+#include "seam_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace wpbc {
+
+namespace {
+	void checkDisk(const SeamDisk& d, const char* side)
+	{
+		const bool finite = std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.vx) && std::isfinite(d.vy) && std::isfinite(d.w);
+		if (!finite) throw std::invalid_argument(std::string(side) + " layer: disk " + std::to_string(d.id) + " has a non-finite position or velocity");
+		if (!(d.r > 0) || !std::isfinite(d.r))
+			throw std::invalid_argument(std::string(side) + " layer: disk " + std::to_string(d.id) + " has radius " + std::to_string(d.r) + " (> 0 needed)");
+		if (!(d.young > 0) || !std::isfinite(d.young) || !(d.poisson > 0) || !std::isfinite(d.poisson) || !(d.frictionAngle >= 0))
+			throw std::invalid_argument(
+			        std::string(side) + " layer: disk " + std::to_string(d.id)
+			        + " needs a material with young > 0, poisson > 0 (the tangential stiffness ratio) and frictionAngle >= 0");
+	}
+} // namespace
+
+void seamPairStiffness(const SeamDisk& a, const SeamDisk& b, double& kn, double& ks, double& tanPhi)
+{
+	// the harmonic means of YADE's Ip2_FrictMat_FrictMat_FrictPhys, in the same order of operations
+	const double kna = a.young * a.r, knb = b.young * b.r;
+	const double ksa = kna * a.poisson, ksb = knb * b.poisson;
+	kn     = 2 * kna * knb / (kna + knb);
+	ks     = 2 * ksa * ksb / (ksa + ksb);
+	tanPhi = std::tan(std::min(a.frictionAngle, b.frictionAngle));
+}
+
+double touchingPeriod(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right)
+{
+	// b' = b - P e_x must not overlap a: P >= x_b - x_a + sqrt((r_a + r_b)^2 - dy^2) for every pair that
+	// overlaps vertically; the largest such bound is the period at which the images just touch.
+	double best  = -std::numeric_limits<double>::infinity();
+	bool   found = false;
+	for (const SeamDisk& a : left) {
+		checkDisk(a, "left");
+		for (const SeamDisk& b : right) {
+			const double s = a.r + b.r, dy = b.y - a.y;
+			if (std::abs(dy) >= s) continue;
+			best  = std::max(best, b.x - a.x + std::sqrt(s * s - dy * dy));
+			found = true;
+		}
+	}
+	for (const SeamDisk& b : right)
+		checkDisk(b, "right");
+	if (!found) throw std::invalid_argument("touchingPeriod: no disk of the left layer is level with a disk of the right layer");
+	return best;
+}
+
+SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right, double period, double dt,
+                               std::vector<SeamForce>& fLeft, std::vector<SeamForce>& fRight)
+{
+	if (!(period > 0) || !std::isfinite(period)) throw std::invalid_argument("seam period must be finite and > 0 [m], got " + std::to_string(period));
+	if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be finite and > 0 [s], got " + std::to_string(dt));
+	double rmaxRight = 0;
+	for (const SeamDisk& d : left)
+		checkDisk(d, "left");
+	for (const SeamDisk& d : right) {
+		checkDisk(d, "right");
+		rmaxRight = std::max(rmaxRight, d.r);
+	}
+	fLeft.assign(left.size(), SeamForce());
+	fRight.assign(right.size(), SeamForce());
+	++stamp;
+	SeamSummary sum;
+
+	// right layer by height (insertion sort from the last order: O(n) while disks keep their order)
+	const std::size_t nR = right.size();
+	if (orderRight.size() != nR) {
+		orderRight.resize(nR);
+		for (std::size_t i = 0; i < nR; ++i)
+			orderRight[i] = i;
+	}
+	for (std::size_t i = 1; i < nR; ++i) {
+		const std::size_t cur = orderRight[i];
+		std::size_t       j   = i;
+		for (; j > 0 && right[orderRight[j - 1]].y > right[cur].y; --j)
+			orderRight[j] = orderRight[j - 1];
+		orderRight[j] = cur;
+	}
+
+	for (std::size_t ia = 0; ia < left.size(); ++ia) {
+		const SeamDisk& a = left[ia];
+		// right disks that can overlap a: |y_b - y_a| < r_a + r_b <= r_a + rmaxRight
+		const double reach = a.r + rmaxRight;
+		auto         it    = std::lower_bound(
+                        orderRight.begin(), orderRight.end(), a.y - reach, [&](std::size_t k, double y) { return right[k].y < y; });
+		for (; it != orderRight.end() && right[*it].y <= a.y + reach; ++it) {
+			const std::size_t ib = *it;
+			const SeamDisk&   b  = right[ib];
+			if (a.id == b.id) throw std::invalid_argument("disk " + std::to_string(a.id) + " is in both the left and the right layer");
+			const double dx = (b.x - period) - a.x, dy = b.y - a.y;
+			const double s  = a.r + b.r;
+			const std::uint64_t k     = key(a.id, b.id);
+			auto                found = pairs.find(k);
+			if (found == pairs.end()) {
+				if (s * s - (dx * dx + dy * dy) < 0) continue; // not touching, no pair
+			}
+			const double dist = std::sqrt(dx * dx + dy * dy);
+			const double nx = dx / dist, ny = dy / dist;
+			const double un = s - dist;
+			if (un < 0) { // an existing pair parts
+				if (found != pairs.end()) pairs.erase(found);
+				continue;
+			}
+			const bool isNew = found == pairs.end();
+			if (isNew) {
+				Pair p;
+				p.s.left  = a.id;
+				p.s.right = b.id;
+				seamPairStiffness(a, b, p.s.kn, p.s.ks, p.s.tanPhi);
+				found = pairs.emplace(k, p).first;
+				++sum.created;
+			}
+			SeamPairState& ps = found->second.s;
+			found->second.stamp = stamp;
+			// tangential force: follow the normal's rotation (linearised), then add the shear increment
+			double fsx = ps.fsx, fsy = ps.fsy;
+			if (!isNew) {
+				const double az = ps.nx * ny - ps.ny * nx; // z of n_old x n
+				const double rx = fsx - fsy * az, ry = fsy + fsx * az;
+				fsx = rx;
+				fsy = ry;
+			}
+			const double alpha = s / (s - un);
+			// relative velocity of b' against a at the contact: alpha (v_b - v_a) + w_b x (-r_b n) - w_a x (r_a n)
+			const double mbx = -b.r * nx, mby = -b.r * ny, max_ = a.r * nx, may = a.r * ny;
+			const double relx = (b.vx - a.vx) * alpha + (-(b.w * mby)) - (-(a.w * may));
+			const double rely = (b.vy - a.vy) * alpha + b.w * mbx - a.w * max_;
+			const double dot  = nx * relx + ny * rely;
+			const double shx = (relx - dot * nx) * dt, shy = (rely - dot * ny) * dt;
+			fsx -= ps.ks * shx;
+			fsy -= ps.ks * shy;
+			const double fn    = ps.kn * un;
+			const double fnx   = fn * nx, fny = fn * ny;
+			const double maxFs = (fnx * fnx + fny * fny) * (ps.tanPhi * ps.tanPhi);
+			const double fs2   = fsx * fsx + fsy * fsy;
+			if (fs2 > maxFs) {
+				const double ratio = std::sqrt(maxFs) / std::sqrt(fs2);
+				fsx *= ratio;
+				fsy *= ratio;
+			}
+			ps.fsx = fsx;
+			ps.fsy = fsy;
+			ps.nx  = nx;
+			ps.ny  = ny;
+			ps.un  = un;
+			// force on a; b gets the opposite; torques with the branch lengths r - un/2
+			const double fx = -fnx - fsx, fy = -fny - fsy;
+			const double tz = nx * fy - ny * fx;
+			fLeft[ia].fx += fx;
+			fLeft[ia].fy += fy;
+			fLeft[ia].t += (a.r - 0.5 * un) * tz;
+			fRight[ib].fx -= fx;
+			fRight[ib].fy -= fy;
+			fRight[ib].t += (b.r - 0.5 * un) * tz;
+			sum.fx += fx;
+			sum.fy += fy;
+			sum.elasticEnergy += 0.5 * (fn * fn / ps.kn + (fsx * fsx + fsy * fsy) / ps.ks);
+			++sum.contacts;
+		}
+	}
+	// pairs not met this step although they touched in the last: a disk left its layer
+	stale.clear();
+	for (const auto& kv : pairs)
+		if (kv.second.stamp != stamp) stale.push_back(kv.first);
+	for (std::uint64_t k : stale)
+		pairs.erase(k);
+	sum.lost = stale.size();
+	return sum;
+}
+
+std::vector<SeamPairState> SeamContacts::state() const
+{
+	std::vector<SeamPairState> out;
+	out.reserve(pairs.size());
+	for (const auto& kv : pairs)
+		out.push_back(kv.second.s);
+	std::sort(out.begin(), out.end(), [](const SeamPairState& a, const SeamPairState& b) {
+		return a.left != b.left ? a.left < b.left : a.right < b.right;
+	});
+	return out;
+}
+
+void SeamContacts::restore(const std::vector<SeamPairState>& s)
+{
+	pairs.clear();
+	for (const SeamPairState& p : s) {
+		Pair q;
+		q.s     = p;
+		q.stamp = stamp;
+		pairs[key(p.left, p.right)] = q;
+	}
+}
+
+} // namespace wpbc
+
+namespace wpbc {
+
+std::vector<double> lineAt(const std::vector<double>& px, const std::vector<double>& py, const std::vector<double>& y)
+{
+	if (px.empty() || px.size() != py.size()) throw std::invalid_argument("lineAt: needs at least one point and as many x as y");
+	std::vector<std::size_t> order(px.size());
+	for (std::size_t i = 0; i < order.size(); ++i) {
+		if (!std::isfinite(px[i]) || !std::isfinite(py[i])) throw std::invalid_argument("lineAt: non-finite point");
+		order[i] = i;
+	}
+	std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return py[a] < py[b]; });
+	std::vector<double> out(y.size());
+	for (std::size_t k = 0; k < y.size(); ++k) {
+		if (!std::isfinite(y[k])) throw std::invalid_argument("lineAt: non-finite height");
+		auto up = std::upper_bound(order.begin(), order.end(), y[k], [&](double v, std::size_t i) { return v < py[i]; });
+		if (up == order.begin()) out[k] = px[order.front()];
+		else if (up == order.end()) out[k] = px[order.back()];
+		else {
+			const std::size_t a = *(up - 1), b = *up;
+			const double      w = (y[k] - py[a]) / (py[b] - py[a]); // py[a] <= y < py[b]
+			out[k]              = px[a] + w * (px[b] - px[a]);
+		}
+	}
+	return out;
+}
+
+} // namespace wpbc

@@ -1,0 +1,109 @@
+// Contact coupling across the seam of a weakly periodic 2D layer, YADE-independent.
+//
+// The left and right boundary layers of a box cut from a layer of horizontal period P are coupled by
+// real contacts with each other's images: a disk a of the left layer touches the image b' of a disk b
+// of the right layer, b' = b shifted by -P along x (equivalently a' = a + P touches b). No disk moves
+// across; a pair (a, b) exists while the disks overlap across the seam, and is one contact, counted
+// once: the force on a is the contact force of a with b', the force on b is its opposite, so the
+// forces sum to zero, and each disk gets the torque it would get in the direct contact.
+//
+// The contact law is the linear Cundall-Strack law of YADE's FrictPhys family, written here for disks
+// in the x-y plane so that a pair across the seam gets the force the same pair gets in direct contact:
+//   kn = 2 ka kb / (ka + kb), ka = E_a r_a           (normal stiffness [N/m])
+//   ks = 2 sa sb / (sa + sb), sa = E_a r_a nu_a      (tangential stiffness [N/m])
+//   phi = min(phi_a, phi_b)                          (Coulomb friction angle)
+//   overlap un = r_a + r_b - |d|, d = b' - a, n = d/|d|; normal force kn un (repulsive while un >= 0);
+//   tangential force Fs: rotated with the normal by the linearised rotation Fs -= Fs x (n_old x n),
+//   then Fs -= ks * dt * (tangential part of alpha (v_b - v_a) - (r_a w_a + r_b w_b) t), with
+//   t = e_z x n and alpha = (r_a + r_b) / |d| (the non-ratcheting branch vectors), then capped at
+//   tan(phi) kn un. Force on a: -kn un n - Fs; torque on a (r_a - un/2) (n x F_a), on b
+//   (r_b - un/2) (n x F_a), both about z.
+// A pair is created the first step its disks overlap (un >= 0) and removed the first step they part
+// (un < 0); the tangential force is the pair's history, kept across calls for as long as the pair is
+// found again, whatever else changed in the layers (re-identification of the boundary).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace wpbc {
+
+struct SeamDisk {
+	std::int64_t id = 0;      // the disk's identity (body id): the key of the contact history
+	double       x = 0, y = 0; // centre [m]
+	double       vx = 0, vy = 0; // velocity [m/s]
+	double       w = 0;       // angular velocity about z [rad/s]
+	double       r = 0;       // radius [m]
+	double       young = 0;   // Young's modulus of its material [Pa]
+	double       poisson = 0; // the tangential-to-normal stiffness ratio of its material [-] (YADE's FrictMat.poisson)
+	double       frictionAngle = 0; // its material's friction angle [rad]
+};
+
+struct SeamForce {
+	double fx = 0, fy = 0, t = 0; // force [N] and torque about z [N m] on the disk
+};
+
+struct SeamPairState {
+	std::int64_t left = 0, right = 0; // ids of the left and the right disk
+	double       nx = 0, ny = 0;      // unit normal of the last step, from the left disk to the right disk's image
+	double       fsx = 0, fsy = 0;    // tangential force on the right disk's image [N] (YADE's shearForce)
+	double       kn = 0, ks = 0, tanPhi = 0; // the pair's stiffnesses [N/m] and friction, set when it was created
+	double       un = 0;              // overlap of the last step [m]
+};
+
+struct SeamSummary {
+	std::size_t contacts = 0;      // pairs in contact after this step
+	std::size_t created = 0;       // pairs created in this step
+	std::size_t lost = 0;          // pairs in contact in the last step of which a disk is no longer in a layer
+	double      fx = 0, fy = 0;    // total force on the left layer [N] (the right layer gets the opposite)
+	double      elasticEnergy = 0; // sum of kn un^2/2 + |Fs|^2/(2 ks) over the pairs [J]
+};
+
+// Pair stiffnesses of two disks as in YADE's Ip2_FrictMat_FrictMat_FrictPhys.
+void seamPairStiffness(const SeamDisk& a, const SeamDisk& b, double& kn, double& ks, double& tanPhi);
+
+// The smallest period P at which no disk of `left` overlaps an image (shifted by -P) of a disk of
+// `right`: the images of the two layers just touch. Throws std::invalid_argument if no pair of disks
+// can touch at any period (no vertical overlap between the layers) or on non-finite input.
+double touchingPeriod(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right);
+
+class SeamContacts {
+public:
+	// One step: finds the pairs of the left layer with the right layer's images (right shifted by
+	// -period along x), updates their forces, and writes the force and torque on every disk of both
+	// layers (same order as the input; vectors resized). period [m] > 0, dt [s] > 0. A disk id in both
+	// layers, a radius <= 0, a stiffness <= 0 or non-finite input throws std::invalid_argument.
+	SeamSummary step(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right, double period, double dt,
+	                 std::vector<SeamForce>& fLeft, std::vector<SeamForce>& fRight);
+
+	std::size_t size() const { return pairs.size(); }
+	void        clear() { pairs.clear(); }
+	// every pair's state (for saving a scene and for diagnosis), sorted by (left, right) id
+	std::vector<SeamPairState> state() const;
+	// restores what state() gave (replacing the current pairs)
+	void restore(const std::vector<SeamPairState>& s);
+
+private:
+	struct Pair {
+		SeamPairState s;
+		std::uint64_t stamp = 0;
+	};
+	std::unordered_map<std::uint64_t, Pair> pairs;
+	std::uint64_t                           stamp = 0;
+	std::vector<std::size_t>                orderRight; // right layer sorted by height, kept between calls
+	std::vector<std::uint64_t>              stale;
+	static std::uint64_t key(std::int64_t l, std::int64_t r) { return (std::uint64_t(std::uint32_t(l)) << 32) | std::uint32_t(r); }
+};
+
+} // namespace wpbc
+
+namespace wpbc {
+
+// x of the polyline through the points (px, py), interpolated linearly in height at each of the heights
+// y and continued flat above the highest and below the lowest point (the rule of the velocity
+// coupling's interpolation). At least one point; throws std::invalid_argument on non-finite input.
+std::vector<double> lineAt(const std::vector<double>& px, const std::vector<double>& py, const std::vector<double>& y);
+
+} // namespace wpbc
