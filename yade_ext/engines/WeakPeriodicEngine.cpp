@@ -1,7 +1,9 @@
 #include "WeakPeriodicEngine.hpp"
 
+#include <pkg/common/ElastMat.hpp>
 #include <pkg/common/Sphere.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace yade {
@@ -17,6 +19,12 @@ void WeakPeriodicEngine::checkSettings() const
 		throw std::invalid_argument("WeakPeriodicEngine.stiffness: must be finite and >= 0, got " + std::to_string(stiffness));
 	if (!std::isfinite(positionStiffness) || positionStiffness < 0 || positionStiffness > 0.25)
 		throw std::invalid_argument("WeakPeriodicEngine.positionStiffness: must be in [0, 0.25], got " + std::to_string(positionStiffness));
+	if (coupling != "velocity" && coupling != "contact" && coupling != "contact+velocity")
+		throw std::invalid_argument("WeakPeriodicEngine.coupling: must be 'velocity', 'contact' or 'contact+velocity', got '" + coupling + "'");
+	if (!std::isnan(period) && (!std::isfinite(period) || period <= 0))
+		throw std::invalid_argument("WeakPeriodicEngine.period: must be > 0 [m] or NaN (computed from the layers), got " + std::to_string(period));
+	if (!std::isnan(layerDepth) && (!std::isfinite(layerDepth) || layerDepth < 0))
+		throw std::invalid_argument("WeakPeriodicEngine.layerDepth: must be >= 0 [m] or NaN (2 largest diameters), got " + std::to_string(layerDepth));
 	if (stiffness > maxStiffness)
 		throw std::invalid_argument(
 		        "WeakPeriodicEngine.stiffness: " + std::to_string(stiffness) + " exceeds maxStiffness " + std::to_string(maxStiffness)
@@ -53,6 +61,181 @@ void WeakPeriodicEngine::fillX(const std::vector<double>& xs, wpbc::Side& side, 
 		side.v[i] = xs[i] + offset;
 }
 
+void WeakPeriodicEngine::postLoad(WeakPeriodicEngine&)
+{
+	checkSettings();
+	// a loaded scene: restore the seam contacts' history written by preSave (10 numbers per contact)
+	if (!seamHistory.empty()) {
+		std::vector<wpbc::SeamPairState> st(seamHistory.size() / 10);
+		for (size_t k = 0; k < st.size(); ++k) {
+			const Real* h = &seamHistory[10 * k];
+			st[k].left    = std::int64_t(h[0]);
+			st[k].right   = std::int64_t(h[1]);
+			st[k].nx      = double(h[2]);
+			st[k].ny      = double(h[3]);
+			st[k].fsx     = double(h[4]);
+			st[k].fsy     = double(h[5]);
+			st[k].kn      = double(h[6]);
+			st[k].ks      = double(h[7]);
+			st[k].tanPhi  = double(h[8]);
+			st[k].un      = double(h[9]);
+		}
+		seam.restore(st);
+		seamHistory.clear();
+		seamL.clear(); // rebuilt from leftLayer/rightLayer at the next step
+	}
+}
+
+void WeakPeriodicEngine::preSave(WeakPeriodicEngine&)
+{
+	seamHistory.clear();
+	for (const wpbc::SeamPairState& p : seam.state())
+		for (double v : { double(p.left), double(p.right), p.nx, p.ny, p.fsx, p.fsy, p.kn, p.ks, p.tanPhi, p.un })
+			seamHistory.push_back(v);
+}
+
+boost::python::list WeakPeriodicEngine::seamContactsPy() const
+{
+	boost::python::list out;
+	for (const wpbc::SeamPairState& p : seam.state())
+		out.append(boost::python::make_tuple(int(p.left), int(p.right), p.un, p.kn * p.un, p.fsx, p.fsy));
+	return out;
+}
+
+void WeakPeriodicEngine::layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out) const
+{
+	out.clear();
+	for (int id : ids) {
+		if (id < 0 || !scene->bodies->exists(id))
+			throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " layer id " + std::to_string(id) + " is not a body of the scene (deleted?)");
+		const shared_ptr<Body>& b = (*scene->bodies)[id];
+		const Sphere*           s = dynamic_cast<const Sphere*>(b->shape.get());
+		const FrictMat*         m = dynamic_cast<const FrictMat*>(b->material.get());
+		if (!s) throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " layer id " + std::to_string(id) + " is not a sphere");
+		if (!m)
+			throw std::invalid_argument(
+			        std::string("WeakPeriodicEngine: ") + name + " layer id " + std::to_string(id)
+			        + " has no FrictMat material (coupling 'contact' uses the FrictMat/FrictPhys contact law)");
+		wpbc::SeamDisk d;
+		d.id            = id;
+		d.r             = double(s->radius);
+		d.young         = double(m->young);
+		d.poisson       = double(m->poisson);
+		d.frictionAngle = double(m->frictionAngle);
+		out.push_back(d);
+	}
+}
+
+void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vector<int>& R)
+{
+	const int msk = layerMask ? layerMask : identifier ? identifier->mask : 0;
+	// the spheres that may join a layer, and the largest diameter among them
+	std::vector<int>    cand;
+	std::vector<double> cy;
+	double              dmax = 0;
+	for (const auto& b : *scene->bodies) {
+		if (!b || (msk && !(b->groupMask & msk))) continue;
+		const Sphere* s = dynamic_cast<const Sphere*>(b->shape.get());
+		if (!s) continue;
+		cand.push_back(int(b->getId()));
+		cy.push_back(double(b->state->pos[1]));
+		dmax = std::max(dmax, 2 * double(s->radius));
+	}
+	for (const std::vector<int>* side : { &L, &R })
+		for (int id : *side)
+			if (const Sphere* s = dynamic_cast<const Sphere*>((*scene->bodies)[id]->shape.get())) dmax = std::max(dmax, 2 * double(s->radius));
+	const double depth = std::isnan(layerDepth) ? 2 * dmax : double(layerDepth);
+	if (depth == 0) { // the sides themselves, each id once
+		auto unique = [](const std::vector<int>& ids) {
+			std::vector<int> out;
+			for (int id : ids)
+				if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
+			return out;
+		};
+		leftLayer  = unique(L);
+		rightLayer = unique(R);
+	} else {
+		auto line = [&](const std::vector<int>& ids, std::vector<double>& px, std::vector<double>& py) {
+			for (int id : ids) {
+				px.push_back(double((*scene->bodies)[id]->state->pos[0]));
+				py.push_back(double((*scene->bodies)[id]->state->pos[1]));
+			}
+		};
+		std::vector<double> lx, ly, rx, ry;
+		line(L, lx, ly);
+		line(R, rx, ry);
+		const std::vector<double> xl = wpbc::lineAt(lx, ly, cy), xr = wpbc::lineAt(rx, ry, cy);
+		std::vector<char>         inL(scene->bodies->size(), 0), inR(scene->bodies->size(), 0);
+		for (int id : L)
+			inL[size_t(id)] = 1;
+		for (int id : R)
+			inR[size_t(id)] = 1;
+		for (size_t k = 0; k < cand.size(); ++k) {
+			const double x = double((*scene->bodies)[cand[k]]->state->pos[0]);
+			if (x - xl[k] < depth) inL[size_t(cand[k])] = 1;
+			if (xr[k] - x < depth) inR[size_t(cand[k])] = 1;
+		}
+		leftLayer.clear();
+		rightLayer.clear();
+		for (size_t id = 0; id < inL.size(); ++id) {
+			if (inL[id] && inR[id])
+				throw std::invalid_argument(
+				        "WeakPeriodicEngine: body " + std::to_string(id) + " is within layerDepth (" + std::to_string(depth)
+				        + " m) of both the left and the right side: the assembly is narrower than two layers (lower layerDepth)");
+			if (inL[id]) leftLayer.push_back(int(id));
+			if (inR[id]) rightLayer.push_back(int(id));
+		}
+	}
+	layerDisks(leftLayer, "left", seamL);
+	layerDisks(rightLayer, "right", seamR);
+}
+
+void WeakPeriodicEngine::contactStep(bool sidesChanged, const std::vector<int>& L, const std::vector<int>& R)
+{
+	if (sidesChanged || leftLayer.empty() || rightLayer.empty()) buildLayers(L, R);
+	else if (seamL.size() != leftLayer.size() || seamR.size() != rightLayer.size()) { // after loading a scene
+		layerDisks(leftLayer, "left", seamL);
+		layerDisks(rightLayer, "right", seamR);
+	}
+	auto fill = [&](const std::vector<int>& ids, std::vector<wpbc::SeamDisk>& disks) {
+		for (size_t k = 0; k < ids.size(); ++k) {
+			if (!scene->bodies->exists(ids[k]))
+				throw std::invalid_argument("WeakPeriodicEngine: layer id " + std::to_string(ids[k]) + " was deleted");
+			const State& st = *(*scene->bodies)[ids[k]]->state;
+			disks[k].x      = double(st.pos[0]);
+			disks[k].y      = double(st.pos[1]);
+			disks[k].vx     = double(st.vel[0]);
+			disks[k].vy     = double(st.vel[1]);
+			disks[k].w      = double(st.angVel[2]);
+		}
+	};
+	fill(leftLayer, seamL);
+	fill(rightLayer, seamR);
+	wpbc::SeamSummary sum;
+	try {
+		if (std::isnan(period)) {
+			period = wpbc::touchingPeriod(seamL, seamR);
+			LOG_INFO("WeakPeriodicEngine: period computed from the layers (images just touching): " << period << " m");
+		}
+		sum = seam.step(seamL, seamR, double(period), double(scene->dt), seamFL, seamFR);
+	} catch (const std::invalid_argument& e) {
+		throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + e.what());
+	}
+	for (size_t k = 0; k < leftLayer.size(); ++k) {
+		scene->forces.addForce(leftLayer[k], Vector3r(seamFL[k].fx, seamFL[k].fy, 0));
+		scene->forces.addTorque(leftLayer[k], Vector3r(0, 0, seamFL[k].t));
+	}
+	for (size_t k = 0; k < rightLayer.size(); ++k) {
+		scene->forces.addForce(rightLayer[k], Vector3r(seamFR[k].fx, seamFR[k].fy, 0));
+		scene->forces.addTorque(rightLayer[k], Vector3r(0, 0, seamFR[k].t));
+	}
+	nSeamContacts = int(sum.contacts);
+	nLostContacts += long(sum.lost);
+	seamForce  = Vector3r(sum.fx, sum.fy, 0);
+	seamEnergy = sum.elasticEnergy;
+	if (scene->trackEnergy) scene->energy->add(seamEnergy, "seamElastic", seamEnergyIndex, /*reset*/ true);
+}
+
 void WeakPeriodicEngine::action()
 {
 	checkSettings();
@@ -80,23 +263,24 @@ void WeakPeriodicEngine::action()
 		msum += m;
 	const double meanMass = msum / double(massL.size() + massR.size());
 	if (!(scene->dt > 0)) throw std::runtime_error("WeakPeriodicEngine: O.dt must be > 0");
-	K = stiffness * meanMass / scene->dt;
+	K = velocityTerm() ? stiffness * meanMass / scene->dt : 0; // with contacts only, evaluated for the mismatch
 	wpbc::Evaluation ex;
 	try {
-		ex = coupling.evaluate(sideL, sideR, double(K), &forceL, &forceR);
+		ex = penalty.evaluate(sideL, sideR, double(K), &forceL, &forceR);
 	} catch (const std::invalid_argument& e) {
 		throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + e.what());
 	}
 	// a diagnostic: the term structure changes slowly, so it is refreshed when the sides change and every 100 steps
-	if (sidesChanged || scene->iter % 100 == 0) lastStabilityBound = coupling.stabilityBound(massL, massR, double(K), double(scene->dt));
+	if (!velocityTerm()) lastStabilityBound = 0;
+	else if (sidesChanged || scene->iter % 100 == 0) lastStabilityBound = penalty.stabilityBound(massL, massR, double(K), double(scene->dt));
 	work               = ex.work;
 	mismatch           = ex.mismatch;
-	if (vertical) {
+	if (vertical && velocityTerm()) {
 		for (size_t i = 0; i < L.size(); ++i)
 			sideL.v[i] = double((*scene->bodies)[L[i]]->state->vel[1]);
 		for (size_t i = 0; i < R.size(); ++i)
 			sideR.v[i] = double((*scene->bodies)[R[i]]->state->vel[1]);
-		work += coupling.reevaluate(sideL, sideR, double(K), &forceLy, &forceRy).work;
+		work += penalty.reevaluate(sideL, sideR, double(K), &forceLy, &forceRy).work;
 	}
 	// Width between the boundary lines: with x positions as the coupled quantity, the residuals are
 	// r = -w on the left terms and r = +w on the right terms, so w = (mean r_right - mean r_left) / 2.
@@ -104,7 +288,7 @@ void WeakPeriodicEngine::action()
 	// like a cell of fixed width, not a spring per particle (which would fight every rough boundary).
 	fillX(xL, sideL, 0.);
 	fillX(xR, sideR, 0.);
-	const wpbc::Evaluation ep = coupling.reevaluate(sideL, sideR, 0., nullptr, nullptr);
+	const wpbc::Evaluation ep = penalty.reevaluate(sideL, sideR, 0., nullptr, nullptr);
 	width                     = 0.5 * (ep.meanResidualRight - ep.meanResidualLeft);
 	springEnergy              = 0;
 	const bool springOn       = positionStiffness > 0;
@@ -116,7 +300,7 @@ void WeakPeriodicEngine::action()
 			targetWidth += width - lastWidth;
 		const double kSpring = double(positionStiffness) * msum / double(scene->dt * scene->dt);
 		const double err     = double(width - targetWidth);
-		coupling.weightedGradient(-0.5 / double(L.size()), 0.5 / double(R.size()), forceLp, forceRp); // dw/dx
+		penalty.weightedGradient(-0.5 / double(L.size()), 0.5 / double(R.size()), forceLp, forceRp); // dw/dx
 		for (double& f : forceLp)
 			f *= -kSpring * err;
 		for (double& f : forceRp)
@@ -124,24 +308,25 @@ void WeakPeriodicEngine::action()
 		springEnergy = 0.5 * kSpring * err * err;
 		if (scene->trackEnergy) scene->energy->add(springEnergy, "weakPeriodicSpring", springEnergyIndex, /*reset*/ true);
 	}
+	if (contactTerm()) contactStep(sidesChanged, L, R);
 	if (sidesChanged) {
 		lastLeft  = L;
 		lastRight = R;
 	}
 	lastWidth = width;
 	for (size_t i = 0; i < L.size(); ++i)
-		scene->forces.addForce(L[i], Vector3r(forceL[i] + (springOn ? forceLp[i] : 0.), vertical ? forceLy[i] : 0., 0.));
+		scene->forces.addForce(L[i], Vector3r(forceL[i] + (springOn ? forceLp[i] : 0.), vertical && velocityTerm() ? forceLy[i] : 0., 0.));
 	for (size_t i = 0; i < R.size(); ++i)
-		scene->forces.addForce(R[i], Vector3r(forceR[i] + (springOn ? forceRp[i] : 0.), vertical ? forceRy[i] : 0., 0.));
+		scene->forces.addForce(R[i], Vector3r(forceR[i] + (springOn ? forceRp[i] : 0.), vertical && velocityTerm() ? forceRy[i] : 0., 0.));
 	nLeft           = int(L.size());
 	nRight          = int(R.size());
 	// Energy the coupling forces remove over this step under YADE's leapfrog update v' = v + F dt / m:
 	// -sum F.(v + v')/2 dt = 2 W dt - sum F^2 dt^2 / (2 m) (exact when they are the only forces).
 	double f2m = 0;
 	for (size_t i = 0; i < L.size(); ++i)
-		f2m += (forceL[i] * forceL[i] + (vertical ? forceLy[i] * forceLy[i] : 0.)) / massL[i];
+		f2m += (forceL[i] * forceL[i] + (vertical && velocityTerm() ? forceLy[i] * forceLy[i] : 0.)) / massL[i];
 	for (size_t i = 0; i < R.size(); ++i)
-		f2m += (forceR[i] * forceR[i] + (vertical ? forceRy[i] * forceRy[i] : 0.)) / massR[i];
+		f2m += (forceR[i] * forceR[i] + (vertical && velocityTerm() ? forceRy[i] * forceRy[i] : 0.)) / massR[i];
 	dissipatedPower = 2 * work - 0.5 * f2m * double(scene->dt);
 	dissipatedEnergy += dissipatedPower * scene->dt;
 	if (scene->trackEnergy) scene->energy->add(dissipatedPower * scene->dt, "weakPeriodic", energyIndex, /*reset*/ false);

@@ -4,6 +4,7 @@
 #include <core/GlobalEngine.hpp>
 #include <core/Scene.hpp>
 
+#include "../core/seam_contact.hpp"
 #include "../core/weak_periodic.hpp"
 #include "BoundaryIdentifier.hpp"
 
@@ -11,19 +12,32 @@ namespace yade {
 
 class WeakPeriodicEngine : public GlobalEngine {
 	// per-step buffers, reused (no allocation once the boundary has stopped growing)
-	wpbc::Coupling      coupling;
+	wpbc::Coupling      penalty; // the velocity coupling of eq. (7)
 	wpbc::Side          sideL, sideR;
 	std::vector<double> massL, massR, forceL, forceR, forceLy, forceRy, forceLp, forceRp;
-	int                 energyIndex = -1, springEnergyIndex = -1;
+	int                 energyIndex = -1, springEnergyIndex = -1, seamEnergyIndex = -1;
 	std::vector<double> xL, xR; // x positions gathered with the rest
 	void                fillX(const std::vector<double>& xs, wpbc::Side& side, double offset);
 	bool                warnedUnstable = false;
 	void gatherSide(const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, std::vector<double>& xs, bool checkShapes);
+	// contact coupling across the seam
+	wpbc::SeamContacts          seam;
+	std::vector<wpbc::SeamDisk> seamL, seamR; // the layers' disks (materials cached when the layers are built)
+	std::vector<wpbc::SeamForce> seamFL, seamFR;
+	bool                        seamRestored = false;
+	void                        buildLayers(const std::vector<int>& L, const std::vector<int>& R);
+	void                        layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out) const;
+	void                        contactStep(bool sidesChanged, const std::vector<int>& L, const std::vector<int>& R);
+	bool                        velocityTerm() const { return coupling != "contact"; }
+	bool                        contactTerm() const { return coupling != "velocity"; }
+	boost::python::list         seamContactsPy() const;
 
 public:
 	void action() override;
 	void checkSettings() const;
-	void postLoad(WeakPeriodicEngine&) { checkSettings(); }
+	void postLoad(WeakPeriodicEngine&);
+	void preSave(WeakPeriodicEngine&);
+	void postSave(WeakPeriodicEngine&) { seamHistory.clear(); }
 	DECLARE_LOGGER;
 
 	// clang-format off
@@ -47,7 +61,17 @@ public:
 		"studies/weak_periodic_stability.py, results in studies/results/weak-periodic-stability.csv) the largest stable "
 		"stiffness was 0.30 to 0.40, 0.30 in the worst case; values above :yref:`maxStiffness` (0.25) are rejected, and "
 		"the default 0.05 keeps a factor 6 from the worst measured limit while damping a left/right mismatch within "
-		"a few tens of steps.",
+		"a few tens of steps.\n\n"
+		"Contact coupling (:yref:`coupling` ``'contact'``): the velocity penalty cannot carry a static stress (it is a drag that vanishes in "
+		"slow steady flow), so this law couples the sides by real contacts instead. Each disk of the left boundary layer interacts with the "
+		"images of the right layer's disks, shifted by -:yref:`period` along x, and touches them through the scene's kind of contact: "
+		"the linear Cundall-Strack law of FrictMat/FrictPhys (normal stiffness 2 ka kb/(ka + kb), ka = E r; tangential stiffness from "
+		"the materials' poisson the same way; friction angle the smaller one; tangential force history per pair, kept across "
+		"re-identification for the pairs that persist). Each pair is one contact, counted once, its force equal and opposite on the "
+		"two real disks (the forces sum to zero); torques as in the direct contact. No particle moves across: the seam is a material "
+		"line that tilts with the layer, the images stay offset horizontally. The layers are the sides plus the disks within "
+		":yref:`layerDepth` of them. In this mode :yref:`stiffness` and the position term act only with ``'contact+velocity'`` / "
+		":yref:`positionStiffness` > 0; :yref:`mismatch` and :yref:`width` are measured in every mode.",
 		((shared_ptr<BoundaryIdentifier>, identifier, , , "BoundaryIdentifier whose ``left`` and ``right`` segments are coupled (None: use :yref:`leftIds`, :yref:`rightIds`)."))
 		((std::vector<int>, leftIds, , , "Ids of the left boundary particles, used when :yref:`identifier` is None."))
 		((std::vector<int>, rightIds, , , "Ids of the right boundary particles, used when :yref:`identifier` is None."))
@@ -68,11 +92,23 @@ public:
 		((int, nRight, 0, Attr::readonly, "Right particles coupled in the last step [-]."))
 		((long, nUnstableSteps, 0, Attr::readonly, "Steps in which :yref:`lastStabilityBound` exceeded 2 [-]."))
 		((long, nKeptSides, 0, Attr::readonly, "Steps in which the identifier's left or right segment had fewer than 2 particles and the sides of the previous step were used instead [-]."))
+		((std::string, coupling, "velocity", Attr::triggerPostLoad, "Coupling law across the seam: ``'velocity'`` (the paper's eq. 7, the default), ``'contact'`` (contacts with the opposite layer's images, see the class doc) or ``'contact+velocity'`` (both: the velocity penalty then acts as a damping of the left/right mismatch)."))
+		((Real, period, NaN, Attr::triggerPostLoad, "Horizontal period of the images [m] (``coupling`` with contacts): a disk of the right layer has its image at x - period next to the left side. For a box cut from a periodic packing, the cell width. NaN: computed at the first step from the layers so that the images just touch (the smallest period without overlap), and stored here."))
+		((Real, layerDepth, NaN, Attr::triggerPostLoad, "Depth of the boundary layers that get images [m], measured horizontally inward from each side's line (the side's particles, interpolated by height). A disk can touch an image only where the image's centre is within r_a + r_b <= the largest diameter d_max of its own centre, and the images lie outside the opposite line, so the layer must reach d_max past the line's deepest dent: the default (NaN) is 2 d_max of the spheres considered. With 0 the layers are the sides themselves. Layers are rebuilt whenever the sides change; a contact dropped because one of its disks left a layer while touching is counted in :yref:`nLostContacts` (0 means the layer was deep enough)."))
+		((int, layerMask, 0, , "Spheres that may belong to a layer: ``groupMask & layerMask`` (0: the identifier's mask if there is an identifier and it has one, otherwise every sphere) [-]."))
+		((std::vector<int>, leftLayer, , Attr::readonly, "Ids of the left boundary layer coupled by contacts (the left side and the disks within :yref:`layerDepth` of it)."))
+		((std::vector<int>, rightLayer, , Attr::readonly, "Ids of the right boundary layer coupled by contacts."))
+		((int, nSeamContacts, 0, Attr::readonly, "Contacts across the seam in the last step [-]."))
+		((long, nLostContacts, 0, Attr::readonly, "Cumulative number of seam contacts dropped while touching because a disk left its layer [-]; stays 0 when :yref:`layerDepth` is deep enough."))
+		((Vector3r, seamForce, Vector3r::Zero(), Attr::readonly, "Total force of the seam contacts on the left layer in the last step [N]; the right layer gets the opposite."))
+		((Real, seamEnergy, 0, Attr::readonly, "Elastic energy stored in the seam contacts, last step [J]: sum of kn un^2/2 + |Fs|^2/(2 ks)."))
+		((std::vector<Real>, seamHistory, , Attr::hidden, "The seam contacts' state, flattened (left id, right id, normal x, y, tangential force x, y, kn, ks, tan(phi), overlap per contact), written when the scene is saved so that a resumed run keeps each contact's history."))
 		((std::vector<int>, lastLeft, , Attr::hidden, "Left ids of the previous step (a change re-bases targetWidth); saved so that a resumed run continues exactly."))
 		((std::vector<int>, lastRight, , Attr::hidden, "Right ids of the previous step."))
 		((Real, lastWidth, NaN, Attr::hidden, "Width of the previous step [m]."))
 		, /*ctor*/
 		, /*py*/
+		.def("seamContacts", &WeakPeriodicEngine::seamContactsPy, "The seam contacts after the last step, a list of tuples (left id, right id, overlap [m], normal force [N], tangential force x [N], y [N]) sorted by ids; the tangential force is the one on the right disk's image (YADE's FrictPhys.shearForce convention).")
 	);
 	// clang-format on
 };

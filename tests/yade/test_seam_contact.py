@@ -1,0 +1,113 @@
+"""WeakPeriodicEngine with coupling='contact': pairs across the seam against YADE's own contacts."""
+import math
+
+import pytest
+from yade import O, utils
+from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom,
+                          Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator,
+                          FrictMat, WeakPeriodicEngine)
+
+PERIOD = 0.05  # [m]
+
+
+def _loop(extra=()):
+    O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
+                 InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
+                                 [Law2_ScGeom_FrictPhys_CundallStrack()])] + list(extra) + \
+                [NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+
+
+def _pair(shift, mats):
+    """Two disks on a colliding course (sliding and spinning): the second is placed `shift` [m] to the
+    right of where it touches the first directly."""
+    a = utils.sphere((0.0, 0.0, 0), 1e-3, material=mats[0])
+    b = utils.sphere((1.9e-3 + shift, 4e-4, 0), 1.3e-3, material=mats[1])
+    for body, v, w in ((a, (0.2, 0.05, 0), 30.0), (b, (-0.15, -0.1, 0), -50.0)):
+        body.state.blockedDOFs = 'zXY'
+        body.state.vel = v
+        body.state.angVel = (0, 0, w)
+    return O.bodies.append(a), O.bodies.append(b)
+
+
+def _materials():
+    return [O.materials.append(FrictMat(young=1e8, poisson=0.3, density=2600, frictionAngle=math.atan(0.5))),
+            O.materials.append(FrictMat(young=3e8, poisson=0.2, density=2600, frictionAngle=math.atan(0.3)))]
+
+
+def _trajectory(steps, across):
+    O.reset()
+    mats = _materials()
+    ia, ib = _pair(PERIOD if across else 0.0, mats)
+    # a side needs two disks (the mismatch is measured by height): one more far away on each
+    fa, fb = (O.bodies.append(utils.sphere((x, 0.1, 0), 1e-3, material=mats[0], fixed=True)) for x in (0.0, PERIOD + 0.01))
+    wp = WeakPeriodicEngine(coupling='contact', leftIds=[ia, fa], rightIds=[ib, fb], period=PERIOD, layerDepth=0)
+    _loop([wp] if across else [])
+    O.dt = 2e-7
+    out = []
+    for _ in range(steps):
+        O.step()
+        out.append([O.bodies[i].state.pos[k] - (PERIOD if across and i == ib and k == 0 else 0) for i in (ia, ib) for k in (0, 1)]
+                   + [O.bodies[i].state.vel[k] for i in (ia, ib) for k in (0, 1)] + [O.bodies[i].state.angVel[2] for i in (ia, ib)])
+    return out, wp
+
+
+def test_a_pair_across_the_seam_moves_exactly_as_the_same_pair_in_direct_contact():
+    # approach, load, slide at the Coulomb limit, unload, part: YADE's own contact against the seam contact
+    direct, _ = _trajectory(1500, across=False)
+    seam, wp = _trajectory(1500, across=True)
+    assert wp.nLostContacts == 0
+    touched = False
+    for k, (d, s) in enumerate(zip(direct, seam)):
+        for a, b in zip(d, s):
+            assert b == pytest.approx(a, rel=1e-9, abs=1e-12), 'step %d' % k
+        touched = touched or abs(d[4] - 0.2) > 1e-3
+    assert touched  # the pair did collide
+    assert len(O.interactions) == 0 or all(not i.isReal for i in O.interactions)  # no YADE contact across
+
+
+def test_seam_forces_sum_to_zero_and_leave_the_layers_momentum_unchanged():
+    mats = _materials()
+    ids = []
+    for k in range(8):  # a left column and a right column that overlaps its images across the seam
+        for x, mat in ((0.0, mats[0]), (PERIOD + 1.8e-3, mats[1])):
+            b = utils.sphere((x + 1e-4 * (k % 3), 2.1e-3 * k, 0), 1e-3, material=mat)
+            b.state.blockedDOFs = 'zXY'
+            b.state.vel = (0.01 * (k % 2), 0.02 * (k % 3 - 1), 0)
+            ids.append(O.bodies.append(b))
+    left, right = ids[0::2], ids[1::2]
+    wp = WeakPeriodicEngine(coupling='contact', leftIds=left, rightIds=right, period=PERIOD, layerDepth=0)
+    O.engines = [ForceResetter(), wp, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    O.dt = 1e-7
+    O.step()
+    assert wp.nSeamContacts >= 8
+    f = [O.forces.f(i) for i in ids]
+    scale = sum(v.norm() for v in f)
+    assert scale > 0
+    assert sum(v[0] for v in f) == pytest.approx(0, abs=1e-12 * scale)
+    assert sum(v[1] for v in f) == pytest.approx(0, abs=1e-12 * scale)
+    assert wp.seamForce[0] == pytest.approx(sum(O.forces.f(i)[0] for i in left), rel=1e-12)
+    assert wp.seamForce[0] < 0  # the left column is pushed away from the right column's images
+    assert len(wp.seamContacts()) == wp.nSeamContacts
+    assert wp.work == 0 and wp.K == 0  # no velocity penalty with 'contact' alone
+
+
+def test_contact_coupling_options_are_checked():
+    with pytest.raises(ValueError, match='coupling'):
+        WeakPeriodicEngine(coupling='springs')
+    with pytest.raises(ValueError, match='period'):
+        WeakPeriodicEngine(coupling='contact', period=-1.0)
+    with pytest.raises(ValueError, match='layerDepth'):
+        WeakPeriodicEngine(coupling='contact', layerDepth=-1.0)
+
+
+def test_period_is_computed_so_that_the_images_just_touch():
+    mats = _materials()
+    left = [O.bodies.append(utils.sphere((0, 2e-3 * k, 0), 1e-3, material=mats[0])) for k in range(5)]
+    right = [O.bodies.append(utils.sphere((0.03, 2e-3 * k + 1e-3, 0), 1e-3, material=mats[0])) for k in range(5)]
+    wp = WeakPeriodicEngine(coupling='contact', leftIds=left, rightIds=right, layerDepth=0)
+    O.engines = [ForceResetter(), wp, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    O.dt = 1e-7
+    O.step()
+    # neighbours 1 mm apart in height with radii 1 mm: the images touch at dx = sqrt(2^2 - 1) mm
+    assert wp.period == pytest.approx(0.03 + math.sqrt(3) * 1e-3, rel=1e-12)
+    assert wp.seamEnergy < 1e-18
