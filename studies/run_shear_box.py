@@ -18,22 +18,33 @@ Parameters (defaults in readParamsFromTable below):
   friction, damping (NewtonIntegrator), layerDepthInRadii (depth of the driven layers / mean radius)
   iterPeriod        re-identification period [steps]; toleranceInRadii: neighbourTolerance / mean radius;
   method, fallback  BoundaryIdentifier's (fallback '' or none: no secondary method)
-  stiffness, positionStiffness, vertical   WeakPeriodicEngine's (positionStiffness 0: the paper's velocity-only
-                    coupling; vertical 1, the default here: also couple vy, see README for why)
+  coupling          WeakPeriodicEngine.coupling: contact (the default: contacts with the opposite layer's images,
+                    period = the compaction cell's width), velocity (the paper's eq. 7) or contact+velocity
+  stiffness, positionStiffness, vertical   WeakPeriodicEngine's velocity coupling (positionStiffness 0: the paper's
+                    velocity-only coupling; vertical 1, the default here: also couple vy, see README for why);
+                    with coupling=contact only `stiffness` matters, and only in contact+velocity
   sideKick          test aid: after the first identification the right side's disks get vx += sideKick * V,
                     a left/right mismatch that the weak periodic coupling must remove (0: off)
   records           number of output frames; variant: a free label that studies/compare_shear.py groups by
+  packing           '' (compact nParticles disks in YADE's periodic cell) or FILE.csv: start from a packing of your own
+                    (columns x, y, r in metres; at least 50 disks, 2D, finite): the driven layers are cut from its
+                    top and bottom, its sides are coupled with the period at which its side images just touch
+                    (setup weakPeriodic or walls; nParticles, seed, polydispersity are then unused)
 
 Writes tidy CSV (pandas reads them; comment lines start with '#'):
   series.csv    one row per frame: strain, stresses [Pa] (thickness t = nominal mean diameter), stressRatio,
                 height (between the driven layers' mean lines; cell: cell height) [m], dilatancy (height/height0 - 1),
-                width [m] (weakPeriodic: WeakPeriodicEngine.width; walls: wall gap; cell: cell width),
-                solidFraction (covered fraction of the central window, half the width by half the height),
+                width [m] (weakPeriodic: the images' period with contacts, else WeakPeriodicEngine.width; walls: wall
+                gap; cell: cell width),
+                solidFraction (covered fraction of the central half of the height, over the layer's width),
                 meanSpin, rmsSpin [rad/s] (free disks), kineticEnergy [J] (free disks, box frame), nDisks (free
                 disks present), nLost (free disks outside the layer), weak-periodic work [W], mismatch [m/s] and
                 mismatch/V (RMS over the coupled disks, WeakPeriodicEngine.mismatch), sideDifferenceOverV (mean vx of
                 the left side minus that of the right side, over V), boundary status/method/fallback/failure counts (NaN/empty where a set-up has none),
-                nVortices and vortexDiameter (mean, in mean diameters)
+                nVortices and vortexDiameter (mean, in mean diameters), nSeamContacts, nLostContacts (cumulative) and
+                seamForceX/Y [N] (the seam contacts' total force on the left layer; 0/NaN without contacts).
+                Positions x are in the material's frame in the weak box (shear_box.material_frame: each height band
+                shifted back to the centre) and deskewed in the cell, so windows and nLost refer to a rectangle
   profile.csv   one row per frame and height bin: mean horizontal velocity [m/s] and over V
   vortices.csv  one row per vortex per frame: centre [m], diameter [m] and over the mean diameter, sign
   sides.csv     weakPeriodic only: one row per frame and height bin: mean vx / V of the left and of the right
@@ -63,7 +74,7 @@ import vortices
 
 readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, polydispersity=0.3, young=1e8, density=2600.0, strain=1.0, inertial=1e-2, pressure=1e5,
                     normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
-                    iterPeriod=100, method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100,
+                    iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='',
                     noTableOk=True)
 import yade.params.table as P  # noqa: E402
 cli.apply_overrides(P, sys.argv[2:])
@@ -84,18 +95,30 @@ if P.method not in ('mostRight', 'smallestDeviation') or P.fallback not in ('', 
         or P.fallback == P.method:
     raise ValueError("method must be mostRight or smallestDeviation and fallback none or the other one, got %r, %r"
                      % (P.method, P.fallback))
+if P.coupling not in shear_box.COUPLINGS:
+    raise ValueError('coupling must be one of %s, got %r' % (', '.join(shear_box.COUPLINGS), P.coupling))
 if P.sideKick and P.setup != 'weakPeriodic':
     raise ValueError('sideKick needs setup=weakPeriodic')
+if P.packing:
+    if P.setup == 'periodicCell':
+        raise ValueError('packing=FILE needs setup=weakPeriodic or walls: a packing of its own is not periodic in height')
+    shear_box.read_packing(P.packing)  # a packing that cannot be used fails here, before anything runs
 
 out = cli.output_folder(sys.argv, 'shear-box', O.tags)
 t_start = time.time()
 radius = 1e-3
-print('shear-box [%s]: compacting %d disks to %.3g Pa ...' % (P.setup, P.nParticles, P.pressure), flush=True)
-comp = shear_box.compact_periodic(P.nParticles, radius=radius, rel_fuzz=P.polydispersity, seed=P.seed, young=P.young,
-                                  density=P.density, pressure=P.pressure, friction=P.friction)
+if P.packing:
+    comp = shear_box.load_packing(P.packing, young=P.young, friction=P.friction, density=P.density)
+    print('shear-box [%s]: %d disks from %s, period %.6g m (the images just touch), solid fraction %.4f'
+          % (P.setup, len(comp['ids']), P.packing, comp['width'], comp['solidFraction']), flush=True)
+else:
+    print('shear-box [%s]: compacting %d disks to %.3g Pa ...' % (P.setup, P.nParticles, P.pressure), flush=True)
+    comp = shear_box.compact_periodic(P.nParticles, radius=radius, rel_fuzz=P.polydispersity, seed=P.seed, young=P.young,
+                                      density=P.density, pressure=P.pressure, friction=P.friction)
+    print('shear-box [%s]: compacted in %.1f s: p = %.4g Pa, solid fraction %.4f, %d steps'
+          % (P.setup, time.time() - t_start, comp['pressure'], comp['solidFraction'], comp['iters']), flush=True)
 ids = comp['ids']
-print('shear-box [%s]: compacted in %.1f s: p = %.4g Pa, solid fraction %.4f, %d steps'
-      % (P.setup, time.time() - t_start, comp['pressure'], comp['solidFraction'], comp['iters']), flush=True)
+P.nParticles = len(ids)
 rmean = sum(O.bodies[i].shape.radius for i in ids) / len(ids)
 dmean = 2 * rmean
 density = O.materials[0].density
@@ -105,7 +128,8 @@ d = shear_box.build(P.setup, ids, comp, gamma_dot, layer_depth=P.layerDepthInRad
                     normal_stress=P.pressure if P.normalControl == 'servo' else None, servo_gain=P.servoGain, servo_period=P.servoPeriod,
                     tolerance=P.toleranceInRadii * rmean, iter_period=P.iterPeriod, method=P.method,
                     fallback='' if P.fallback in ('', 'none') else P.fallback, stiffness=P.stiffness,
-                    position_stiffness=P.positionStiffness, damping=P.damping, vertical=bool(P.vertical))
+                    position_stiffness=P.positionStiffness, damping=P.damping, vertical=bool(P.vertical),
+                    coupling=P.coupling)
 velocity = d.velocity
 weak = P.setup == 'weakPeriodic'
 bi = shear_box.engine('boundary') if weak else None
@@ -126,11 +150,9 @@ def record():
     tau, sigma = d.stresses()
     x, y, r, vx, vy, m = shear_box.free_state()
     spins = np.array([O.bodies[i].state.angVel[2] for i in d.free])
-    xc = d.xc if not weak else float(np.median(x))  # the layer's centre; escaped disks do not move it
-    cell = P.setup == 'periodicCell'
-    phi = shear_box.solid_fraction(x, y, r, xc - width / 4, xc + width / 4, height / 4, 3 * height / 4,
-                                   period=width if cell else None, skew=O.cell.hSize[0, 1] / height if cell else 0.0)
-    lost = int(np.sum((y < -dmean) | (y > height + dmean) | (np.abs(x - d.xc) > width)))
+    xc = d.xc  # free_state's x: the material's frame in the weak box, deskewed in the cell
+    phi = shear_box.band_solid_fraction(y, r, height / 4, 3 * height / 4, width)
+    lost = int(np.sum((y < -dmean) | (y > height + dmean) | (np.abs(x - xc) > width)))
     gamma = d.strain()
     row = dict(iter=O.iter, time=O.time, strain=gamma, shearStress=tau, normalStress=sigma,
                stressRatio=tau / sigma if sigma else NAN, height=height, dilatancy=height / d.height0 - 1, width=width,
@@ -139,9 +161,9 @@ def record():
                layerWraps=d.wraps)
     if weak:
         counts = bi.failureCounts
-        v_left = float(np.mean([O.bodies[i].state.vel[0] for i in wp.leftIds])) if len(wp.leftIds) else NAN
-        v_right = float(np.mean([O.bodies[i].state.vel[0] for i in wp.rightIds])) if len(wp.rightIds) else NAN
-        for side, sid in (('left', wp.leftIds), ('right', wp.rightIds)):  # side velocity by height bin
+        v_left = float(np.mean([O.bodies[i].state.vel[0] for i in bi.left])) if len(bi.left) else NAN
+        v_right = float(np.mean([O.bodies[i].state.vel[0] for i in bi.right])) if len(bi.right) else NAN
+        for side, sid in (('left', bi.left), ('right', bi.right)):  # side velocity by height bin
             for i in sid:
                 s_ = O.bodies[i].state
                 b_ = int((s_.pos[1] - yb) / height * NBINS)
@@ -158,10 +180,13 @@ def record():
         row.update(work=wp.work, mismatch=wp.mismatch, mismatchOverV=wp.mismatch / velocity,
                    sideDifferenceOverV=(v_left - v_right) / velocity, nLeft=wp.nLeft,
                    nRight=wp.nRight, boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,
-                   nFallback=bi.nFallback, primaryFailures=bi.nIdentify - counts['ok'], keptPrevious=int(bi.keptPrevious))
+                   nFallback=bi.nFallback, primaryFailures=bi.nIdentify - counts['ok'], keptPrevious=int(bi.keptPrevious),
+                   nSeamContacts=wp.nSeamContacts, nLostContacts=wp.nLostContacts, seamForceX=wp.seamForce[0],
+                   seamForceY=wp.seamForce[1])
     else:
         row.update(work=NAN, mismatch=NAN, mismatchOverV=NAN, sideDifferenceOverV=NAN, nLeft=0, nRight=0, boundaryStatus='', usedMethod='',
-                   nIdentify=0, nFallback=0, primaryFailures=0, keptPrevious=0)
+                   nIdentify=0, nFallback=0, primaryFailures=0, keptPrevious=0, nSeamContacts=0, nLostContacts=0,
+                   seamForceX=NAN, seamForceY=NAN)
     # vortices of the fluctuating field on a grid of about 2 mean diameters, inside the layer
     inside = (y > 0) & (y < height)
     if not (np.isfinite(x).all() and np.isfinite(vx).all() and 0 < width < 2 * d.width and 0 < height < 2 * d.height0):
@@ -191,7 +216,7 @@ def record():
 globals()['record'] = record
 if P.sideKick:
     O.step()  # the first identification finds the sides
-    for i in wp.rightIds:
+    for i in bi.right:
         O.bodies[i].state.vel += __import__('yade').Vector3(P.sideKick * velocity, 0, 0)
 O.engines = O.engines + [PyRunner(command='record()', iterPeriod=record_every, label='recorder')]
 print('shear-box [%s]: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
@@ -220,11 +245,13 @@ if weak:
     write_csv(os.path.join(out, 'sides.csv'), side_profile, head)
 write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head,
           keys=['iter', 'strain', 'vortex', 'x', 'y', 'diameter', 'diameterOverD', 'cells', 'sign'])
-write_csv(os.path.join(out, 'events.csv'), d.events, head,
+write_csv(os.path.join(out, 'events.csv'), d.events(), head,
           keys=['iter', 'strain', 'primaryStatus', 'status', 'usedMethod', 'action', 'keptPrevious'])
 roles = {'drivenTop': list(d.top), 'drivenBottom': list(d.bottom)}  # with the layers' images
 if weak:
-    roles.update(weakLeft=list(wp.leftIds), weakRight=list(wp.rightIds))
+    roles.update(weakLeft=list(bi.left), weakRight=list(bi.right))
+    if P.coupling != 'velocity':
+        roles.update(seamLeft=list(wp.leftLayer), seamRight=list(wp.rightLayer))
 snapshots.write(out, d.free + roles['drivenTop'] + roles['drivenBottom'], {'final': bi} if weak else {},
                 extra_roles={'final': roles})
 

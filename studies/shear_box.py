@@ -2,8 +2,9 @@
 
 Set-ups (the `setup` argument of `build`):
   weakPeriodic  the paper's box: the driven top and bottom boundary layers impose the shear, the left and
-                right sides of the contour that BoundaryIdentifier re-identifies every iterPeriod steps are
-                coupled by WeakPeriodicEngine;
+                right sides of the contour that BoundaryIdentifier re-identifies every iterPeriod steps
+                (segmentMode 'drivenLayers') are coupled by WeakPeriodicEngine, by the paper's velocity
+                penalty (coupling 'velocity') or by contacts with the opposite layer's images ('contact');
   periodicCell  reference (a): YADE's periodic cell sheared through O.cell.velGrad (flipFlippable on), the
                 ground truth for periodicity;
   walls         reference (b): the same box with plain rigid side walls (the naive alternative).
@@ -11,10 +12,12 @@ Set-ups (the `setup` argument of `build`):
 Driven layers. After compaction in the periodic cell, the disks whose centres lie within `layerDepth`
 of the cell's top (bottom) edge form the top (bottom) boundary layer. They move rigidly: top at +V,
 bottom at -V. Each layer is an x-periodic chain (it was cut from a periodic packing), so it is extended
-by its own image to twice the box width (half a width of overhang on each side) and re-wrapped modulo
-2 x width far outside the box: the box can then be sheared to any strain without the driven layers
-running out. Only these kinematic disks are re-wrapped; no free disk ever crosses from one side to the
-other. The top layer's vertical motion is fixed or servo-controlled to a constant normal stress.
+by its own image to twice the box width (half a width of overhang on each side). In the weak-periodic
+box the free material is a parallelogram whose top and bottom rows move with the layers, so the
+layers' overhang stays where the material is at any strain; between rigid walls the material stays
+put, and the layers are re-wrapped modulo 2 x width far outside the box instead. Only these kinematic
+disks are ever re-wrapped; no free disk crosses from one side to the other. The top layer's vertical
+motion is fixed or servo-controlled to a constant normal stress.
 
 Library (run under YADE: scripts/yade-ext). The study driver is studies/run_shear_box.py.
 Units SI: lengths [m], stresses [Pa], velocities [m/s], times [s]. Masses are YADE's (spheres, not
@@ -22,6 +25,7 @@ disks). Stresses are per unit area of the x-y plane divided by a thickness t = n
 ratios and solid fractions do not depend on t.
 """
 import math
+import os
 import sys
 
 import numpy as np
@@ -34,7 +38,11 @@ from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
 FREE_DOFS = 'zXY'       # 2D: no z translation, no rotation about x or y
 DRIVEN_DOFS = 'xyzXYZ'  # driven disks: velocity imposed, no rotation (a rough, rigid boundary layer)
 SETUPS = ('weakPeriodic', 'periodicCell', 'walls')
-FREE_MASK, LID_MASK, WALL_MASK, IDENTIFY_MASK = 5, 1, 4, 4  # groupMask bits: 1 free-lid, 4 free-wall and identified
+COUPLINGS = ('velocity', 'contact', 'contact+velocity')
+# groupMask bits: 1 free-driven, 4 free-wall and identified, 8 the top layer, 16 the bottom layer
+# (BoundaryIdentifier tells the two driven layers apart by them)
+FREE_MASK, WALL_MASK, IDENTIFY_MASK, TOP_BIT, BOTTOM_BIT = 5, 4, 4, 8, 16
+TOP_MASK, BOTTOM_MASK = 1 | TOP_BIT, 1 | BOTTOM_BIT
 
 
 def stop_after_this_step():
@@ -149,6 +157,78 @@ def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, fricti
     return dict(ids=ids, pressure=mean_pressure(), solidFraction=solid, width=w, height=h, iters=iters, thickness=thickness)
 
 
+def read_packing(path, min_disks=50):
+    """A user's 2D packing from a CSV file with columns x, y, r [m] (more columns are ignored; a z column,
+    if present, must be constant). Returns numpy arrays x, y, r. ValueError, naming the problem, for a
+    missing file or column, fewer than min_disks disks, non-finite values, radii <= 0 or a 3D packing."""
+    import csv
+    try:
+        with open(path, newline='') as f:
+            rows = list(csv.DictReader(line for line in f if not line.lstrip().startswith('#')))
+    except OSError as e:
+        raise ValueError('packing %s: cannot be read (%s)' % (path, e.strerror))
+    if not rows or not {'x', 'y', 'r'} <= set(rows[0]):
+        raise ValueError('packing %s: needs the columns x, y, r (metres), got %s'
+                         % (path, ', '.join(rows[0]) if rows else 'no rows'))
+    try:
+        cols = {k: np.array([float(row[k]) for row in rows]) for k in ('x', 'y', 'r') + (('z',) if 'z' in rows[0] else ())}
+    except (TypeError, ValueError):
+        raise ValueError('packing %s: a value of x, y, r or z is not a number' % path)
+    if len(rows) < min_disks:
+        raise ValueError('packing %s: %d disks, at least %d are needed for a box with driven layers and sides'
+                         % (path, len(rows), min_disks))
+    bad = ~np.isfinite(np.column_stack(list(cols.values()))).all(axis=1)
+    if bad.any():
+        raise ValueError('packing %s: row %d (and %d more) has a NaN or infinite value' % (path, int(np.argmax(bad)) + 2, int(bad.sum()) - 1))
+    if (cols['r'] <= 0).any():
+        raise ValueError('packing %s: row %d has a radius <= 0' % (path, int(np.argmax(cols['r'] <= 0)) + 2))
+    if 'z' in cols and np.ptp(cols['z']) > 0.5 * cols['r'].min():
+        raise ValueError('packing %s: not 2D: z ranges over %g m, more than half the smallest radius' % (path, np.ptp(cols['z'])))
+    return cols['x'], cols['y'], cols['r']
+
+
+def touching_period(x, y, r):
+    """The smallest horizontal period at which no disk overlaps an image (shifted by the period along
+    x) of another [m]: the images of the packing's two sides just touch. Only disks within 4 largest
+    diameters of the left and right extremes are compared."""
+    dmax = 2 * r.max()
+    left, right = x < x.min() + 4 * dmax, x > x.max() - 4 * dmax
+    xa, ya, ra = x[left][:, None], y[left][:, None], r[left][:, None]
+    xb, yb, rb = x[right][None, :], y[right][None, :], r[right][None, :]
+    s2, dy2 = (ra + rb) ** 2, (yb - ya) ** 2
+    level = dy2 < s2
+    return float(np.max(np.where(level, xb - xa + np.sqrt(np.where(level, s2 - dy2, 0)), -np.inf)))
+
+
+def load_packing(path, young=1e8, friction=0.5, density=2600.0):
+    """Starts the box from a user's packing (read_packing) instead of compact_periodic: the disks are put
+    into a periodic cell whose width is the packing's own period (touching_period) and whose height spans
+    the packing, so that build() cuts the driven layers and the sides from the packing itself; the
+    weak-periodic and walls set-ups can then run on it (not periodicCell: the packing is not periodic in
+    height). Materials as in compact_periodic. Returns the dict compact_periodic returns (pressure NaN:
+    the packing's own stress is unknown, iters 0)."""
+    x, y, r = read_packing(path)
+    period = touching_period(x, y, r)
+    x0, y0 = x.min(), y.min() - r.max()
+    if (x - x0).max() >= period:
+        raise ValueError('packing %s: a disk lies more than one period (%g m) right of the left-most one; the packing '
+                         'has no straight left and right sides' % (path, period))
+    height = y.max() + r.max() - y0
+    O.reset()
+    mat = O.materials.append(FrictMat(young=young, poisson=0.3, density=density, frictionAngle=math.atan(friction), label='grains'))
+    O.periodic = True
+    O.cell.setBox(period, height, 10 * r.max())
+    ids = []
+    for xi, yi, ri in zip(x - x0, y - y0, r):
+        b = utils.sphere((xi, yi, 0), ri, material=mat)
+        b.state.blockedDOFs = FREE_DOFS
+        ids.append(O.bodies.append(b))
+    rmean = float(r.mean())
+    solid = float(np.sum(np.pi * r ** 2) / (period * (y.max() - y.min() + 2 * rmean)))
+    return dict(ids=ids, pressure=float('nan'), solidFraction=solid, width=period, height=height, iters=0,
+                thickness=2 * rmean, packing=os.path.abspath(path))
+
+
 def cut_layers(ids, depth):
     """In the periodic cell, before to_box: split `ids` into the top layer (centre within `depth` [m] of
     the cell's top edge), the bottom layer (within `depth` of the bottom edge) and the free disks."""
@@ -187,13 +267,25 @@ class Drive:
 
     def __init__(self, **kw):
         self.__dict__.update(kw)
-        self.lastIdentify = -1
-        self.events = []  # one dict per identification whose primary method failed (follow_sides)
         self.wraps = 0
         self.vy = 0.0
 
     def strain(self):
         return self.shearRate * (O.time - self.time0)
+
+    def events(self):
+        """Every identification whose primary method failed, from BoundaryIdentifier.failureLog, with the
+        strain and the action taken: fallback (the secondary method succeeded), keptPrevious (the identifier
+        kept its last boundary) or keptSides (WeakPeriodicEngine kept its last sides)."""
+        if self.setup != 'weakPeriodic':
+            return []
+        out = []
+        for e in engine('boundary').failureLog:
+            action = 'fallback' if e['status'] == 'ok' else 'keptPrevious' if e['keptPrevious'] else 'keptSides'
+            out.append(dict(iter=e['iter'], strain=self.shearRate * O.dt * (e['iter'] - self.iter0),
+                            primaryStatus=e['primaryStatus'], status=e['status'], usedMethod=e['usedMethod'],
+                            action=action, keptPrevious=e['keptPrevious']))
+        return out
 
     def layer_lines(self):
         """Mean y of the top and bottom driven layers [m] (cell: 0 and the cell height)."""
@@ -233,8 +325,11 @@ class Drive:
         return 0.5 * (utils.sumForces(self.top, ey) - utils.sumForces(self.bottom, ey)) / (self.current_width() * self.thickness)
 
     def current_width(self):
-        """Width of the layer [m]: weakPeriodic, the packing's period times the relative change of
-        WeakPeriodicEngine.width (held by its position term); walls, the wall gap; cell, the cell width."""
+        """Width of the layer [m]: weakPeriodic with contacts, the period of the images; with the velocity
+        coupling, the packing's period times the relative change of WeakPeriodicEngine.width (held by its
+        position term); walls, the wall gap; cell, the cell width."""
+        if self.setup == 'weakPeriodic' and self.weakEngine.coupling != 'velocity':
+            return self.weakEngine.period
         if self.setup == 'weakPeriodic':  # the packing's period, scaled by the drift of the side lines' distance
             w = self.weakEngine.width
             if w > 0 and not getattr(self, 'lineWidth0', 0):
@@ -285,9 +380,9 @@ def engine(label):
     raise KeyError(label)
 
 
-def _make_layer(ids, width, vx):
+def _make_layer(ids, width, vx, mask):
     """Driven layer from the disks `ids` (x in [0, width)) plus an image of each, shifted by +-width so
-    that the layer covers [-width/2, 3 width/2). Returns all ids."""
+    that the layer covers [-width/2, 3 width/2), all with groupMask `mask`. Returns all ids."""
     out = []
     for i in ids:
         b = O.bodies[i]
@@ -295,7 +390,7 @@ def _make_layer(ids, width, vx):
         image = utils.sphere((x + width if x < 0.5 * width else x - width, y, z), b.shape.radius, material=b.material)
         for body in (b, image):
             body.state.blockedDOFs = DRIVEN_DOFS
-            body.groupMask = LID_MASK
+            body.groupMask = mask
             body.state.vel = (vx, 0, 0)
             body.state.angVel = (0, 0, 0)
         out += [i, O.bodies.append(image)]
@@ -304,7 +399,7 @@ def _make_layer(ids, width, vx):
 
 def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, servo_gain=0.5, servo_period=0,
           tolerance=None, iter_period=100, method='mostRight', fallback='smallestDeviation', stiffness=0.05,
-          position_stiffness=0.001, damping=0.0, vertical=False):
+          position_stiffness=0.001, damping=0.0, vertical=False, coupling='velocity'):
     """Engines and driven layers of one set-up on the compacted packing `ids` (compact_periodic's result
     `comp`; the scene must still be periodic). shear_rate [1/s] > 0; layer_depth [m] (default 1.5 mean
     diameters) of the driven layers (boxes only); normal_stress [Pa] or None (vertical motion fixed);
@@ -312,12 +407,15 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     dh/dt = gain * shear_rate * h * (sigma/normal_stress - 1), capped at shear_rate * h / 2; servo_period
     [steps] between servo updates, 0: the longest (at most 20) that still allows a gain of about 2 (O.dt must
     be set); tolerance [m]: BoundaryIdentifier.neighbourTolerance (weakPeriodic);
-    stiffness, position_stiffness, vertical: WeakPeriodicEngine's; damping: NewtonIntegrator's. Returns the Drive."""
+    stiffness, position_stiffness, vertical, coupling: WeakPeriodicEngine's (with coupling 'contact' the period
+    is the cell width and the position term is off); damping: NewtonIntegrator's. Returns the Drive."""
     global drive
     if setup not in SETUPS:
         raise ValueError('setup must be one of %s, got %r' % (', '.join(SETUPS), setup))
     if not shear_rate > 0:
         raise ValueError('shear_rate must be > 0, got %r' % shear_rate)
+    if coupling not in COUPLINGS:
+        raise ValueError('coupling must be one of %s, got %r' % (', '.join(COUPLINGS), coupling))
     if normal_stress is not None and not normal_stress > 0:
         raise ValueError('normal_stress must be > 0 or None, got %r' % normal_stress)
     if not O.periodic:
@@ -361,7 +459,7 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     yt = sum(O.bodies[i].state.pos[1] for i in top) / len(top)
     yb = sum(O.bodies[i].state.pos[1] for i in bottom) / len(bottom)
     velocity = 0.5 * shear_rate * (yt - yb)
-    top, bottom = _make_layer(top, width, velocity), _make_layer(bottom, width, -velocity)
+    top, bottom = _make_layer(top, width, velocity, TOP_MASK), _make_layer(bottom, width, -velocity, BOTTOM_MASK)
     drive = Drive(free=free, top=top, bottom=bottom, velocity=velocity, height0=yt - yb, **common)
     engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()]), loop]
     if setup == 'walls':
@@ -373,60 +471,27 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
         if tolerance is None:
             tolerance = 0.3 * rmean
         bi = BoundaryIdentifier(method=method, fallback=fallback, neighbourTolerance=tolerance, mask=IDENTIFY_MASK,
-                                iterPeriod=iter_period, initRun=True, label='boundary')
-        wp = WeakPeriodicEngine(stiffness=stiffness, positionStiffness=position_stiffness, vertical=vertical, label='weak')
-        engines += [bi, PyRunner(command='shear_box.follow_sides()', iterPeriod=iter_period, initRun=True,
-                                 label='driver'), wp]
+                                iterPeriod=iter_period, initRun=True, segmentMode='drivenLayers', topMask=TOP_BIT,
+                                bottomMask=BOTTOM_BIT, label='boundary')
+        contact = coupling != 'velocity'
+        wp = WeakPeriodicEngine(identifier=bi, coupling=coupling, stiffness=stiffness, vertical=vertical,
+                                positionStiffness=0.0 if contact else position_stiffness,
+                                period=width if contact else float('nan'), label='weak')
+        engines += [bi, wp]
     layers = [TranslationEngine(ids=top, velocity=velocity, translationAxis=(1, 0, 0), label='topLayer'),
-              TranslationEngine(ids=bottom, velocity=velocity, translationAxis=(-1, 0, 0), label='bottomLayer'),
-              PyRunner(command='shear_box.drive.wrap()', iterPeriod=50, label='wrap')]
+              TranslationEngine(ids=bottom, velocity=velocity, translationAxis=(-1, 0, 0), label='bottomLayer')]
+    if setup == 'walls':
+        layers.append(PyRunner(command='shear_box.drive.wrap()', iterPeriod=50, label='wrap'))
     O.engines = engines + [runner] + layers + [newton]
     drive.topEngine = layers[0]
     drive.weakEngine = wp if setup == 'weakPeriodic' else None
-    drive.time0 = O.time
+    drive.time0, drive.iter0 = O.time, O.iter
     return drive
 
 
-def follow_sides():
-    """After each identification: the contour runs between the disks touching the top layer and those
-    touching the bottom layer become WeakPeriodicEngine's left and right sides (side_runs). A failed
-    identification that kept no previous boundary leaves the sides as they were; when the very first one
-    fails there are none, and RuntimeError says so. Every failure of the primary method is appended to
-    drive.events with the action taken: fallback (the secondary method succeeded), keptPrevious (the
-    identifier kept its last boundary) or keptSides (the engine kept its last sides)."""
-    bi, wp, d = engine('boundary'), engine('weak'), drive
-    if bi.nIdentify == d.lastIdentify:
-        return
-    d.lastIdentify = bi.nIdentify
-    if bi.primaryStatus != 'ok':  # every failure of the primary method, and what the simulation did about it
-        action = ('fallback' if bi.status == 'ok' else 'keptPrevious' if bi.keptPrevious else 'keptSides')
-        d.events.append(dict(iter=O.iter, strain=d.strain(), primaryStatus=bi.primaryStatus, status=bi.status,
-                             usedMethod=bi.usedMethod, action=action, keptPrevious=int(bi.keptPrevious)))
-    if bi.status != 'ok' and not bi.keptPrevious:
-        if not len(wp.leftIds):
-            raise RuntimeError('the first boundary identification failed (%s, method %s, fallback %r): there are no '
-                               'sides to couple; choose a fallback method or another tolerance'
-                               % (bi.status, bi.method, bi.fallback))
-        return
-    contour = list(bi.boundary)
-    top, bottom = set(d.top), set(d.bottom)
-    under_top, over_bottom = set(), set()
-    for i in contour:
-        for it in O.interactions.withBody(i):
-            other = it.id2 if it.id1 == i else it.id1
-            if other in top:
-                under_top.add(i)
-            elif other in bottom:
-                over_bottom.add(i)
-    left, right = side_runs(contour, under_top, over_bottom)
-    if len(left) >= 2 and len(right) >= 2:
-        wp.identifier = None
-        wp.leftIds, wp.rightIds = left, right
-    d.underTop, d.overBottom = under_top, over_bottom
-
-
 def free_state():
-    """Free disks as numpy arrays in the layer's frame: x (periodic cell: sheared back by the cell's skew),
+    """Free disks as numpy arrays in the layer's frame: x (periodic cell: sheared back by the cell's skew;
+    weak-periodic box: in the material's frame, see material_frame),
     y from the bottom layer's line, radius, vx relative to the mean field's centre (box: absolute, since
     the layers move at +-V; cell: minus shearRate*height/2) and vy, mass. Lengths [m], velocities [m/s]."""
     d = drive
@@ -437,6 +502,7 @@ def free_state():
     if cell:
         hs = O.cell.hSize
         h, grad = hs[1, 1], O.cell.velGrad
+
     for k, i in enumerate(d.free):
         b = O.bodies[i]
         p, v = b.state.pos, b.state.vel
@@ -449,51 +515,38 @@ def free_state():
         else:
             x[k], y[k], vx[k] = p[0], p[1] - yb, v[0]
         vy[k], r[k], m[k] = v[1], b.shape.radius, b.state.mass
+    if d.setup == 'weakPeriodic':
+        x = material_frame(x, y, 2 * r.mean(), d.xc)
     return x, y, r, vx, vy, m
 
 
-def solid_fraction(x, y, r, x0, x1, y0, y1, period=None, skew=0.0, samples=120):
-    """Fraction of the window [x0, x1] x [y0, y1] covered by disks (centres x, y, radii r), by sampling
-    a samples x samples grid [-]. period [m]: x-period of the disks (periodic cell) or None. skew [-]: the
-    coordinates are those of free_state in a sheared cell (x deskewed, x_true = x + skew * y); coverage is
-    tested in the true frame, where the disks are round (the window is then a parallelogram of the same area)."""
-    gx, gy = np.meshgrid(np.linspace(x0, x1, samples), np.linspace(y0, y1, samples))
-    gy = gy.ravel()
-    gx = gx.ravel() + skew * gy
-    x = x + skew * y
-    covered = np.zeros(gx.size, bool)
-    shifts = (-period, 0.0, period) if period else (0.0,)
-    near = (y > y0 - r) & (y < y1 + r)
-    lo, hi = gx.min(), gx.max()
-    for s in shifts:
-        for xi, yi, ri in zip(x[near] + s, y[near], r[near]):
-            if xi + ri < lo or xi - ri > hi:
-                continue
-            covered |= (gx - xi) ** 2 + (gy - yi) ** 2 < ri * ri
-    return covered.mean()
+def material_frame(x, y, dmean, xc):
+    """x shifted, height band by height band (bands of 2 mean diameters), so that each band's median lies
+    at xc [m]. The weak-periodic box's material is no parallelogram once a shear band forms: each height
+    has moved by its own integrated displacement, and only this frame maps it back onto a rectangle of
+    the period's width. A band with fewer than 3 disks takes the shift of the nearest band that has them."""
+    bands = np.floor(y / (2 * dmean)).astype(int)
+    keys = np.unique(bands)
+    shift = {}
+    for k in keys:
+        sel = bands == k
+        if sel.sum() >= 3:
+            shift[k] = np.median(x[sel]) - xc
+    if not shift:
+        return x - (np.median(x) - xc)
+    full = np.array(sorted(shift))
+    out = np.empty_like(x)
+    for k in keys:
+        near = full[np.argmin(np.abs(full - k))]
+        out[bands == k] = x[bands == k] - shift[near]
+    return out
 
 
-def side_runs(contour, top, bottom):
-    """Split a counter-clockwise contour by the driven sets: the disks met going from a top-driven run to
-    a bottom-driven run are the left side, from bottom to top the right side (unique ids, contour order).
-    Runs between two top (or two bottom) runs, such as a bump on the top surface, belong to neither.
-    Works for the parallelogram a simple-shear box becomes, where corner-based segments do not."""
-    marks = ['T' if i in top else 'B' if i in bottom else '.' for i in contour]
-    n = len(contour)
-    if 'T' not in marks or 'B' not in marks:
-        return [], []
-    first = next(k for k in range(n) if marks[k] != '.')
-    left, right, run, prev = [], [], [], marks[first]
-    for step in range(1, n + 1):
-        k = (first + step) % n
-        if marks[k] == '.':
-            run.append(contour[k])
-            continue
-        if prev == 'T' and marks[k] == 'B':
-            left += run
-        elif prev == 'B' and marks[k] == 'T':
-            right += run
-        run, prev = [], marks[k]
-    unique = lambda ids: list(dict.fromkeys(ids))
-    return unique(left), unique(right)
-
+def band_solid_fraction(y, r, y0, y1, width, samples=200):
+    """Solid fraction of the height band [y0, y1] of a layer of horizontal width `width` [m] (the period,
+    the cell width or the wall gap): the covered length of each of `samples` horizontal lines, the sum
+    of the chords of the disks (heights y, radii r) it crosses, over the width, averaged over the lines
+    [-]. Exact for any shape the material takes within its width (a sheared cell, a shear band)."""
+    lines = np.linspace(y0, y1, samples)[:, None]
+    h2 = r[None, :] ** 2 - (lines - y[None, :]) ** 2
+    return float(np.mean(np.sum(2 * np.sqrt(np.clip(h2, 0, None)), axis=1)) / width)

@@ -1153,3 +1153,25 @@ TEST(Relocate, NoMoveWhenTheWayOverflows)
 	relocateExcluded(d, Idx { 0 }, Idx { 1 });
 	EXPECT_TRUE(std::isfinite(d.x[0]) && std::isfinite(d.y[0]));
 }
+
+TEST(DrivenSides, SplitsTheContourBetweenTheDrivenRuns)
+{
+	// counter-clockwise from the left-most disk: down the left side, along the bottom layer, up the right
+	// side, back along the top layer with a bump (entries 14, 15 between two top runs)
+	const std::vector<std::int32_t> contour{ 1, 2, 3, 10, 11, 4, 5, 12, 13, 14, 15, 16, 17, 0 };
+	const std::vector<char>         marks{ '.', '.', '.', 'B', 'B', '.', '.', 'T', 'T', '.', '.', 'T', 'T', '.' };
+	std::vector<std::int32_t>       left, right;
+	bnd::drivenSides(contour, marks, left, right);
+	EXPECT_EQ(left, (std::vector<std::int32_t>{ 0, 1, 2, 3 }));
+	EXPECT_EQ(right, (std::vector<std::int32_t>{ 4, 5 }));
+	// a dangling chain walked out and back on the left side: each id once
+	const std::vector<std::int32_t> chain{ 1, 7, 8, 7, 1, 10, 4, 12 };
+	const std::vector<char>         chainMarks{ '.', '.', '.', '.', '.', 'B', '.', 'T' };
+	bnd::drivenSides(chain, chainMarks, left, right);
+	EXPECT_EQ(left, (std::vector<std::int32_t>{ 1, 7, 8 }));
+	EXPECT_EQ(right, (std::vector<std::int32_t>{ 4 }));
+	// no bottom layer touched: no sides
+	bnd::drivenSides(contour, std::vector<char>(contour.size(), 'T'), left, right);
+	EXPECT_TRUE(left.empty() && right.empty());
+	EXPECT_THROW(bnd::drivenSides(contour, { 'T' }, left, right), std::invalid_argument);
+}

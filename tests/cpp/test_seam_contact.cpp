@@ -72,7 +72,7 @@ TEST(SeamContact, PairAcrossTheSeamGivesExactlyTheForceOfTheDirectPair)
 	// the same motion across seams of two periods: the pair's force depends on the image only, over a
 	// sliding, rolling, loading and unloading history (the exact comparison with YADE's own contact law
 	// is in tests/yade/test_seam_contact.py)
-	const double P1 = 1.0, P2 = 1.0 / 1024, r = 1e-3, dt = 1e-6;
+	const double P1 = 1.0, P2 = 1.0 / 64, r = 1e-3, dt = 1e-6;
 	SeamContacts c1, c2;
 	SeamDisk     a = disk(3, 0.25, 0.5, r), b = disk(8, 0.25 + 1.95e-3, 0.5 + 3e-4, 1.2e-3);
 	a.vx = 0.01, a.vy = -0.02, a.w = 3.0;
@@ -193,9 +193,9 @@ TEST(SeamContact, ContactOfADiskThatLeftItsLayerIsCountedLost)
 	const auto s = sc.step({ c }, { b }, P, 1e-6, fL, fR); // a dropped from the left layer while touching
 	EXPECT_EQ(s.lost, 1u);
 	EXPECT_EQ(sc.size(), 0u);
-	// parting is not a loss
+	// parting is not a loss, also when the disks part beyond the height search in one step
 	SeamDisk bFar = b;
-	bFar.x += 1e-3;
+	bFar.y += 5e-3;
 	sc.step({ a }, { b }, P, 1e-6, fL, fR);
 	const auto parted = sc.step({ a }, { bFar }, P, 1e-6, fL, fR);
 	EXPECT_EQ(parted.lost, 0u);
@@ -241,19 +241,8 @@ TEST(SeamContact, BadInputThrows)
 	bad         = b;
 	bad.poisson = 0;
 	EXPECT_THROW(c.step({ a }, { bad }, 1.0, 1e-6, fL, fR), std::invalid_argument);
-	SeamDisk same = a;
-	same.x        = 1.0019;
-	EXPECT_THROW(c.step({ a }, { same }, 1.0, 1e-6, fL, fR), std::invalid_argument); // one disk on both sides
-}
-
-TEST(SeamContact, LineAtInterpolatesByHeightWithFlatEnds)
-{
-	const auto x = wpbc::lineAt({ 1.0, 3.0, 2.0 }, { 0.0, 2.0, 1.0 }, { -1.0, 0.5, 1.5, 2.0, 9.0 });
-	ASSERT_EQ(x.size(), 5u);
-	EXPECT_DOUBLE_EQ(x[0], 1.0);
-	EXPECT_DOUBLE_EQ(x[1], 1.5);
-	EXPECT_DOUBLE_EQ(x[2], 2.5);
-	EXPECT_DOUBLE_EQ(x[3], 3.0);
-	EXPECT_DOUBLE_EQ(x[4], 3.0);
-	EXPECT_THROW(wpbc::lineAt({}, {}, { 0.0 }), std::invalid_argument);
+	EXPECT_THROW(c.step({ a }, { b }, 1.5e-3, 1e-6, fL, fR), std::invalid_argument); // period below a diameter
+	// one disk in both layers: never paired with itself
+	const SeamDisk mid = disk(2, 0.5, 0, 1e-3);
+	EXPECT_EQ(c.step({ a, mid }, { a, mid }, 1.0, 1e-6, fL, fR).contacts, 0u);
 }

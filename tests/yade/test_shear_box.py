@@ -68,7 +68,7 @@ def test_servo_holds_the_normal_stress(small_runs):
         assert max(abs(float(r['dilatancy'])) for r in series) > 1e-3  # the top (or the cell) moved
 
 
-def test_driven_layers_move_at_plus_minus_V_and_rewrap(small_run):
+def test_driven_layers_move_at_plus_minus_V_with_the_material(small_run):
     params = json.load(open(os.path.join(small_run, 'params.json')))
     v = params['velocity']
     parts = {int(r['id']): r for r in read_csv(os.path.join(small_run, 'particles.csv'))}
@@ -79,10 +79,12 @@ def test_driven_layers_move_at_plus_minus_V_and_rewrap(small_run):
     assert all(float(parts[i]['vx']) == pytest.approx(v, rel=1e-8) for i in top)
     assert all(float(parts[i]['vx']) == pytest.approx(-v, rel=1e-8) and float(parts[i]['vy']) == 0 for i in bottom)
     assert len({float(parts[i]['vy']) for i in top}) == 1  # the top moves rigidly (servo)
-    # the layers span twice the box width (their images) and were re-wrapped inside that span
+    # the layers span twice the box width (their images) and moved with the material, never re-wrapped
     w = params['width0']
     xs = [float(parts[i]['x']) for i in top]
-    assert max(xs) - min(xs) > 1.8 * w and -0.5 * w - 1e-9 <= min(xs) and max(xs) < 1.5 * w + 1e-9
+    shift = v * params['steps'] * params['dt']
+    assert max(xs) - min(xs) > 1.8 * w
+    assert min(xs) == pytest.approx(-0.5 * w + shift, abs=0.1 * w) and max(xs) == pytest.approx(1.5 * w + shift, abs=0.1 * w)
     # the weakly periodic sides are disjoint from the driven layers
     sides = {int(r['id']) for r in roles if r['role'] in ('weakLeft', 'weakRight')}
     assert sides and not sides & (set(top) | set(bottom))
@@ -160,11 +162,23 @@ def test_bad_parameters_raise_clear_errors(tmp_path):
         assert 'compacting' not in r.stdout, arg  # rejected before anything runs
 
 
-def test_side_runs_split_a_contour_by_the_driven_layers():
-    contour = [1, 2, 3, 10, 11, 12, 4, 5, 20, 21, 22, 6, 7]
-    left, right = shear_box.side_runs(contour, top={20, 21, 22, 99}, bottom={10, 11, 12})
-    assert left == [6, 7, 1, 2, 3] and right == [4, 5]
-    assert shear_box.side_runs([1, 2, 3], top={1}, bottom=set()) == ([], [])
+def test_identifier_splits_the_box_contour_by_the_driven_layers():
+    """segmentMode='drivenLayers': the sides are the contour runs between the contacts with the two layers."""
+    comp = shear_box.compact_periodic(100, seed=2, verbose=False)
+    d = shear_box.build('weakPeriodic', comp['ids'], comp, 10.0, normal_stress=None)
+    O.step()
+    bi, wp = shear_box.engine('boundary'), shear_box.engine('weak')
+    assert bi.status == 'ok' and len(bi.left) >= 3 and len(bi.right) >= 3
+    touching = lambda i, layer: any(set((it.id1, it.id2)) & layer for it in O.interactions.withBody(i) if it.isReal)
+    top, bottom = set(d.top), set(d.bottom)
+    assert bi.top and all(touching(i, top) for i in bi.top) and all(touching(i, bottom) for i in bi.bottom)
+    assert not (set(bi.left) | set(bi.right)) & (set(bi.top) | set(bi.bottom))
+    xs = lambda ids: sum(O.bodies[i].state.pos[0] for i in ids) / len(ids)
+    assert xs(bi.left) < 0.3 * d.width and xs(bi.right) > 0.7 * d.width
+    assert wp.identifier is bi and wp.nLeft == len(bi.left) and wp.nRight == len(bi.right)
+    assert not any(e.label in ('driver', 'wrap') for e in O.engines)  # no Python per identification
+    with pytest.raises(ValueError, match='disjoint'):
+        bi.bottomMask = bi.topMask
 
 
 def _columns(position_stiffness):

@@ -594,4 +594,38 @@ std::size_t relocateExcluded(Disks& d, const std::vector<std::int32_t>& excluded
 	return moved;
 }
 
+void drivenSides(const std::vector<std::int32_t>& contour, const std::vector<char>& marks, std::vector<std::int32_t>& left,
+                 std::vector<std::int32_t>& right)
+{
+	left.clear();
+	right.clear();
+	if (marks.size() != contour.size()) throw std::invalid_argument("drivenSides: one mark per contour entry needed");
+	const std::size_t n     = contour.size();
+	auto              isRun = [&](std::size_t k) { return marks[k] == 'T' || marks[k] == 'B'; };
+	std::size_t       first = 0;
+	while (first < n && !isRun(first))
+		++first;
+	const bool hasT = std::find(marks.begin(), marks.end(), 'T') != marks.end();
+	const bool hasB = std::find(marks.begin(), marks.end(), 'B') != marks.end();
+	if (!hasT || !hasB) return;
+	std::vector<std::int32_t> run;
+	char                      prev = marks[first];
+	auto addUnique = [](std::vector<std::int32_t>& to, const std::vector<std::int32_t>& from) {
+		for (std::int32_t i : from)
+			if (std::find(to.begin(), to.end(), i) == to.end()) to.push_back(i);
+	};
+	for (std::size_t step = 1; step <= n; ++step) {
+		const std::size_t k = (first + step) % n;
+		if (!isRun(k)) {
+			run.push_back(contour[k]);
+			continue;
+		}
+		if (prev == 'T' && marks[k] == 'B') addUnique(left, run);
+		else if (prev == 'B' && marks[k] == 'T')
+			addUnique(right, run);
+		run.clear();
+		prev = marks[k];
+	}
+}
+
 } // namespace bnd

@@ -77,6 +77,15 @@ struct Segments {
 // scaled to the contour's bounding box, searched in that order along the contour.
 Segments splitSegments(const Disks& d, const std::vector<std::int32_t>& contour);
 
+// Sides of a shear box between its driven layers. marks[k] tells what contour entry k touches: 'T' the
+// top driven layer, 'B' the bottom one, anything else neither. Walking the counter-clockwise contour, the
+// entries met between a 'T' run and the next 'B' run form the left side, those between a 'B' run and the
+// next 'T' run the right side (unique, in contour order); runs between two 'T' (or two 'B') runs, such as
+// a bump on a driven surface, belong to neither. Works for the parallelogram a sheared box becomes, where
+// corner-based segments do not. Both sides are empty when there is no 'T' or no 'B' mark.
+void drivenSides(const std::vector<std::int32_t>& contour, const std::vector<char>& marks, std::vector<std::int32_t>& left,
+                 std::vector<std::int32_t>& right);
+
 struct Options {
 	Method      method = Method::mostRight;
 	bool        useFallback = false;

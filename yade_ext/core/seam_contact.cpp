@@ -65,6 +65,11 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 		checkDisk(d, "right");
 		rmaxRight = std::max(rmaxRight, d.r);
 	}
+	double rmaxLeft = 0;
+	for (const SeamDisk& d : left)
+		rmaxLeft = std::max(rmaxLeft, d.r);
+	if (period <= 2 * std::max(rmaxLeft, rmaxRight))
+		throw std::invalid_argument("seam period " + std::to_string(period) + " m is not larger than the largest diameter: a disk would touch its own image");
 	fLeft.assign(left.size(), SeamForce());
 	fRight.assign(right.size(), SeamForce());
 	++stamp;
@@ -94,7 +99,7 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 		for (; it != orderRight.end() && right[*it].y <= a.y + reach; ++it) {
 			const std::size_t ib = *it;
 			const SeamDisk&   b  = right[ib];
-			if (a.id == b.id) throw std::invalid_argument("disk " + std::to_string(a.id) + " is in both the left and the right layer");
+			if (a.id == b.id) continue; // a disk in both layers (a thin, tilted layer) never touches its own image
 			const double dx = (b.x - period) - a.x, dy = b.y - a.y;
 			const double s  = a.r + b.r;
 			const std::uint64_t k     = key(a.id, b.id);
@@ -166,13 +171,19 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 			++sum.contacts;
 		}
 	}
-	// pairs not met this step although they touched in the last: a disk left its layer
+	// pairs not met this step: they parted beyond the height search (both disks still in their layers), or
+	// a disk left its layer while they touched (lost). Rare, so the membership is looked up linearly.
 	stale.clear();
 	for (const auto& kv : pairs)
 		if (kv.second.stamp != stamp) stale.push_back(kv.first);
-	for (std::uint64_t k : stale)
+	for (std::uint64_t k : stale) {
+		const SeamPairState& p      = pairs[k].s;
+		auto                 inside = [](const std::vector<SeamDisk>& layer, std::int64_t id) {
+                        return std::any_of(layer.begin(), layer.end(), [&](const SeamDisk& d) { return d.id == id; });
+		};
+		if (!inside(left, p.left) || !inside(right, p.right)) ++sum.lost;
 		pairs.erase(k);
-	sum.lost = stale.size();
+	}
 	return sum;
 }
 
@@ -197,34 +208,6 @@ void SeamContacts::restore(const std::vector<SeamPairState>& s)
 		q.stamp = stamp;
 		pairs[key(p.left, p.right)] = q;
 	}
-}
-
-} // namespace wpbc
-
-namespace wpbc {
-
-std::vector<double> lineAt(const std::vector<double>& px, const std::vector<double>& py, const std::vector<double>& y)
-{
-	if (px.empty() || px.size() != py.size()) throw std::invalid_argument("lineAt: needs at least one point and as many x as y");
-	std::vector<std::size_t> order(px.size());
-	for (std::size_t i = 0; i < order.size(); ++i) {
-		if (!std::isfinite(px[i]) || !std::isfinite(py[i])) throw std::invalid_argument("lineAt: non-finite point");
-		order[i] = i;
-	}
-	std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return py[a] < py[b]; });
-	std::vector<double> out(y.size());
-	for (std::size_t k = 0; k < y.size(); ++k) {
-		if (!std::isfinite(y[k])) throw std::invalid_argument("lineAt: non-finite height");
-		auto up = std::upper_bound(order.begin(), order.end(), y[k], [&](double v, std::size_t i) { return v < py[i]; });
-		if (up == order.begin()) out[k] = px[order.front()];
-		else if (up == order.end()) out[k] = px[order.back()];
-		else {
-			const std::size_t a = *(up - 1), b = *up;
-			const double      w = (y[k] - py[a]) / (py[b] - py[a]); // py[a] <= y < py[b]
-			out[k]              = px[a] + w * (px[b] - px[a]);
-		}
-	}
-	return out;
 }
 
 } // namespace wpbc

@@ -56,7 +56,7 @@ struct SeamPairState {
 struct SeamSummary {
 	std::size_t contacts = 0;      // pairs in contact after this step
 	std::size_t created = 0;       // pairs created in this step
-	std::size_t lost = 0;          // pairs in contact in the last step of which a disk is no longer in a layer
+	std::size_t lost = 0;          // pairs in contact in the last step of which a disk is no longer in its layer
 	double      fx = 0, fy = 0;    // total force on the left layer [N] (the right layer gets the opposite)
 	double      elasticEnergy = 0; // sum of kn un^2/2 + |Fs|^2/(2 ks) over the pairs [J]
 };
@@ -73,8 +73,9 @@ class SeamContacts {
 public:
 	// One step: finds the pairs of the left layer with the right layer's images (right shifted by
 	// -period along x), updates their forces, and writes the force and torque on every disk of both
-	// layers (same order as the input; vectors resized). period [m] > 0, dt [s] > 0. A disk id in both
-	// layers, a radius <= 0, a stiffness <= 0 or non-finite input throws std::invalid_argument.
+	// layers (same order as the input; vectors resized). period [m] > the largest diameter, dt [s] > 0.
+	// A disk may be in both layers (a thin, tilted layer): a disk is never paired with itself. A radius
+	// <= 0, a material constant <= 0 or non-finite input throws std::invalid_argument.
 	SeamSummary step(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right, double period, double dt,
 	                 std::vector<SeamForce>& fLeft, std::vector<SeamForce>& fRight);
 
@@ -96,14 +97,5 @@ private:
 	std::vector<std::uint64_t>              stale;
 	static std::uint64_t key(std::int64_t l, std::int64_t r) { return (std::uint64_t(std::uint32_t(l)) << 32) | std::uint32_t(r); }
 };
-
-} // namespace wpbc
-
-namespace wpbc {
-
-// x of the polyline through the points (px, py), interpolated linearly in height at each of the heights
-// y and continued flat above the highest and below the lowest point (the rule of the velocity
-// coupling's interpolation). At least one point; throws std::invalid_argument on non-finite input.
-std::vector<double> lineAt(const std::vector<double>& px, const std::vector<double>& py, const std::vector<double>& y);
 
 } // namespace wpbc

@@ -20,6 +20,12 @@ void BoundaryIdentifier::checkSettings() const
 		throw std::invalid_argument("BoundaryIdentifier.fallback: unknown method '" + fallback + "' (allowed: '', 'mostRight', 'smallestDeviation')");
 	if (!fallback.empty() && fallback == method)
 		throw std::invalid_argument("BoundaryIdentifier.fallback: must differ from method ('" + method + "'), or be ''");
+	if (segmentMode != "corners" && segmentMode != "drivenLayers")
+		throw std::invalid_argument("BoundaryIdentifier.segmentMode: must be 'corners' or 'drivenLayers', got '" + segmentMode + "'");
+	if (segmentMode == "drivenLayers" && (topMask == 0 || bottomMask == 0 || (topMask & bottomMask)))
+		throw std::invalid_argument(
+		        "BoundaryIdentifier.topMask, bottomMask: segmentMode 'drivenLayers' needs two non-zero, disjoint masks (the driven layers' groupMask bits), got "
+		        + std::to_string(topMask) + " and " + std::to_string(bottomMask));
 	if (!std::isfinite(neighbourTolerance) || neighbourTolerance < 0)
 		throw std::invalid_argument("BoundaryIdentifier.neighbourTolerance: must be finite and >= 0 [m], got " + std::to_string(neighbourTolerance));
 }
@@ -82,6 +88,7 @@ void BoundaryIdentifier::identify()
 	if (res.fallbackUsed) ++nFallback;
 	failureCount.resize(bnd::kFailureKinds, 0);
 	++failureCount[size_t(res.primaryFailure)];
+	const bool logIt = res.primaryFailure != bnd::Failure::none;
 	nNeighbourPairs = long(res.neighbourPairs);
 	status          = bnd::failureName(res.failure);
 	primaryStatus   = bnd::failureName(res.primaryFailure);
@@ -105,6 +112,7 @@ void BoundaryIdentifier::identify()
 				p[1]        = disks.y[size_t(i)];
 			}
 		}
+		if (segmentMode == "drivenLayers") drivenSegments();
 	} else {
 		failedContour = toIds(res.contour);
 		keptPrevious  = keepOnFailure && !boundary.empty();
@@ -115,6 +123,40 @@ void BoundaryIdentifier::identify()
 			right.clear();
 			top.clear();
 		}
+	}
+	if (logIt) {
+		logIter.push_back(int(scene->iter));
+		logPrimary.push_back(primaryStatus);
+		logStatus.push_back(status);
+		logMethod.push_back(usedMethod);
+		logKept.push_back(keptPrevious ? 1 : 0);
+	}
+}
+
+void BoundaryIdentifier::drivenSegments()
+{
+	marks.assign(boundary.size(), '.');
+	for (size_t k = 0; k < boundary.size(); ++k) {
+		const shared_ptr<Body>& b = (*scene->bodies)[boundary[k]];
+		for (const auto& kv : b->intrs) {
+			if (!kv.second || !kv.second->isReal() || !scene->bodies->exists(kv.first)) continue;
+			const int gm = (*scene->bodies)[kv.first]->groupMask;
+			if (gm & topMask) {
+				marks[k] = 'T';
+				break;
+			}
+			if (gm & bottomMask) marks[k] = 'B';
+		}
+	}
+	std::vector<std::int32_t> contour(boundary.begin(), boundary.end()), l, r;
+	bnd::drivenSides(contour, marks, l, r);
+	left.assign(l.begin(), l.end());
+	right.assign(r.begin(), r.end());
+	top.clear();
+	bottom.clear();
+	for (size_t k = 0; k < boundary.size(); ++k) {
+		std::vector<int>& seg = marks[k] == 'T' ? top : bottom;
+		if (marks[k] != '.' && std::find(seg.begin(), seg.end(), boundary[k]) == seg.end()) seg.push_back(boundary[k]);
 	}
 }
 
@@ -131,6 +173,21 @@ boost::python::dict BoundaryIdentifier::failureCountsPy() const
 	for (size_t k = 0; k < names.size(); ++k)
 		d[names[k]] = (k < failureCount.size()) ? failureCount[k] : 0;
 	return d;
+}
+
+boost::python::list BoundaryIdentifier::failureLogPy() const
+{
+	boost::python::list out;
+	for (size_t k = 0; k < logIter.size(); ++k) {
+		boost::python::dict d;
+		d["iter"]          = logIter[k];
+		d["primaryStatus"] = logPrimary[k];
+		d["status"]        = logStatus[k];
+		d["usedMethod"]    = logMethod[k];
+		d["keptPrevious"]  = logKept[k];
+		out.append(d);
+	}
+	return out;
 }
 
 void ExtAbiProbe::action()

@@ -19,6 +19,9 @@ public:
 	void                identify();
 	void                identifyPy(); // from Python: on the current scene (a loaded engine may hold a stale one)
 	boost::python::dict failureCountsPy() const;
+	boost::python::list failureLogPy() const;
+	void                drivenSegments(); // segmentMode 'drivenLayers'
+	std::vector<char>   marks;            // buffer: what each contour entry touches
 	static std::vector<std::string> failureKindsPy() { return bnd::failureNames(); }
 	void                checkSettings() const; // throws std::invalid_argument naming the attribute
 	void                postLoad(BoundaryIdentifier&) { checkSettings(); }
@@ -51,6 +54,14 @@ public:
 		((std::vector<int>, bottom, , Attr::readonly, "Ids of the bottom segment (bottom-left to bottom-right corner, both included), counter-clockwise, unique."))
 		((std::vector<int>, right, , Attr::readonly, "Ids of the right segment (strictly between the bottom-right and top-right corners), counter-clockwise, unique."))
 		((std::vector<int>, top, , Attr::readonly, "Ids of the top segment (top-right to top-left corner, both included), counter-clockwise, unique."))
+		((std::string, segmentMode, "corners", Attr::triggerPostLoad, "How the contour is split into segments: ``'corners'`` (by the four extremal corners, see :yref:`left`) or ``'drivenLayers'`` (a shear box: :yref:`top` and :yref:`bottom` are the contour spheres in contact with a body of :yref:`topMask` / :yref:`bottomMask`, :yref:`left` the contour run from the top contacts down to the bottom ones, :yref:`right` the run from the bottom up to the top; runs between two contacts with the same layer, such as a bump on a driven surface, belong to no segment). Works for the parallelogram a sheared box becomes, where corners do not. After a failed identification that kept no boundary, the segments are empty."))
+		((int, topMask, 0, Attr::triggerPostLoad, "groupMask bits of the top driven layer (``segmentMode='drivenLayers'``): a contour sphere in a real interaction with a body with ``groupMask & topMask`` touches the top layer [-]."))
+		((int, bottomMask, 0, Attr::triggerPostLoad, "groupMask bits of the bottom driven layer (``segmentMode='drivenLayers'``), disjoint from :yref:`topMask` [-]."))
+		((std::vector<int>, logIter, , Attr::hidden, "Iteration of each identification whose primary method failed (see :yref:`failureLog`)."))
+		((std::vector<std::string>, logPrimary, , Attr::hidden, "Primary status of each logged identification."))
+		((std::vector<std::string>, logStatus, , Attr::hidden, "Final status of each logged identification."))
+		((std::vector<std::string>, logMethod, , Attr::hidden, "Method used in each logged identification."))
+		((std::vector<int>, logKept, , Attr::hidden, "keptPrevious of each logged identification."))
 		((std::vector<int>, failedContour, , Attr::readonly, "Ids visited by the last walk that failed (for diagnosis); empty after a success."))
 		((std::string, status, "notRun", Attr::readonly, "Outcome of the last identification: ``'ok'`` or the failure kind (see :yref:`failureKinds`); ``'notRun'`` before the first."))
 		((std::string, primaryStatus, "notRun", Attr::readonly, "Outcome of the primary method in the last identification (differs from :yref:`status` when the fallback ran)."))
@@ -64,6 +75,7 @@ public:
 		, /*ctor*/
 		, /*py*/
 		.def("identify", &BoundaryIdentifier::identifyPy, "Identify the boundary now, whatever the period.")
+		.add_property("failureLog", &BoundaryIdentifier::failureLogPy, "Every identification whose primary method failed, as a list of dicts {iter, primaryStatus, status, usedMethod, keptPrevious}: status 'ok' means the fallback took over; otherwise the previous boundary was kept (keptPrevious 1) or the segments were emptied.")
 		.add_property("failureCounts", &BoundaryIdentifier::failureCountsPy, "Cumulative outcomes of the primary method per kind, as a dict {kind: count} [-].")
 		.add_static_property("failureKinds", &BoundaryIdentifier::failureKindsPy, "Outcome kinds in the order of :yref:`failureCount`: ok, deadEnd (no candidate next sphere), stepBound (walk exceeded 2*edges+4 steps), cycleMissesStart (closed a loop without the start), selfCrossing (contour crosses itself, too large a tolerance), particlesOutside (spheres outside the contour beyond what the method allows), clockwise (the closed contour encloses a negative area).")
 	);

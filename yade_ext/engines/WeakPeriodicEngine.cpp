@@ -131,14 +131,12 @@ void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vecto
 	const int msk = layerMask ? layerMask : identifier ? identifier->mask : 0;
 	// the spheres that may join a layer, and the largest diameter among them
 	std::vector<int>    cand;
-	std::vector<double> cy;
 	double              dmax = 0;
 	for (const auto& b : *scene->bodies) {
 		if (!b || (msk && !(b->groupMask & msk))) continue;
 		const Sphere* s = dynamic_cast<const Sphere*>(b->shape.get());
 		if (!s) continue;
 		cand.push_back(int(b->getId()));
-		cy.push_back(double(b->state->pos[1]));
 		dmax = std::max(dmax, 2 * double(s->radius));
 	}
 	for (const std::vector<int>* side : { &L, &R })
@@ -155,36 +153,51 @@ void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vecto
 		leftLayer  = unique(L);
 		rightLayer = unique(R);
 	} else {
-		auto line = [&](const std::vector<int>& ids, std::vector<double>& px, std::vector<double>& py) {
-			for (int id : ids) {
-				px.push_back(double((*scene->bodies)[id]->state->pos[0]));
-				py.push_back(double((*scene->bodies)[id]->state->pos[1]));
+		// every candidate within `depth` (Euclidean) of a seed: the disks of its own side and the images of the
+		// opposite side's disks (at an acute corner of a tilted box the seam runs on along a driven row, away
+		// from the own side's disks but next to the opposite side's images); plus the disks of the contacts
+		// that touch now, so that a re-identification never drops a touching pair. A disk may be in both
+		// layers where the layer is thin (a strongly tilted box).
+		const double P = std::isnan(period) ? 0. : double(period);
+		const auto   kept = seam.state();
+		auto         grow = [&](const std::vector<int>& own, const std::vector<int>& other, double shift, bool leftSide, std::vector<int>& layer) {
+			std::vector<char>   in(scene->bodies->size(), 0);
+			std::vector<double> sx, sy;
+			double              x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+			auto                seed = [&](int id, double dx) {
+				const Vector3r& p = (*scene->bodies)[id]->state->pos;
+				sx.push_back(double(p[0]) + dx);
+				sy.push_back(double(p[1]));
+				x0 = std::min(x0, sx.back()), x1 = std::max(x1, sx.back()), y0 = std::min(y0, sy.back()), y1 = std::max(y1, sy.back());
+			};
+			for (int id : own) {
+				seed(id, 0.);
+				in[size_t(id)] = 1;
 			}
+			if (P > 0)
+				for (int id : other)
+					seed(id, shift);
+			for (const wpbc::SeamPairState& c : kept) {
+				const int id = int(leftSide ? c.left : c.right);
+				if (scene->bodies->exists(id)) in[size_t(id)] = 1;
+			}
+			const double d2 = depth * depth;
+			for (int id : cand) {
+				const Vector3r& p = (*scene->bodies)[id]->state->pos;
+				const double    x = double(p[0]), y = double(p[1]);
+				if (in[size_t(id)] || x < x0 - depth || x > x1 + depth || y < y0 - depth || y > y1 + depth) continue;
+				for (size_t j = 0; j < sx.size(); ++j)
+					if ((x - sx[j]) * (x - sx[j]) + (y - sy[j]) * (y - sy[j]) < d2) {
+						in[size_t(id)] = 1;
+						break;
+					}
+			}
+			layer.clear();
+			for (size_t id = 0; id < in.size(); ++id)
+				if (in[id]) layer.push_back(int(id));
 		};
-		std::vector<double> lx, ly, rx, ry;
-		line(L, lx, ly);
-		line(R, rx, ry);
-		const std::vector<double> xl = wpbc::lineAt(lx, ly, cy), xr = wpbc::lineAt(rx, ry, cy);
-		std::vector<char>         inL(scene->bodies->size(), 0), inR(scene->bodies->size(), 0);
-		for (int id : L)
-			inL[size_t(id)] = 1;
-		for (int id : R)
-			inR[size_t(id)] = 1;
-		for (size_t k = 0; k < cand.size(); ++k) {
-			const double x = double((*scene->bodies)[cand[k]]->state->pos[0]);
-			if (x - xl[k] < depth) inL[size_t(cand[k])] = 1;
-			if (xr[k] - x < depth) inR[size_t(cand[k])] = 1;
-		}
-		leftLayer.clear();
-		rightLayer.clear();
-		for (size_t id = 0; id < inL.size(); ++id) {
-			if (inL[id] && inR[id])
-				throw std::invalid_argument(
-				        "WeakPeriodicEngine: body " + std::to_string(id) + " is within layerDepth (" + std::to_string(depth)
-				        + " m) of both the left and the right side: the assembly is narrower than two layers (lower layerDepth)");
-			if (inL[id]) leftLayer.push_back(int(id));
-			if (inR[id]) rightLayer.push_back(int(id));
-		}
+		grow(L, R, -P, true, leftLayer);
+		grow(R, L, +P, false, rightLayer);
 	}
 	layerDisks(leftLayer, "left", seamL);
 	layerDisks(rightLayer, "right", seamR);
