@@ -521,26 +521,22 @@ def free_state():
 
 
 def material_frame(x, y, dmean, xc):
-    """x shifted, height band by height band (bands of 2 mean diameters), so that each band's median lies
-    at xc [m]. The weak-periodic box's material is no parallelogram once a shear band forms: each height
-    has moved by its own integrated displacement, and only this frame maps it back onto a rectangle of
-    the period's width. A band with fewer than 3 disks takes the shift of the nearest band that has them."""
-    bands = np.floor(y / (2 * dmean)).astype(int)
-    keys = np.unique(bands)
-    shift = {}
-    for k in keys:
+    """x shifted at each height so that the material's centre line lies at xc [m]. The weak-periodic box's
+    material is no parallelogram once a shear band forms: each height has moved by its own integrated
+    displacement, and only this frame maps it back onto a rectangle of the period's width. The centre
+    line runs, piecewise linear in height, through the median x of each band one mean diameter high with
+    at least 3 disks (and flat beyond the first and last such band)."""
+    bands = np.floor(y / dmean).astype(int)
+    yc, xm = [], []
+    for k in np.unique(bands):
         sel = bands == k
         if sel.sum() >= 3:
-            shift[k] = np.median(x[sel]) - xc
-    if not shift:
+            yc.append(np.median(y[sel]))
+            xm.append(np.median(x[sel]))
+    if not yc:
         return x - (np.median(x) - xc)
-    full = np.array(sorted(shift))
-    out = np.empty_like(x)
-    for k in keys:
-        near = full[np.argmin(np.abs(full - k))]
-        out[bands == k] = x[bands == k] - shift[near]
-    return out
-
+    order = np.argsort(yc)
+    return x - (np.interp(y, np.array(yc)[order], np.array(xm)[order]) - xc)
 
 def band_solid_fraction(y, r, y0, y1, width, samples=200):
     """Solid fraction of the height band [y0, y1] of a layer of horizontal width `width` [m] (the period,

@@ -1,62 +1,77 @@
-"""Shear comparison study: the weak-periodic box against YADE's periodic cell (a) and rigid walls (b).
+"""Shear comparison study: the weak-periodic box, with either coupling, against YADE's periodic cell and
+rigid walls.
 
 Run:  python3.11 studies/shear_comparison.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
-Two sweeps through studies/sweep.py (resumable: a rerun skips finished runs), then studies/compare_shear.py:
-  long/    one run per group to strain 5 (quick: 3), compared over strain 2-5 (quick: 1-3), the window the
-           steady state needs (shared/notes/shear-measurement.md)
-  short/   seeds 1-6 (quick: 1-3) of each group to strain 0.6, compared over strain 0.2-0.6 with the seeds
-           pooled: the window in which the weak-periodic box is still a box (it tilts into a parallelogram
-           and loses disks at larger strain, see README)
-  short-I1e-2/  (full size only) the same at inertial number 1e-2: the velocity penalty's forces scale
-           with V, so the coupling is weaker at the quasi-static end
-Groups: periodicCell, walls, weakPeriodic (the paper's horizontal coupling) and weakPeriodicVertical (vy
-coupled too). N = 400 disks; inertial number 1e-3 (quick: 1e-2) unless stated. Each folder gets comparison.csv/.txt and
-the comparison figures; the main figures of one weak-periodic run are drawn by fig_shear_box.py.
-Full size: about 10 min on 2 cores; quick: about 1.5 min.
+One sweep per (N, inertial number) through studies/sweep.py (resumable: a rerun skips finished runs),
+then studies/compare_shear.py over two windows of the same runs, strain 0.2-0.6 (the transient) and
+2-5 (the steady state, which needs about 5 units of strain to know a mean to a few per cent at N = 400).
+Groups (the `variant` label of each run):
+  periodicCell   YADE's periodic cell, the ground truth for periodicity
+  walls          rigid side walls
+  weakVelocity   the weak box with the paper's velocity coupling (eq. 7, vx only) and the mean-width spring
+  weakContact    the weak box with contacts across the seam (WeakPeriodicEngine coupling='contact')
+Full size: N = 400 and 1600, inertial numbers 1e-2 and 1e-3, seeds 1-3, each run to strain 5: 48 runs,
+folders N<N>-I<I>/ each with window-0.2-0.6/ and window-2-5/ (comparison.csv/.txt and figures), and
+summary.csv over all folders and windows. The standard error of a mean is taken across the seeds
+(independent runs): std(run means)/sqrt(seeds). Quick (CI): N = 200, I = 1e-2, seeds 1-2, strain 1.2,
+windows 0.2-0.6 and 0.6-1.2.
+Run time of the full size on 2 cores: see the provenance line of summary.csv.
 """
 import os
 import sys
+import time
+
+import pandas as pd
 
 import compare_shear
 import sweep
 
-GROUPS = [("'periodicCell'", "''", 0), ("'walls'", "''", 0), ("'weakPeriodic'", "''", 0),
-          ("'weakPeriodic'", "'weakPeriodicVertical'", 1)]
+GROUPS = [('periodicCell', "'periodicCell'", "'velocity'"), ('walls', "'walls'", "'velocity'"),
+          ('weakVelocity', "'weakPeriodic'", "'velocity'"), ('weakContact', "'weakPeriodic'", "'contact'")]
 
 
-def write_table(path, seeds, strain, inertial, records):
+def write_table(path, n, inertial, seeds, strain):
     with open(path, 'w') as f:
-        f.write('description setup variant vertical seed nParticles strain inertial records\n')
-        for setup, variant, vertical in GROUPS:
+        f.write('description setup variant coupling vertical seed nParticles strain inertial records\n')
+        for name, setup, coupling in GROUPS:
             for seed in seeds:
-                name = '%s-s%d' % ((variant.strip("'") or setup.strip("'")), seed)
-                f.write('%s %s %s %d %d 400 %g %g %d\n' % (name, setup, variant, vertical, seed, strain, inertial, records))
+                f.write("%s-s%d %s '%s' %s 0 %d %d %g %g %d\n"
+                        % (name, seed, setup, name, coupling, seed, n, strain, inertial, int(100 * strain)))
     return path
 
 
 def main(argv=None):
     a = sweep.study_arguments(__doc__, os.path.join('out', 'shear-comparison'), argv)
     script = os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py')
-    if a.quick:  # (folder, seeds, strain, window, inertial number)
-        plan = [('long', [1], 3.0, (1.0, 3.0), 1e-2), ('short', [1, 2, 3], 0.6, (0.2, 0.6), 1e-2)]
-    else:
-        six = [1, 2, 3, 4, 5, 6]
-        plan = [('long', [1], 5.0, (2.0, 5.0), 1e-3), ('short', six, 0.6, (0.2, 0.6), 1e-3),
-                ('short-I1e-2', six, 0.6, (0.2, 0.6), 1e-2)]
-    tables = []
-    for name, sds, strain, win, inertial in plan:
-        out = os.path.join(a.out, name)
-        os.makedirs(out, exist_ok=True)
-        table = write_table(os.path.join(out, 'runs.table'), sds, strain, inertial, int(100 * strain))
-        print('shear-comparison: %s sweep (%d runs) into %s' % (name, 4 * len(sds), out), flush=True)
-        res = sweep.sweep(table, script, out, jobs=a.jobs, backend=a.backend)
-        if any(rc != 0 for rc, _ in res.values()):
-            print('shear-comparison: some runs failed, see %s/runs.csv' % out, flush=True)
-            return 1
-        runs = [os.path.join(out, n) for n, _ in sweep.read_table(table)]
-        compare_shear.main(['--from', str(win[0]), '--to', str(win[1]), '--out', out] + runs)
-        tables.append(os.path.join(out, 'comparison.txt'))
-    print('shear-comparison: done; tables %s' % ', '.join(tables), flush=True)
+    if a.quick:
+        plan, seeds, strain, windows = [(200, 1e-2)], [1, 2], 1.2, [(0.2, 0.6), (0.6, 1.2)]
+    else:  # the cheap combinations first, so that a partial run already holds complete comparisons
+        plan, seeds, strain, windows = [(400, 1e-2), (1600, 1e-2), (400, 1e-3), (1600, 1e-3)], [1, 2, 3], 5.0, [(0.2, 0.6), (2.0, 5.0)]
+    t0 = time.time()
+    summary = []
+    for n, inertial in plan:
+        folder = os.path.join(a.out, 'N%d-I%g' % (n, inertial))
+        os.makedirs(folder, exist_ok=True)
+        table = write_table(os.path.join(folder, 'runs.table'), n, inertial, seeds, strain)
+        print('shear-comparison: N = %d, I = %g: %d runs into %s' % (n, inertial, len(GROUPS) * len(seeds), folder), flush=True)
+        res = sweep.sweep(table, script, folder, jobs=a.jobs, backend=a.backend)
+        failed = sorted(name for name, (rc, _) in res.items() if rc != 0)
+        if failed:  # a set-up that breaks down is a result too: compared without its failed runs, and listed
+            print('shear-comparison: failed runs (see %s/runs.csv): %s' % (folder, ', '.join(failed)), flush=True)
+        runs = [os.path.join(folder, name) for name, _ in sweep.read_table(table) if name not in failed]
+        for lo, hi in windows:
+            out = os.path.join(folder, 'window-%g-%g' % (lo, hi))
+            t = compare_shear.main(['--from', str(lo), '--to', str(hi), '--out', out] + runs)
+            t.insert(0, 'inertial', inertial)
+            t.insert(0, 'nParticles', n)
+            summary.append(t)
+    table = pd.concat(summary, ignore_index=True)
+    path = os.path.join(a.out, 'summary.csv')
+    with open(path, 'w') as f:
+        f.write('# shear comparison, seeds %s, strain %g; wall time %.0f s on %d jobs (this invocation; finished runs are '
+                'not rerun)\n' % (','.join(map(str, seeds)), strain, time.time() - t0, a.jobs))
+        table.to_csv(f, index=False)
+    print('shear-comparison: done; %s' % path, flush=True)
     return 0
 
 
