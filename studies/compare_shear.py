@@ -4,22 +4,26 @@ Run:  python3.11 studies/compare_shear.py [--from 2] [--to 5] [--out DIR] RUN_DI
       RUN_DIR: output folders of studies/run_shear_box.py (the set-up is read from params.json). Several
       folders of one set-up (other seeds) are pooled.
 Writes into DIR (default: the first RUN_DIR's parent):
-  comparison.csv   tidy: quantity, setup, mean, stderr, blocks, runs, diffToCellPercent, diffStderrPercent,
+  comparison.csv   tidy: quantity, setup, mean, stderr, runs, diffToCellPercent, diffStderrPercent,
                    strainFrom, strainTo
+  sides.csv        per group and height bin (weak-periodic groups): the time-averaged left minus right mean
+                   vx / V, mean and standard error across runs
   comparison.txt   the same as a printed table, with the window and N
   compare-series.png, compare-profile.png   stress ratio and dilatancy against strain; mean velocity profiles
-Means are over the frames with strainFrom <= strain <= strainTo. Standard errors are batch means: the window
-is cut into blocks of 0.1 strain (2.5 decorrelation lengths of the stress ratio, shared/notes), or into 5
-blocks when the window is shorter than 0.5 (0.08 strain for 0.2-0.6, two decorrelation lengths), and the
-error is std(block means)/sqrt(blocks), pooled over runs (blocks of different seeds are independent).
-Differences are relative to the periodic cell's mean; their error combines both standard errors.
+Each run's value is its mean over the frames with strainFrom <= strain <= strainTo. A group's mean is the
+mean of its runs' values and its standard error is taken across the runs (independent seeds):
+std(run values)/sqrt(runs), NaN for a single run. (Block means within one run understate it, since the
+stress ratio stays correlated over a few hundredths of strain and slow drifts of the packing do not average
+out within one run.) Differences are relative to the periodic cell's mean; their error combines both
+standard errors (the groups' runs are independent).
 Quantities: stressRatio, normalStress [Pa], dilatancy (height/height0 - 1), solidFraction, shearRateRatio
 (slope of the mean velocity profile over the central 60 % of the height, over the nominal 2V/H), and for the
 weak-periodic box mismatchOverV (WeakPeriodicEngine.mismatch: RMS over the coupled disks of each frame,
 fluctuations included), sideDifferenceOverV (mean vx of all left minus all right disks) and
 sideMismatchOverV: the time-averaged left minus right velocity in each of 10 height bins (sides.csv),
 RMS over the bins; its stderr is the RMS of the bins' standard errors (the noise floor);
-nLost is the mean number of free disks outside the layer (0 unless the set-up breaks down).
+nLost is the mean number of free disks outside the layer (0 unless the set-up breaks down), maxLost the
+largest number at any frame of the whole run, cpuSecondsPerStrain the run's CPU time per unit strain.
 The reference group is the one named periodicCell (cell runs with an empty variant label).
 """
 import argparse
@@ -34,9 +38,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-ORDER = ['weakPeriodic', 'periodicCell', 'walls']
-LABEL = {'weakPeriodic': 'weak periodic box (vx coupled, as in the paper)', 'periodicCell': 'periodic cell (a)',
-         'walls': 'rigid walls (b)', 'weakPeriodicVertical': 'weak periodic box (vx and vy coupled)'}
+ORDER = ['weakContact', 'weakVelocity', 'weakPeriodic', 'periodicCell', 'walls']
+LABEL = {'weakPeriodic': 'weak periodic box', 'periodicCell': 'periodic cell', 'walls': 'rigid walls',
+         'weakVelocity': 'weak box, velocity coupling (paper, vx)', 'weakContact': 'weak box, contact coupling',
+         'weakPeriodicVertical': 'weak box, velocity coupling (vx and vy)'}
 SERIES_Q = ['stressRatio', 'normalStress', 'dilatancy', 'solidFraction', 'nLost', 'mismatchOverV', 'sideDifferenceOverV']
 
 
@@ -52,15 +57,8 @@ def load(run):
     return params, series, profile
 
 
-def block_edges(lo, hi):
-    """Edges of the averaging blocks: 0.1 strain each, or 5 equal blocks when the window is shorter than 0.5."""
-    n = int(round((hi - lo) / 0.1)) if hi - lo >= 0.5 else 5
-    return np.linspace(lo, hi, max(n, 2) + 1)
-
-
-def in_block(strain, a, b, hi):
-    """Frames of the block [a, b): half-open, so a frame on an edge counts once; the last block includes hi."""
-    return (strain >= a) & ((strain < b) | ((b >= hi) & (strain <= b)))
+def in_window(strain, lo, hi):
+    return (strain >= lo) & (strain <= hi)
 
 
 def profile_slope(prof):
@@ -70,68 +68,64 @@ def profile_slope(prof):
     return np.polyfit(mid.index.values, mid.values, 1)[0] / 2 if len(mid) >= 2 else np.nan
 
 
-def block_means(series, profile, lo, hi):
-    """{quantity: [block means]} of one run."""
-    edges = block_edges(lo, hi)
-    out = {q: [] for q in SERIES_Q + ['shearRateRatio']}
-    for a, b in zip(edges[:-1], edges[1:]):
-        s = series[in_block(series.strain, a, b, hi)]
-        p = profile[in_block(profile.strain, a, b, hi)]
-        if not len(s):
-            continue
-        for q in SERIES_Q:
-            out[q].append(s[q].mean() if q in s else np.nan)
-        out['shearRateRatio'].append(profile_slope(p))
+def run_values(params, series, profile, lo, hi):
+    """{quantity: value} of one run: window means, the whole run's largest loss and its CPU cost."""
+    s = series[in_window(series.strain, lo, hi)]
+    out = {q: (s[q].mean() if q in s and len(s) else np.nan) for q in SERIES_Q}
+    out['shearRateRatio'] = profile_slope(profile[in_window(profile.strain, lo, hi)])
+    out['maxLost'] = float(series.nLost.max())
+    out['cpuSecondsPerStrain'] = float(params.get('cpuSecondsPerStrain', np.nan))
     return out
 
 
-def side_mismatch(run, lo, hi):
-    """Per-block, per-height-bin mean of (vx left - vx right) / V of a weak-periodic run (sides.csv), or None."""
+def side_difference(run, lo, hi):
+    """Per height bin, the window's mean of (vx left - vx right) / V of a weak-periodic run (sides.csv), or None."""
     path = os.path.join(run, 'sides.csv')
     if not os.path.exists(path):
         return None
     s = pd.read_csv(path, comment='#')
-    edges = block_edges(lo, hi)
-    out = []
-    for a, b in zip(edges[:-1], edges[1:]):
-        w = s[in_block(s.strain, a, b, hi)]
-        if len(w):
-            m = w.groupby('bin')[['vLeftOverV', 'vRightOverV']].mean()
-            out.append((m.vLeftOverV - m.vRightOverV).values)
-    return np.array(out)
+    w = s[in_window(s.strain, lo, hi)]
+    if not len(w):
+        return None
+    m = w.groupby('bin')[['vLeftOverV', 'vRightOverV']].mean()
+    return (m.vLeftOverV - m.vRightOverV).reindex(range(10))
+
+
+def mean_and_error(v):
+    v = np.asarray(v, float)
+    v = v[~np.isnan(v)]
+    if not len(v):
+        return np.nan, np.nan, 0
+    return float(v.mean()), float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else np.nan, len(v)
 
 
 def compare(runs, lo, hi):
-    blocks, info, sides = {}, {}, {}
+    values, info, sides = {}, {}, {}
     for run in runs:
         params, series, profile = load(run)
         if series.strain.max() < hi - 0.02 * (hi - lo):
             raise ValueError('%s reaches strain %.3g only, the window ends at %g' % (run, series.strain.max(), hi))
         setup = group_of(params)
-        bm = block_means(series, profile, lo, hi)
-        for q, v in bm.items():
-            blocks.setdefault((q, setup), []).extend(v)
+        for q, v in run_values(params, series, profile, lo, hi).items():
+            values.setdefault((q, setup), []).append(v)
         info.setdefault(setup, []).append(params)
-        sm = side_mismatch(run, lo, hi)
-        if sm is not None and len(sm):
-            sides.setdefault(setup, []).append(sm)
+        sd = side_difference(run, lo, hi)
+        if sd is not None:
+            sides.setdefault(setup, []).append(sd.values)
     rows = []
-    for (q, setup), v in blocks.items():
-        v = np.array(v, float)
-        if np.all(np.isnan(v)):
-            continue
-        v = v[~np.isnan(v)]
-        rows.append(dict(quantity=q, setup=setup, mean=v.mean(), stderr=v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else np.nan,
-                         blocks=len(v), runs=len(info[setup])))
-    for setup, arrays in sides.items():  # left/right mismatch of the mean flow, RMS over height bins
-        d = np.concatenate(arrays)
-        with warnings.catch_warnings():  # a height bin without side disks in every block is NaN, and skipped
-            warnings.simplefilter('ignore', RuntimeWarning)
-            mean = np.nanmean(d, axis=0)
-            se = np.nanstd(d, axis=0, ddof=1) / np.sqrt(np.sum(~np.isnan(d), axis=0))
-        ok = ~np.isnan(mean) & ~np.isnan(se)
-        rows.append(dict(quantity='sideMismatchOverV', setup=setup, mean=float(np.sqrt(np.mean(mean[ok] ** 2))),
-                         stderr=float(np.sqrt(np.mean(se[ok] ** 2))), blocks=len(d), runs=len(arrays)))
+    for (q, setup), v in values.items():
+        mean, se, n = mean_and_error(v)
+        if n:
+            rows.append(dict(quantity=q, setup=setup, mean=mean, stderr=se, runs=n))
+    side_rows = []
+    for setup, arrays in sides.items():  # left/right difference of the mean flow: per bin, then RMS over the bins
+        d = np.array(arrays)
+        per_run_rms = np.sqrt(np.nanmean(d ** 2, axis=1))
+        mean, se, n = mean_and_error(per_run_rms)
+        rows.append(dict(quantity='sideMismatchOverV', setup=setup, mean=mean, stderr=se, runs=n))
+        for b in range(d.shape[1]):
+            m, e, k = mean_and_error(d[:, b])
+            side_rows.append(dict(setup=setup, bin=b, yOverH=(b + 0.5) / d.shape[1], leftMinusRightOverV=m, stderr=e, runs=k))
     table = pd.DataFrame(rows)
     ref = table[table.setup == 'periodicCell'].set_index('quantity')
     diff, err = [], []
@@ -147,7 +141,7 @@ def compare(runs, lo, hi):
     table['strainFrom'], table['strainTo'] = lo, hi
     groups = sorted(set(table.setup), key=lambda g: (ORDER.index(g) if g in ORDER else len(ORDER), g))
     table['setup'] = pd.Categorical(table.setup, groups, ordered=True)
-    return table.sort_values(['quantity', 'setup']).reset_index(drop=True), info
+    return table.sort_values(['quantity', 'setup']).reset_index(drop=True), info, pd.DataFrame(side_rows)
 
 
 def text_table(table, info, lo, hi):
@@ -212,10 +206,11 @@ def main(argv=None):
     out = a.out or os.path.dirname(os.path.abspath(a.runs[0]))
     os.makedirs(out, exist_ok=True)
     try:
-        table, info = compare(a.runs, a.lo, a.hi)
+        table, info, sides = compare(a.runs, a.lo, a.hi)
     except (ValueError, OSError) as e:  # a run too short for the window, or not a run folder
         raise SystemExit('compare_shear: %s' % e)
     table.to_csv(os.path.join(out, 'comparison.csv'), index=False)
+    sides.to_csv(os.path.join(out, 'sides.csv'), index=False)
     text = text_table(table, info, a.lo, a.hi)
     open(os.path.join(out, 'comparison.txt'), 'w').write(text)
     sys.stdout.write(text)

@@ -133,7 +133,7 @@ def test_comparison_script_on_the_small_runs(small_runs, tmp_path):
     weak = table[(table.setup.astype(str) == 'weakPeriodic') & (table.quantity == 'stressRatio')].iloc[0]
     cell = ref[ref.quantity == 'stressRatio'].iloc[0]
     assert weak.diffToCellPercent == pytest.approx(100 * (weak['mean'] - cell['mean']) / abs(cell['mean']))
-    assert (table.stderr.dropna() >= 0).all() and (table.blocks >= 2).all()
+    assert (table.runs == 1).all() and table.stderr.isna().all()  # one run per group: no error across seeds
     text = open(os.path.join(str(tmp_path), 'comparison.txt')).read()
     assert 'N = 200' in text and 'strain 0.05-0.1' in text
     for f in ('compare-series.png', 'compare-profile.png', 'comparison.csv'):
@@ -142,6 +142,42 @@ def test_comparison_script_on_the_small_runs(small_runs, tmp_path):
         compare_shear.compare(list(small_runs.values()), 0.05, 1.0)
     with pytest.raises(SystemExit, match='reaches strain'):
         compare_shear.main(['--from', '0.05', '--to', '1.0', '--out', str(tmp_path)] + list(small_runs.values()))
+
+
+def _fake_run(folder, setup, level, noise, rng, n=400):
+    """A run folder whose series has the window mean `level` plus a run-to-run offset of known spread."""
+    import numpy as np
+    os.makedirs(folder)
+    strain = np.linspace(0, 1, 101)
+    offset = noise * rng.standard_normal()
+    with open(os.path.join(folder, 'series.csv'), 'w') as f:
+        f.write('# fake\nstrain,stressRatio,normalStress,dilatancy,solidFraction,nLost,mismatchOverV,sideDifferenceOverV\n')
+        for g in strain:
+            f.write('%g,%.12g,1e5,0.01,0.8,0,0,0\n' % (g, level + offset + 0.01 * np.sin(40 * g)))
+    with open(os.path.join(folder, 'profile.csv'), 'w') as f:
+        f.write('strain,yOverH,vxOverV\n' + ''.join('%g,%g,%g\n' % (g, y, 2 * y - 1) for g in strain[::10] for y in (0.3, 0.5, 0.7)))
+    json.dump(dict(setup=setup, variant=setup, nParticles=n, cpuSecondsPerStrain=1.0), open(os.path.join(folder, 'params.json'), 'w'))
+    return level + offset + float(np.mean(0.01 * np.sin(40 * strain[(strain >= 0.2) & (strain <= 1.0)])))
+
+
+def test_comparison_statistics_on_runs_of_known_spread(tmp_path):
+    """The mean and standard error of a group are taken across its runs (seeds)."""
+    import numpy as np
+    import compare_shear
+    rng = np.random.default_rng(5)
+    truth = {}
+    for setup, level in (('periodicCell', 0.30), ('weakContact', 0.33)):
+        truth[setup] = [_fake_run(str(tmp_path / ('%s-%d' % (setup, k))), setup, level, 0.02, rng) for k in range(6)]
+    runs = [str(tmp_path / name) for name in sorted(os.listdir(str(tmp_path)))]
+    table, _, _ = compare_shear.compare(runs, 0.2, 1.0)
+    for setup, v in truth.items():
+        row = table[(table.quantity == 'stressRatio') & (table.setup.astype(str) == setup)].iloc[0]
+        assert row['mean'] == pytest.approx(np.mean(v), rel=1e-9)
+        assert row.stderr == pytest.approx(np.std(v, ddof=1) / np.sqrt(6), rel=1e-6)
+        assert row.runs == 6
+    weak = table[(table.quantity == 'stressRatio') & (table.setup.astype(str) == 'weakContact')].iloc[0]
+    m0, m1 = np.mean(truth['periodicCell']), np.mean(truth['weakContact'])
+    assert weak.diffToCellPercent == pytest.approx(100 * (m1 - m0) / m0, rel=1e-9)
 
 
 def test_figures_from_recorded_data(small_run):
