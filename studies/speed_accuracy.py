@@ -3,11 +3,13 @@ the best reference, for the knobs that trade one for the other, with the Pareto 
 
 Run:  python3.11 studies/speed_accuracy.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
 Settings (each a `variant` of studies/run_shear_box.py, seeds 1-4; quick: seeds 1-2, fewer settings):
-  weak-periodic box (vertical coupling) with iterPeriod 10 / 100 (default) / 1000, stiffness 0.01 / 0.05 /
-  0.2, N 200 / 400 / 800; periodic cell with N 200 / 400 / 800; rigid walls with N 400.
+  weak-periodic box with the contact coupling and iterPeriod 10 / 100 (default) / 1000 (how often the
+  boundary and the seam layers are rebuilt), N 200 / 400 / 800; the weak box with the paper's velocity
+  coupling (vx and vy, stiffness 0.01 / 0.05 / 0.2); periodic cell with N 200 / 400 / 800; rigid walls with N 400.
 All at inertial number 1e-2, strain 0.6, compared over strain 0.2-0.6 (the weak box's valid window, see
-README). Reference: the periodic cell at the largest N, seeds pooled. Error of a setting: the RMS over
-stress ratio and dilatancy of its relative error against the reference [%]. Cost: CPU seconds of the shear
+README). Reference: the periodic cell at the largest N. Error of a setting: the RMS over stress ratio and
+dilatancy of its relative error against the reference [%]; the standard errors of the means behind it
+are taken across the seeds (independent runs). Cost: CPU seconds of the shear
 phase per unit strain, measured in this one sweep on this machine (two runs at a time on 2 cores).
 Writes DIR/speed-accuracy.csv (setting, knob, value, cost, its spread, errors, Pareto flag) and
 DIR/speed-accuracy.png. Full size: about 3 min on 2 cores; quick: about 1 min.
@@ -25,15 +27,15 @@ import pandas as pd  # noqa: E402
 import compare_shear  # noqa: E402
 import sweep  # noqa: E402
 
-DEFAULT = dict(setup='weakPeriodic', vertical=1, iterPeriod=100, stiffness=0.05, nParticles=400)
+DEFAULT = dict(setup='weakPeriodic', coupling='contact', vertical=1, iterPeriod=100, stiffness=0.05, nParticles=400)
 
 
 def settings(quick):
     s = [('weak-default', 'default', 0, {})]
     for ip in ([10, 1000] if not quick else [1000]):
         s.append(('weak-iterPeriod%d' % ip, 'iterPeriod', ip, dict(iterPeriod=ip)))
-    for k in ([0.01, 0.2] if not quick else [0.2]):
-        s.append(('weak-stiffness%g' % k, 'stiffness', k, dict(stiffness=k)))
+    for k in ([0.01, 0.05, 0.2] if not quick else [0.05]):
+        s.append(('weakVelocity-stiffness%g' % k, 'stiffness', k, dict(coupling='velocity', stiffness=k)))
     ns = [200, 800] if not quick else [200]
     for n in ns:
         s.append(('weak-N%d' % n, 'N', n, dict(nParticles=n)))
@@ -44,13 +46,13 @@ def settings(quick):
 
 
 def write_table(path, sets, seeds):
-    cols = ['description', 'variant', 'setup', 'vertical', 'iterPeriod', 'stiffness', 'nParticles', 'seed', 'strain', 'inertial', 'records']
+    cols = ['description', 'variant', 'setup', 'coupling', 'vertical', 'iterPeriod', 'stiffness', 'nParticles', 'seed', 'strain', 'inertial', 'records']
     with open(path, 'w') as f:
         f.write(' '.join(cols) + '\n')
         for name, _, _, over in sets:
             p = dict(DEFAULT, **over)
             for seed in seeds:
-                f.write("%s-s%d '%s' '%s' %d %d %g %d %d 0.6 1e-2 60\n" % (name, seed, name, p['setup'], p['vertical'],
+                f.write("%s-s%d '%s' '%s' '%s' %d %d %g %d %d 0.6 1e-2 60\n" % (name, seed, name, p['setup'], p['coupling'], p['vertical'],
                                                                             p['iterPeriod'], p['stiffness'], p['nParticles'], seed))
     return path
 
@@ -75,7 +77,7 @@ def analyse(out, sets, rows):
     ref_name = max((n for n, knob, v, o in sets if n.startswith('cell-')), key=lambda n: int(n.split('N')[1]))
     if ref_name not in runs:
         raise SystemExit('speed-accuracy: the reference %s did not finish; see its log.txt under %s' % (ref_name, out))
-    table, _ = compare_shear.compare([r for v in runs.values() for r in v], 0.2, 0.6)
+    table, _, _ = compare_shear.compare([r for v in runs.values() for r in v], 0.2, 0.6)
     table['setup'] = table.setup.astype(str)
     ref = table[table.setup == ref_name].set_index('quantity')
     recs = []
@@ -108,7 +110,7 @@ def chart(out, res):
     fig, ax = plt.subplots(figsize=(8, 5.5))
     marker = {'default': 'o', 'iterPeriod': 's', 'stiffness': '^', 'N': 'D', 'setup': 'P'}
     for _, r in res[res.outcome == 'completed'].iterrows():
-        colour = 'C0' if r.setting.startswith('weak') else 'C1' if r.setting.startswith('cell') else 'C2'
+        colour = 'C3' if r.setting.startswith('weakVelocity') else 'C0' if r.setting.startswith('weak') else 'C1' if r.setting.startswith('cell') else 'C2'
         ax.errorbar(r.cpuSecondsPerStrain, r.errorPercent, xerr=r.cpuSpread, fmt=marker[r.knob], color=colour, ms=7,
                     mfc=colour if r.pareto else 'white')
         ax.annotate(r.setting, (r.cpuSecondsPerStrain, r.errorPercent), textcoords='offset points', xytext=(5, 4), fontsize=7)
@@ -120,7 +122,7 @@ def chart(out, res):
     ax.grid(alpha=0.3, which='both')
     ax.legend(fontsize=8)
     bad = res[res.outcome != 'completed']
-    ax.set_title('Speed against accuracy (blue: weak-periodic box, orange: periodic cell, green: walls)%s'
+    ax.set_title('Speed against accuracy (blue: weak box, contacts; red: weak box, velocity; orange: periodic cell; green: walls)%s'
                  % ('\nunstable, not shown: ' + ', '.join(bad.setting) if len(bad) else ''), fontsize=9)
     fig.tight_layout()
     path = os.path.join(out, 'speed-accuracy.png')

@@ -111,3 +111,32 @@ def test_period_is_computed_so_that_the_images_just_touch():
     # neighbours 1 mm apart in height with radii 1 mm: the images touch at dx = sqrt(2^2 - 1) mm
     assert wp.period == pytest.approx(0.03 + math.sqrt(3) * 1e-3, rel=1e-12)
     assert wp.seamEnergy < 1e-18
+
+
+def test_the_layers_are_deep_enough_that_no_disk_slips_through():
+    """In a sheared box with the contact coupling, every free disk that overlaps an image of another
+    (shifted by the period) is in a seam contact: no pair across the seam is missed."""
+    import numpy as np
+    import shear_box
+    comp = shear_box.compact_periodic(150, seed=4, verbose=False)
+    O.dt = 0.5 * utils.PWaveTimeStep()
+    d = shear_box.build('weakPeriodic', comp['ids'], comp, 200.0, normal_stress=1e5, coupling='contact')
+    wp = shear_box.engine('weak')
+    free = list(d.free)
+    checked = 0
+    for _ in range(12):
+        O.run(250, True)  # strain 0.05 each, past re-identifications
+        pos = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in free])
+        r = np.array([O.bodies[i].shape.radius for i in free])
+        dx = pos[:, None, 0] - (pos[None, :, 0] - wp.period)
+        dy = pos[:, None, 1] - pos[None, :, 1]
+        # positions are read after NewtonIntegrator moved them: a pair that began to overlap in this last
+        # move gets its contact at the next step, so only overlaps deeper than one step's approach count
+        speed = np.array([O.bodies[i].state.vel.norm() for i in free])
+        overlap = np.hypot(dx, dy) < r[:, None] + r[None, :] - (speed[:, None] + speed[None, :]) * O.dt
+        pairs = {(free[a], free[b]) for a, b in zip(*np.nonzero(overlap))}
+        coupled = {(c[0], c[1]) for c in wp.seamContacts()}
+        assert pairs <= coupled, sorted(pairs - coupled)
+        checked += len(pairs)
+    assert wp.nLostContacts == 0 and checked > 50
+    assert d.strain() > 0.5

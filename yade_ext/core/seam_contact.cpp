@@ -102,19 +102,18 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 			if (a.id == b.id) continue; // a disk in both layers (a thin, tilted layer) never touches its own image
 			const double dx = (b.x - period) - a.x, dy = b.y - a.y;
 			const double s  = a.r + b.r;
+			// not touching: no force; a pair that existed is not visited and is removed below as parted
+			if (s * s - (dx * dx + dy * dy) < 0) continue;
+			const double dist = std::sqrt(dx * dx + dy * dy);
+			const double un   = s - dist;
 			const std::uint64_t k     = key(a.id, b.id);
 			auto                found = pairs.find(k);
-			if (found == pairs.end()) {
-				if (s * s - (dx * dx + dy * dy) < 0) continue; // not touching, no pair
-			}
-			const double dist = std::sqrt(dx * dx + dy * dy);
-			const double nx = dx / dist, ny = dy / dist;
-			const double un = s - dist;
-			if (un < 0) { // an existing pair parts
+			if (un < 0) { // touching by the squared test, parted by the rounded distance
 				if (found != pairs.end()) pairs.erase(found);
 				continue;
 			}
-			const bool isNew = found == pairs.end();
+			const double nx = dx / dist, ny = dy / dist;
+			const bool   isNew = found == pairs.end();
 			if (isNew) {
 				Pair p;
 				p.s.left  = a.id;

@@ -256,11 +256,18 @@ void WeakPeriodicEngine::action()
 	// (a deforming assembly): the sides of the last step are kept then, and counted in nKeptSides.
 	bool keep = false;
 	if (identifier && (identifier->left.size() < 2 || identifier->right.size() < 2)) {
-		if (lastLeft.size() < 2 || lastRight.size() < 2)
+		if (lastLeft.size() < 2 || lastRight.size() < 2) {
+			const std::string counts = std::to_string(identifier->left.size()) + "/" + std::to_string(identifier->right.size());
+			if (identifier->status != "ok")
+				throw std::invalid_argument(
+				        "WeakPeriodicEngine: the first boundary identification failed (" + identifier->status + ", method "
+				        + identifier->method + ", fallback '" + identifier->fallback + "'): there are no sides to couple (left/right "
+				        + counts + " particles); choose a fallback method or another neighbourTolerance"
+				        + (identifier->status == "notRun" ? " (or run identifier.identify(), or set its initRun=True)" : ""));
 			throw std::invalid_argument(
-			        "WeakPeriodicEngine: the identifier's left/right segments have " + std::to_string(identifier->left.size()) + "/"
-			        + std::to_string(identifier->right.size()) + " particles (status '" + identifier->status
-			        + "'); at least 2 each are needed (run identifier.identify() or set its initRun=True)");
+			        "WeakPeriodicEngine: the identifier's left/right segments have " + counts + " particles (segmentMode '"
+			        + identifier->segmentMode + "'); at least 2 each are needed");
+		}
 		keep = true;
 		++nKeptSides;
 	}
