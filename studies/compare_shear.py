@@ -99,11 +99,16 @@ def mean_and_error(v):
     return float(v.mean()), float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else np.nan, len(v)
 
 
-def compare(runs, lo, hi):
+def compare(runs, lo, hi, skip_short=False):
+    """Table of the groups' means over [lo, hi]. A run that does not reach hi raises ValueError, or with
+    skip_short (runs that broke down) is left out and listed in info['_short'] as (run, strain reached)."""
     values, info, sides = {}, {}, {}
     for run in runs:
         params, series, profile = load(run)
         if series.strain.max() < hi - 0.02 * (hi - lo):
+            if skip_short:
+                info.setdefault('_short', []).append((run, float(series.strain.max())))
+                continue
             raise ValueError('%s reaches strain %.3g only, the window ends at %g' % (run, series.strain.max(), hi))
         setup = group_of(params)
         for q, v in run_values(params, series, profile, lo, hi).items():
@@ -145,9 +150,14 @@ def compare(runs, lo, hi):
 
 
 def text_table(table, info, lo, hi):
+    short = info.get('_short', [])
+    info = {k: v for k, v in info.items() if k != '_short'}
     n = sorted({p['nParticles'] for ps in info.values() for p in ps})
     lines = ['Shear comparison over strain %g-%g, N = %s, runs per set-up: %s' % (
-        lo, hi, ','.join(map(str, n)), ', '.join('%s %d' % (s, len(info[s])) for s in sorted(info))),
+        lo, hi, ','.join(map(str, n)), ', '.join('%s %d' % (s, len(info[s])) for s in sorted(info)))]
+    if short:
+        lines.append('left out, broke down before strain %g: %s' % (hi, ', '.join('%s (at %.3g)' % (os.path.basename(r), g) for r, g in short)))
+    lines += [
         '%-20s %-22s %12s %10s %14s' % ('quantity', 'setup', 'mean', 'stderr', 'vs cell [%]')]
     for _, r in table.iterrows():
         d = '' if np.isnan(r.diffToCellPercent) else '%+.1f +- %.1f' % (r.diffToCellPercent, r.diffStderrPercent)
@@ -200,13 +210,14 @@ def main(argv=None):
     ap.add_argument('--from', dest='lo', type=float, default=2.0, help='window start (shear strain)')
     ap.add_argument('--to', dest='hi', type=float, default=5.0, help='window end (shear strain)')
     ap.add_argument('--out', default=None, help='output folder (default: parent of the first run)')
+    ap.add_argument('--skip-short', action='store_true', help='leave out runs that do not reach --to (broke down), and list them')
     a = ap.parse_args(argv)
     if not a.hi > a.lo >= 0:
         raise SystemExit('need 0 <= --from < --to')
     out = a.out or os.path.dirname(os.path.abspath(a.runs[0]))
     os.makedirs(out, exist_ok=True)
     try:
-        table, info, sides = compare(a.runs, a.lo, a.hi)
+        table, info, sides = compare(a.runs, a.lo, a.hi, skip_short=a.skip_short)
     except (ValueError, OSError) as e:  # a run too short for the window, or not a run folder
         raise SystemExit('compare_shear: %s' % e)
     table.to_csv(os.path.join(out, 'comparison.csv'), index=False)

@@ -52,7 +52,8 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
   events.csv    one row per boundary identification whose primary method failed: failure kind, final status,
                 method used, action taken (fallback, keptPrevious, keptSides)
   particles.csv, boundary.csv   final snapshot (positions, radii, velocities, spins; contour and segments)
-  params.json   parameters, compaction result, YADE version, git commit
+  params.json   parameters, compaction result, YADE version, git commit; failure and strainReached (a run that
+                breaks down still writes what it recorded, then exits with an error)
 """
 import json
 import math
@@ -222,10 +223,15 @@ O.engines = O.engines + [PyRunner(command='record()', iterPeriod=record_every, l
 print('shear-box [%s]: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
       % (P.setup, velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
 t_shear, iter0, cpu0 = time.time(), O.iter, time.process_time()
-O.run(total_steps, True)
+failure = ''
+try:
+    O.run(total_steps, True)
+except RuntimeError as e:  # the set-up broke down: what was recorded up to then is written, then the run fails
+    failure = str(e)
 wall, cpu = time.time() - t_shear, time.process_time() - cpu0
-if series[-1]['iter'] != O.iter:
+if not failure and series[-1]['iter'] != O.iter:
     record()  # the last frame is at the final strain
+strain_done = series[-1]['strain'] if series else 0.0
 
 
 def write_csv(path, rows, header, keys=None):
@@ -269,6 +275,10 @@ with open(os.path.join(out, 'params.json'), 'w') as f:
     json.dump(dict(params, velocity=velocity, effectiveServoGain=d.gain() if d.normalStress else 0.0, effectiveServoPeriod=d.servoPeriod, shearRate=gamma_dot, dt=O.dt, steps=total_steps, meanDiameter=dmean,
                    thickness=comp['thickness'], height0=d.height0, width0=d.width,
                    compaction={k: v for k, v in comp.items() if k != 'ids'},
-                   wallSeconds=wall, cpuSeconds=cpu, cpuSecondsPerStrain=cpu / P.strain, yadeVersion=yade.config.version,
+                   wallSeconds=wall, cpuSeconds=cpu, cpuSecondsPerStrain=cpu / max(strain_done, 1e-12), failure=failure,
+                   strainReached=strain_done, yadeVersion=yade.config.version,
                    commit=git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
+if failure:
+    print('shear-box [%s]: FAILED at strain %.4g (%s); what was recorded is in %s' % (P.setup, strain_done, failure, out), flush=True)
+    raise RuntimeError(failure)
 print('shear-box [%s]: done in %.0f s (shear %.0f s); results in %s' % (P.setup, time.time() - t_start, wall, out), flush=True)

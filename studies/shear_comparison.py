@@ -13,7 +13,8 @@ Groups (the `variant` label of each run):
 Full size: N = 400 and 1600, inertial numbers 1e-2 and 1e-3, seeds 1-3, each run to strain 5: 48 runs,
 folders N<N>-I<I>/ each with window-0.2-0.6/ and window-2-5/ (comparison.csv/.txt and figures), and
 summary.csv over all folders and windows. The standard error of a mean is taken across the seeds
-(independent runs): std(run means)/sqrt(seeds). Quick (CI): N = 200, I = 1e-2, seeds 1-2, strain 1.2,
+(independent runs): std(run means)/sqrt(seeds). A run that breaks down counts in the windows it reached
+(the tables list it otherwise). --combos N400-I0.01,N1600-I0.001 runs only those folders. Quick (CI): N = 200, I = 1e-2, seeds 1-2, strain 1.2,
 windows 0.2-0.6 and 0.6-1.2.
 Run time of the full size on 2 cores: see the provenance line of summary.csv.
 """
@@ -41,6 +42,12 @@ def write_table(path, n, inertial, seeds, strain):
 
 
 def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    combos = None  # --combos N400-I0.01,N1600-I0.01: only these folders of the full plan
+    if '--combos' in argv:
+        k = argv.index('--combos')
+        combos = set(argv[k + 1].split(','))
+        del argv[k:k + 2]
     a = sweep.study_arguments(__doc__, os.path.join('out', 'shear-comparison'), argv)
     script = os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py')
     if a.quick:
@@ -49,6 +56,8 @@ def main(argv=None):
         plan, seeds, strain, windows = [(400, 1e-2), (1600, 1e-2), (400, 1e-3), (1600, 1e-3)], [1, 2, 3], 5.0, [(0.2, 0.6), (2.0, 5.0)]
     t0 = time.time()
     summary = []
+    if combos:
+        plan = [(n, i) for n, i in plan if 'N%d-I%g' % (n, i) in combos]
     for n, inertial in plan:
         folder = os.path.join(a.out, 'N%d-I%g' % (n, inertial))
         os.makedirs(folder, exist_ok=True)
@@ -56,12 +65,13 @@ def main(argv=None):
         print('shear-comparison: N = %d, I = %g: %d runs into %s' % (n, inertial, len(GROUPS) * len(seeds), folder), flush=True)
         res = sweep.sweep(table, script, folder, jobs=a.jobs, backend=a.backend)
         failed = sorted(name for name, (rc, _) in res.items() if rc != 0)
-        if failed:  # a set-up that breaks down is a result too: compared without its failed runs, and listed
+        if failed:  # a set-up that breaks down is a result too: its runs count in the windows they reached
             print('shear-comparison: failed runs (see %s/runs.csv): %s' % (folder, ', '.join(failed)), flush=True)
-        runs = [os.path.join(folder, name) for name, _ in sweep.read_table(table) if name not in failed]
+        runs = [os.path.join(folder, name) for name, _ in sweep.read_table(table)
+                if os.path.exists(os.path.join(folder, name, 'series.csv'))]
         for lo, hi in windows:
             out = os.path.join(folder, 'window-%g-%g' % (lo, hi))
-            t = compare_shear.main(['--from', str(lo), '--to', str(hi), '--out', out] + runs)
+            t = compare_shear.main(['--from', str(lo), '--to', str(hi), '--out', out, '--skip-short'] + runs)
             t.insert(0, 'inertial', inertial)
             t.insert(0, 'nParticles', n)
             summary.append(t)

@@ -212,10 +212,14 @@ def test_speed_accuracy_quick(tmp_path):
 def test_shear_comparison_quick(tmp_path):
     import shear_comparison
     assert shear_comparison.main(['--quick', '--out', str(tmp_path)]) == 0
-    for window in ('long', 'short'):
-        t = pd.read_csv(os.path.join(str(tmp_path), window, 'comparison.csv'))
-        assert {'weakPeriodic', 'weakPeriodicVertical', 'periodicCell', 'walls'} <= set(t.setup)
-        assert open(os.path.join(str(tmp_path), window, 'comparison.txt')).read().startswith('Shear comparison over strain')
+    folder = os.path.join(str(tmp_path), 'N200-I0.01')
+    for window in ('window-0.2-0.6', 'window-0.6-1.2'):
+        t = pd.read_csv(os.path.join(folder, window, 'comparison.csv'))
+        assert {'weakContact', 'weakVelocity', 'periodicCell', 'walls'} <= set(t.setup)
+        assert (t.runs == 2).all()  # two seeds each, errors across them
+        assert open(os.path.join(folder, window, 'comparison.txt')).read().startswith('Shear comparison over strain')
+    summary = pd.read_csv(os.path.join(str(tmp_path), 'summary.csv'), comment='#')
+    assert set(summary.strainFrom) == {0.2, 0.6} and set(summary.nParticles) == {200}
 
 
 def test_a_sweep_table_also_runs_under_yade_batch(tmp_path):
