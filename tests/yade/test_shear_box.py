@@ -278,3 +278,45 @@ def test_a_run_stopped_from_inside_a_step_returns_only_after_the_step():
         else:
             shear_box.run_to_stop(100)
             assert O.iter == start + 6 and O.subStep == -1, label
+
+
+def _write_packing(path, rows, header='x,y,r'):
+    with open(path, 'w') as f:
+        f.write(header + '\n' + ''.join(','.join('%r' % v for v in row) + '\n' for row in rows))
+    return str(path)
+
+
+def test_a_box_runs_from_a_packing_of_ones_own(tmp_path):
+    """packing=FILE.csv: the box starts from the file's disks; the period is the one at which its sides' images touch."""
+    import numpy as np
+    comp = shear_box.compact_periodic(150, seed=6, verbose=False)
+    rows = [(O.cell.wrap(O.bodies[i].state.pos)[0] + 0.3, O.cell.wrap(O.bodies[i].state.pos)[1] - 0.2, O.bodies[i].shape.radius)
+            for i in comp['ids']]
+    pack = _write_packing(tmp_path / 'pack.csv', rows)
+    x, y, r = (np.array(c) for c in zip(*rows))
+    period = shear_box.touching_period(x, y, r)
+    assert comp['width'] * 0.98 < period < comp['width'] * 1.05  # close to the cell it was cut from
+    out = run_box(str(tmp_path / 'run'), 'packing=%s' % pack, 'strain=0.1', 'nParticles=400')
+    params = json.load(open(os.path.join(out, 'params.json')))
+    assert params['nParticles'] == 150 and params['width0'] == pytest.approx(period, rel=1e-9)
+    series = read_csv(os.path.join(out, 'series.csv'))
+    assert all(int(r['nLost']) == 0 for r in series) and int(series[-1]['nSeamContacts']) > 0
+    assert float(series[-1]['width']) == pytest.approx(period, rel=1e-8)  # written with 9 digits
+
+
+def test_a_packing_that_cannot_be_used_fails_before_anything_runs(tmp_path):
+    good = [(0.002 * (k % 10), 0.002 * (k // 10), 0.001) for k in range(60)]
+    cases = [('few.csv', good[:20], 'x,y,r', '20 disks, at least 50'),
+             ('nan.csv', good[:59] + [(float('nan'), 0.0, 0.001)], 'x,y,r', 'NaN or infinite'),
+             ('cols.csv', good, 'x,y,radius', 'needs the columns x, y, r'),
+             ('3d.csv', [row + (0.001 * k,) for k, row in enumerate(good)], 'x,y,r,z', 'not 2D'),
+             ('neg.csv', good[:59] + [(0.5, 0.5, -0.001)], 'x,y,r', 'radius <= 0')]
+    for name, rows, header, message in cases:
+        path = _write_packing(tmp_path / name, rows, header)
+        r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'),
+                            str(tmp_path / 'out'), 'packing=%s' % path], capture_output=True, text=True, timeout=300,
+                           stdin=subprocess.DEVNULL)
+        assert r.returncode != 0 and message in r.stdout + r.stderr, (name, r.stdout[-1500:] + r.stderr[-1500:])
+        assert 'compacting' not in r.stdout and 'disks from' not in r.stdout, name
+    with pytest.raises(ValueError, match='cannot be read'):
+        shear_box.read_packing(str(tmp_path / 'missing.csv'))

@@ -231,3 +231,11 @@ def test_a_sweep_table_also_runs_under_yade_batch(tmp_path):
     for name, rows in (('d80', 8), ('l80', 4)):
         res = pd.read_csv(str(tmp_path / 'out' / 'boundary-sweep' / name / 'results.csv'))
         assert len(res) == rows and (res.nDisks <= 80).all()
+
+
+def test_the_readme_comparison_table_is_generated_from_the_committed_results():
+    import comparison_table
+    readme = open(os.path.join(ROOT, 'README.md')).read()
+    block = readme.split('<!-- comparison-table -->\n')[1].split('<!-- /comparison-table -->')[0]
+    assert block == comparison_table.main([]), 'regenerate with: python3.11 studies/comparison_table.py'
+    assert block.count('\n') >= 6  # header, separator and at least two folders of two windows
