@@ -14,7 +14,8 @@ Full size: N = 400 and 1600, inertial numbers 1e-2 and 1e-3, seeds 1-3, each run
 folders N<N>-I<I>/ each with window-0.2-0.6/ and window-2-5/ (comparison.csv/.txt and figures), and
 summary.csv over all folders and windows. The standard error of a mean is taken across the seeds
 (independent runs): std(run means)/sqrt(seeds). A run that breaks down counts in the windows it reached
-(the tables list it otherwise). --combos N400-I0.01,N1600-I0.001 runs only those folders. Quick (CI): N = 200, I = 1e-2, seeds 1-2, strain 1.2,
+(the tables list it otherwise). --combos N400-I0.01,N1600-I0.001 runs only those folders, --groups
+periodicCell,weakContact only those groups. Quick (CI): N = 200, I = 1e-2, seeds 1-2, strain 1.2,
 windows 0.2-0.6 and 0.6-1.2.
 Run time of the full size on 2 cores: see the provenance line of summary.csv.
 """
@@ -31,10 +32,12 @@ GROUPS = [('periodicCell', "'periodicCell'", "'velocity'"), ('walls', "'walls'",
           ('weakVelocity', "'weakPeriodic'", "'velocity'"), ('weakContact', "'weakPeriodic'", "'contact'")]
 
 
-def write_table(path, n, inertial, seeds, strain):
+def write_table(path, n, inertial, seeds, strain, groups=None):
     with open(path, 'w') as f:
         f.write('description setup variant coupling vertical seed nParticles strain inertial records\n')
         for name, setup, coupling in GROUPS:
+            if groups and name not in groups:
+                continue
             for seed in seeds:
                 f.write("%s-s%d %s '%s' %s 0 %d %d %g %g %d\n"
                         % (name, seed, setup, name, coupling, seed, n, strain, inertial, int(100 * strain)))
@@ -43,11 +46,13 @@ def write_table(path, n, inertial, seeds, strain):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    combos = None  # --combos N400-I0.01,N1600-I0.01: only these folders of the full plan
-    if '--combos' in argv:
-        k = argv.index('--combos')
-        combos = set(argv[k + 1].split(','))
-        del argv[k:k + 2]
+    picks = {}  # --combos N400-I0.01,N1600-I0.01 / --groups periodicCell,weakContact: only these
+    for opt in ('--combos', '--groups'):
+        if opt in argv:
+            k = argv.index(opt)
+            picks[opt] = set(argv[k + 1].split(','))
+            del argv[k:k + 2]
+    combos, groups = picks.get('--combos'), picks.get('--groups')
     a = sweep.study_arguments(__doc__, os.path.join('out', 'shear-comparison'), argv)
     script = os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py')
     if a.quick:
@@ -61,8 +66,8 @@ def main(argv=None):
     for n, inertial in plan:
         folder = os.path.join(a.out, 'N%d-I%g' % (n, inertial))
         os.makedirs(folder, exist_ok=True)
-        table = write_table(os.path.join(folder, 'runs.table'), n, inertial, seeds, strain)
-        print('shear-comparison: N = %d, I = %g: %d runs into %s' % (n, inertial, len(GROUPS) * len(seeds), folder), flush=True)
+        table = write_table(os.path.join(folder, 'runs.table'), n, inertial, seeds, strain, groups)
+        print('shear-comparison: N = %d, I = %g: %d runs into %s' % (n, inertial, len(sweep.read_table(table)), folder), flush=True)
         res = sweep.sweep(table, script, folder, jobs=a.jobs, backend=a.backend)
         failed = sorted(name for name, (rc, _) in res.items() if rc != 0)
         if failed:  # a set-up that breaks down is a result too: its runs count in the windows they reached

@@ -58,117 +58,118 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 {
 	if (!(period > 0) || !std::isfinite(period)) throw std::invalid_argument("seam period must be finite and > 0 [m], got " + std::to_string(period));
 	if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be finite and > 0 [s], got " + std::to_string(dt));
-	double rmaxRight = 0;
-	for (const SeamDisk& d : left)
+	double rmax = 0;
+	for (const SeamDisk& d : left) {
 		checkDisk(d, "left");
+		rmax = std::max(rmax, d.r);
+	}
 	for (const SeamDisk& d : right) {
 		checkDisk(d, "right");
-		rmaxRight = std::max(rmaxRight, d.r);
+		rmax = std::max(rmax, d.r);
 	}
-	double rmaxLeft = 0;
-	for (const SeamDisk& d : left)
-		rmaxLeft = std::max(rmaxLeft, d.r);
-	if (period <= 2 * std::max(rmaxLeft, rmaxRight))
+	if (period <= 2 * rmax)
 		throw std::invalid_argument("seam period " + std::to_string(period) + " m is not larger than the largest diameter: a disk would touch its own image");
 	fLeft.assign(left.size(), SeamForce());
 	fRight.assign(right.size(), SeamForce());
 	++stamp;
 	SeamSummary sum;
 
-	// right layer by height (insertion sort from the last order: O(n) while disks keep their order)
+	// the right layer's images in a grid of cells 2 r_max wide: a touching pair lies in neighbouring cells
+	const double cell = 2 * rmax;
+	auto         cellOf = [&](double x, double y) {
+                const double lim = 1e9; // cells beyond +-1e9 share the edge cell: correct, only slower
+                const double ix = std::max(-lim, std::min(lim, std::floor(x / cell)));
+                const double iy = std::max(-lim, std::min(lim, std::floor(y / cell)));
+                return (std::uint64_t(std::int64_t(ix) + (1LL << 31)) << 32) | std::uint64_t(std::int64_t(iy) + (1LL << 31));
+	};
 	const std::size_t nR = right.size();
-	if (orderRight.size() != nR) {
-		orderRight.resize(nR);
-		for (std::size_t i = 0; i < nR; ++i)
-			orderRight[i] = i;
-	}
-	for (std::size_t i = 1; i < nR; ++i) {
-		const std::size_t cur = orderRight[i];
-		std::size_t       j   = i;
-		for (; j > 0 && right[orderRight[j - 1]].y > right[cur].y; --j)
-			orderRight[j] = orderRight[j - 1];
-		orderRight[j] = cur;
-	}
+	grid.resize(nR);
+	for (std::size_t i = 0; i < nR; ++i)
+		grid[i] = { cellOf(right[i].x - period, right[i].y), i };
+	std::sort(grid.begin(), grid.end());
 
-	for (std::size_t ia = 0; ia < left.size(); ++ia) {
+	auto visit = [&](std::size_t ia, std::size_t ib) {
 		const SeamDisk& a = left[ia];
-		// right disks that can overlap a: |y_b - y_a| < r_a + r_b <= r_a + rmaxRight
-		const double reach = a.r + rmaxRight;
-		auto         it    = std::lower_bound(
-                        orderRight.begin(), orderRight.end(), a.y - reach, [&](std::size_t k, double y) { return right[k].y < y; });
-		for (; it != orderRight.end() && right[*it].y <= a.y + reach; ++it) {
-			const std::size_t ib = *it;
-			const SeamDisk&   b  = right[ib];
-			if (a.id == b.id) continue; // a disk in both layers (a thin, tilted layer) never touches its own image
-			const double dx = (b.x - period) - a.x, dy = b.y - a.y;
-			const double s  = a.r + b.r;
-			// not touching: no force; a pair that existed is not visited and is removed below as parted
-			if (s * s - (dx * dx + dy * dy) < 0) continue;
-			const double dist = std::sqrt(dx * dx + dy * dy);
-			const double un   = s - dist;
-			const std::uint64_t k     = key(a.id, b.id);
-			auto                found = pairs.find(k);
-			if (un < 0) { // touching by the squared test, parted by the rounded distance
-				if (found != pairs.end()) pairs.erase(found);
-				continue;
-			}
-			const double nx = dx / dist, ny = dy / dist;
-			const bool   isNew = found == pairs.end();
-			if (isNew) {
-				Pair p;
-				p.s.left  = a.id;
-				p.s.right = b.id;
-				seamPairStiffness(a, b, p.s.kn, p.s.ks, p.s.tanPhi);
-				found = pairs.emplace(k, p).first;
-				++sum.created;
-			}
-			SeamPairState& ps = found->second.s;
-			found->second.stamp = stamp;
-			// tangential force: follow the normal's rotation (linearised), then add the shear increment
-			double fsx = ps.fsx, fsy = ps.fsy;
-			if (!isNew) {
-				const double az = ps.nx * ny - ps.ny * nx; // z of n_old x n
-				const double rx = fsx - fsy * az, ry = fsy + fsx * az;
-				fsx = rx;
-				fsy = ry;
-			}
-			const double alpha = s / (s - un);
-			// relative velocity of b' against a at the contact: alpha (v_b - v_a) + w_b x (-r_b n) - w_a x (r_a n)
-			const double mbx = -b.r * nx, mby = -b.r * ny, max_ = a.r * nx, may = a.r * ny;
-			const double relx = (b.vx - a.vx) * alpha + (-(b.w * mby)) - (-(a.w * may));
-			const double rely = (b.vy - a.vy) * alpha + b.w * mbx - a.w * max_;
-			const double dot  = nx * relx + ny * rely;
-			const double shx = (relx - dot * nx) * dt, shy = (rely - dot * ny) * dt;
-			fsx -= ps.ks * shx;
-			fsy -= ps.ks * shy;
-			const double fn    = ps.kn * un;
-			const double fnx   = fn * nx, fny = fn * ny;
-			const double maxFs = (fnx * fnx + fny * fny) * (ps.tanPhi * ps.tanPhi);
-			const double fs2   = fsx * fsx + fsy * fsy;
-			if (fs2 > maxFs) {
-				const double ratio = std::sqrt(maxFs) / std::sqrt(fs2);
-				fsx *= ratio;
-				fsy *= ratio;
-			}
-			ps.fsx = fsx;
-			ps.fsy = fsy;
-			ps.nx  = nx;
-			ps.ny  = ny;
-			ps.un  = un;
-			// force on a; b gets the opposite; torques with the branch lengths r - un/2
-			const double fx = -fnx - fsx, fy = -fny - fsy;
-			const double tz = nx * fy - ny * fx;
-			fLeft[ia].fx += fx;
-			fLeft[ia].fy += fy;
-			fLeft[ia].t += (a.r - 0.5 * un) * tz;
-			fRight[ib].fx -= fx;
-			fRight[ib].fy -= fy;
-			fRight[ib].t += (b.r - 0.5 * un) * tz;
-			sum.fx += fx;
-			sum.fy += fy;
-			sum.elasticEnergy += 0.5 * (fn * fn / ps.kn + (fsx * fsx + fsy * fsy) / ps.ks);
-			++sum.contacts;
+		const SeamDisk& b = right[ib];
+		if (a.id == b.id) return; // a disk in both layers (a thin, tilted layer) never touches its own image
+		const double dx = (b.x - period) - a.x, dy = b.y - a.y;
+		const double s  = a.r + b.r;
+		// not touching: no force; a pair that existed is not visited and is removed below as parted
+		if (s * s - (dx * dx + dy * dy) < 0) return;
+		const double dist = std::sqrt(dx * dx + dy * dy);
+		const double un   = s - dist;
+		const std::uint64_t k     = key(a.id, b.id);
+		auto                found = pairs.find(k);
+		if (un < 0) { // touching by the squared test, parted by the rounded distance
+			if (found != pairs.end()) pairs.erase(found);
+			return;
 		}
+		const double nx = dx / dist, ny = dy / dist;
+		const bool   isNew = found == pairs.end();
+		if (isNew) {
+			Pair p;
+			p.s.left  = a.id;
+			p.s.right = b.id;
+			seamPairStiffness(a, b, p.s.kn, p.s.ks, p.s.tanPhi);
+			found = pairs.emplace(k, p).first;
+			++sum.created;
+		}
+		SeamPairState& ps = found->second.s;
+		found->second.stamp = stamp;
+		// tangential force: follow the normal's rotation (linearised), then add the shear increment
+		double fsx = ps.fsx, fsy = ps.fsy;
+		if (!isNew) {
+			const double az = ps.nx * ny - ps.ny * nx; // z of n_old x n
+			const double rx = fsx - fsy * az, ry = fsy + fsx * az;
+			fsx = rx;
+			fsy = ry;
+		}
+		const double alpha = s / (s - un);
+		// relative velocity of b' against a at the contact: alpha (v_b - v_a) + w_b x (-r_b n) - w_a x (r_a n)
+		const double mbx = -b.r * nx, mby = -b.r * ny, max_ = a.r * nx, may = a.r * ny;
+		const double relx = (b.vx - a.vx) * alpha + (-(b.w * mby)) - (-(a.w * may));
+		const double rely = (b.vy - a.vy) * alpha + b.w * mbx - a.w * max_;
+		const double dot  = nx * relx + ny * rely;
+		const double shx = (relx - dot * nx) * dt, shy = (rely - dot * ny) * dt;
+		fsx -= ps.ks * shx;
+		fsy -= ps.ks * shy;
+		const double fn    = ps.kn * un;
+		const double fnx   = fn * nx, fny = fn * ny;
+		const double maxFs = (fnx * fnx + fny * fny) * (ps.tanPhi * ps.tanPhi);
+		const double fs2   = fsx * fsx + fsy * fsy;
+		if (fs2 > maxFs) {
+			const double ratio = std::sqrt(maxFs) / std::sqrt(fs2);
+			fsx *= ratio;
+			fsy *= ratio;
+		}
+		ps.fsx = fsx;
+		ps.fsy = fsy;
+		ps.nx  = nx;
+		ps.ny  = ny;
+		ps.un  = un;
+		// force on a; b gets the opposite; torques with the branch lengths r - un/2
+		const double fx = -fnx - fsx, fy = -fny - fsy;
+		const double tz = nx * fy - ny * fx;
+		fLeft[ia].fx += fx;
+		fLeft[ia].fy += fy;
+		fLeft[ia].t += (a.r - 0.5 * un) * tz;
+		fRight[ib].fx -= fx;
+		fRight[ib].fy -= fy;
+		fRight[ib].t += (b.r - 0.5 * un) * tz;
+		sum.fx += fx;
+		sum.fy += fy;
+		sum.elasticEnergy += 0.5 * (fn * fn / ps.kn + (fsx * fsx + fsy * fsy) / ps.ks);
+		++sum.contacts;
+	};
+	for (std::size_t ia = 0; ia < left.size(); ++ia) {
+		const std::uint64_t c0 = cellOf(left[ia].x, left[ia].y);
+		for (int dx = -1; dx <= 1; ++dx)
+			for (int dy = -1; dy <= 1; ++dy) {
+				const std::uint64_t key = c0 + (std::uint64_t(std::int64_t(dx)) << 32) + std::uint64_t(std::int64_t(dy));
+				auto it = std::lower_bound(grid.begin(), grid.end(), std::make_pair(key, std::size_t(0)));
+				for (; it != grid.end() && it->first == key; ++it)
+					visit(ia, it->second);
+			}
 	}
 	// pairs not met this step: they parted beyond the height search (both disks still in their layers), or
 	// a disk left its layer while they touched (lost). Rare, so the membership is looked up linearly.

@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace wpbc {
@@ -93,7 +94,7 @@ private:
 	};
 	std::unordered_map<std::uint64_t, Pair> pairs;
 	std::uint64_t                           stamp = 0;
-	std::vector<std::size_t>                orderRight; // right layer sorted by height, kept between calls
+	std::vector<std::pair<std::uint64_t, std::size_t>> grid; // the right layer's images by cell, rebuilt each step
 	std::vector<std::uint64_t>              stale;
 	static std::uint64_t key(std::int64_t l, std::int64_t r) { return (std::uint64_t(std::uint32_t(l)) << 32) | std::uint32_t(r); }
 };

@@ -153,13 +153,18 @@ void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vecto
 		leftLayer  = unique(L);
 		rightLayer = unique(R);
 	} else {
-		// every candidate within `depth` (Euclidean) of a seed: the disks of its own side and the images of the
-		// opposite side's disks (at an acute corner of a tilted box the seam runs on along a driven row, away
-		// from the own side's disks but next to the opposite side's images); plus the disks of the contacts
-		// that touch now, so that a re-identification never drops a touching pair. A disk may be in both
-		// layers where the layer is thin (a strongly tilted box).
+		// every candidate within `depth` (Euclidean) of a seed: the disks of its own side, the images of the
+		// opposite side's disks, and the identifier's top and bottom segments (the rows along the driven
+		// layers, where the seam runs on at the corners of a tilted box, away from both sides' disks); plus the
+		// disks of the contacts that touch now, so that a rebuild never drops a touching pair. A disk may be in
+		// both layers where the layer is thin (a strongly tilted box).
 		const double P = std::isnan(period) ? 0. : double(period);
 		const auto   kept = seam.state();
+		std::vector<int> rows;
+		if (identifier) {
+			rows = identifier->top;
+			rows.insert(rows.end(), identifier->bottom.begin(), identifier->bottom.end());
+		}
 		auto         grow = [&](const std::vector<int>& own, const std::vector<int>& other, double shift, bool leftSide, std::vector<int>& layer) {
 			std::vector<char>   in(scene->bodies->size(), 0);
 			std::vector<double> sx, sy;
@@ -177,6 +182,8 @@ void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vecto
 			if (P > 0)
 				for (int id : other)
 					seed(id, shift);
+			for (int id : rows)
+				if (scene->bodies->exists(id)) seed(id, 0.);
 			for (const wpbc::SeamPairState& c : kept) {
 				const int id = int(leftSide ? c.left : c.right);
 				if (scene->bodies->exists(id)) in[size_t(id)] = 1;
@@ -205,7 +212,12 @@ void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vecto
 
 void WeakPeriodicEngine::contactStep(bool sidesChanged, const std::vector<int>& L, const std::vector<int>& R)
 {
-	if (sidesChanged || leftLayer.empty() || rightLayer.empty()) buildLayers(L, R);
+	// rebuilt when the sides change and after every identification (the material moves on between them)
+	const long nId = identifier ? identifier->nIdentify : 0;
+	if (sidesChanged || leftLayer.empty() || rightLayer.empty() || nId != layersIdentify) {
+		buildLayers(L, R);
+		layersIdentify = nId;
+	}
 	else if (seamL.size() != leftLayer.size() || seamR.size() != rightLayer.size()) { // after loading a scene
 		layerDisks(leftLayer, "left", seamL);
 		layerDisks(rightLayer, "right", seamR);
