@@ -38,7 +38,8 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
                 gap; cell: cell width),
                 solidFraction (covered fraction of the central half of the height, over the layer's width),
                 meanSpin, rmsSpin [rad/s] (free disks), kineticEnergy [J] (free disks, box frame), nDisks (free
-                disks present), nLost (free disks outside the layer), weak-periodic work [W], mismatch [m/s] and
+                disks present), nLost (free disks outside the layer: above or below it, or more than a width from the centre
+                line, 1.5 periods in the weak box, where a disk may sit across the seam in a void of the images), weak-periodic work [W], mismatch [m/s] and
                 mismatch/V (RMS over the coupled disks, WeakPeriodicEngine.mismatch), sideDifferenceOverV (mean vx of
                 the left side minus that of the right side, over V), boundary status/method/fallback/failure counts (NaN/empty where a set-up has none),
                 nVortices and vortexDiameter (mean, in mean diameters), nSeamContacts, nLostContacts (cumulative) and
@@ -153,7 +154,10 @@ def record():
     spins = np.array([O.bodies[i].state.angVel[2] for i in d.free])
     xc = d.xc  # free_state's x: the material's frame in the weak box, deskewed in the cell
     phi = shear_box.band_solid_fraction(y, r, height / 4, 3 * height / 4, width)
-    lost = int(np.sum((y < -dmean) | (y > height + dmean) | (np.abs(x - xc) > width)))
+    # lost: out of the layer's height, or horizontally beyond the band a disk can hold. In the weak box a
+    # disk may sit across the seam in a void between the images, where a periodic cell would have wrapped
+    # it; only beyond 1.5 periods from the material's centre line is it away from the material.
+    lost = int(np.sum((y < -dmean) | (y > height + dmean) | (np.abs(x - xc) > (1.5 if weak else 1.0) * width)))
     gamma = d.strain()
     row = dict(iter=O.iter, time=O.time, strain=gamma, shearStress=tau, normalStress=sigma,
                stressRatio=tau / sigma if sigma else NAN, height=height, dilatancy=height / d.height0 - 1, width=width,

@@ -153,58 +153,77 @@ void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vecto
 		leftLayer  = unique(L);
 		rightLayer = unique(R);
 	} else {
-		// every candidate within `depth` (Euclidean) of a seed: the disks of its own side, the images of the
-		// opposite side's disks, and the identifier's top and bottom segments (the rows along the driven
-		// layers, where the seam runs on at the corners of a tilted box, away from both sides' disks); plus the
-		// disks of the contacts that touch now, so that a rebuild never drops a touching pair. A disk may be in
-		// both layers where the layer is thin (a strongly tilted box).
-		const double P = std::isnan(period) ? 0. : double(period);
-		const auto   kept = seam.state();
-		std::vector<int> rows;
+		// Seeds: the boundary set S (with an identifier: the whole contour, the spheres it excluded, and the
+		// detached ones within `depth` of the contour, e.g. a rattler at an acute corner; without one: the
+		// two sides), for the left layer S and its images at x - period, for the right layer S and its images
+		// at x + period. A layer is every candidate within `depth` of a seed, its own side, and the disks of
+		// the contacts that touch now (a rebuild never drops a touching pair). Both layers hold the whole
+		// boundary ring; only pairs that really overlap across the seam become contacts.
+		const double     P    = std::isnan(period) ? 0. : double(period);
+		const auto       kept = seam.state();
+		const double     d2   = depth * depth;
+		std::vector<int> S(L);
+		S.insert(S.end(), R.begin(), R.end());
 		if (identifier) {
-			rows = identifier->top;
-			rows.insert(rows.end(), identifier->bottom.begin(), identifier->bottom.end());
+			S.insert(S.end(), identifier->boundary.begin(), identifier->boundary.end());
+			S.insert(S.end(), identifier->excluded.begin(), identifier->excluded.end());
+			for (int id : identifier->detached) {
+				if (!scene->bodies->exists(id)) continue;
+				const Vector3r& p = (*scene->bodies)[id]->state->pos;
+				for (int c : identifier->boundary) {
+					const Vector3r& q = (*scene->bodies)[c]->state->pos;
+					if ((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) < d2) {
+						S.push_back(id);
+						break;
+					}
+				}
+			}
 		}
-		auto         grow = [&](const std::vector<int>& own, const std::vector<int>& other, double shift, bool leftSide, std::vector<int>& layer) {
+		auto grow = [&](const std::vector<int>& own, double shift, bool leftSide, std::vector<int>& layer) {
 			std::vector<char>   in(scene->bodies->size(), 0);
 			std::vector<double> sx, sy;
 			double              x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-			auto                seed = [&](int id, double dx) {
+			for (int id : S) {
+				if (!scene->bodies->exists(id)) continue;
 				const Vector3r& p = (*scene->bodies)[id]->state->pos;
-				sx.push_back(double(p[0]) + dx);
-				sy.push_back(double(p[1]));
-				x0 = std::min(x0, sx.back()), x1 = std::max(x1, sx.back()), y0 = std::min(y0, sy.back()), y1 = std::max(y1, sy.back());
-			};
-			for (int id : own) {
-				seed(id, 0.);
-				in[size_t(id)] = 1;
+				for (int k = 0; k < (shift != 0 ? 2 : 1); ++k) { // the seed, and its image
+					sx.push_back(double(p[0]) + (k ? shift : 0.));
+					sy.push_back(double(p[1]));
+					x0 = std::min(x0, sx.back()), x1 = std::max(x1, sx.back()), y0 = std::min(y0, sy.back()), y1 = std::max(y1, sy.back());
+				}
 			}
-			if (P > 0)
-				for (int id : other)
-					seed(id, shift);
-			for (int id : rows)
-				if (scene->bodies->exists(id)) seed(id, 0.);
+			for (int id : own)
+				in[size_t(id)] = 1;
 			for (const wpbc::SeamPairState& c : kept) {
 				const int id = int(leftSide ? c.left : c.right);
 				if (scene->bodies->exists(id)) in[size_t(id)] = 1;
 			}
-			const double d2 = depth * depth;
+			// seeds sorted by x: each candidate checks only the seeds within `depth` in x
+			std::vector<size_t> order(sx.size());
+			for (size_t k = 0; k < order.size(); ++k)
+				order[k] = k;
+			std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return sx[i] < sx[j]; });
+			std::vector<double> xs(order.size());
+			for (size_t k = 0; k < order.size(); ++k)
+				xs[k] = sx[order[k]];
 			for (int id : cand) {
 				const Vector3r& p = (*scene->bodies)[id]->state->pos;
 				const double    x = double(p[0]), y = double(p[1]);
 				if (in[size_t(id)] || x < x0 - depth || x > x1 + depth || y < y0 - depth || y > y1 + depth) continue;
-				for (size_t j = 0; j < sx.size(); ++j)
+				for (size_t k = size_t(std::lower_bound(xs.begin(), xs.end(), x - depth) - xs.begin()); k < xs.size() && xs[k] <= x + depth; ++k) {
+					const size_t j = order[k];
 					if ((x - sx[j]) * (x - sx[j]) + (y - sy[j]) * (y - sy[j]) < d2) {
 						in[size_t(id)] = 1;
 						break;
 					}
+				}
 			}
 			layer.clear();
 			for (size_t id = 0; id < in.size(); ++id)
 				if (in[id]) layer.push_back(int(id));
 		};
-		grow(L, R, -P, true, leftLayer);
-		grow(R, L, +P, false, rightLayer);
+		grow(L, -P, true, leftLayer);
+		grow(R, +P, false, rightLayer);
 	}
 	layerDisks(leftLayer, "left", seamL);
 	layerDisks(rightLayer, "right", seamR);
