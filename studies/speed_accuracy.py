@@ -131,6 +131,36 @@ def chart(out, res):
     return path
 
 
+def label(setting):
+    """A setting's name in words."""
+    fixed = {'weak-default': 'weak box, contacts, N = 400, iterPeriod 100 (default)', 'cell-N800': 'periodic cell, N = 800 (reference)'}
+    if setting in fixed:
+        return fixed[setting]
+    kind, _, knob = setting.partition('-')
+    words = {'weak': 'weak box, contacts', 'weakVelocity': 'weak box, velocity coupling (v_x, v_y)', 'cell': 'periodic cell',
+             'walls': 'rigid walls'}[kind]
+    for key, text in (('iterPeriod', 'iterPeriod '), ('stiffness', 'stiffness '), ('N', 'N = ')):
+        if knob.startswith(key):
+            return '%s, %s%s' % (words, text, knob[len(key):])
+    return words
+
+
+def markdown(csv_path):
+    """The README's table of a speed-accuracy.csv: cost, error and its parts (+- one standard error across
+    the seeds), Pareto flag."""
+    res = pd.read_csv(csv_path)
+    lines = ['| setting | CPU s / strain | error [%] | stress ratio err. [%] | dilatancy err. [%] | Pareto |', '|---|---|---|---|---|---|']
+    for _, r in res.iterrows():
+        name = label(r.setting)
+        if r.outcome != 'completed':
+            lines.append('| %s | – | – | unstable (a run blew up) | | |' % name)
+            continue
+        lines.append('| %s | %.2g ± %.1g | %.3g | %.2g ± %.2g | %.2g ± %.2g | %s |' % (
+            name, r.cpuSecondsPerStrain, r.cpuSpread, r.errorPercent, r.stressRatioErrorPercent, r.stressRatioErrorStderr,
+            r.dilatancyErrorPercent, r.dilatancyErrorStderr, 'yes' if r.pareto else ''))
+    return '\n'.join(lines) + '\n'
+
+
 def main(argv=None):
     a = sweep.study_arguments(__doc__, os.path.join('out', 'speed-accuracy'), argv)
     sets = settings(a.quick)

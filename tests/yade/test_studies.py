@@ -239,3 +239,11 @@ def test_the_readme_comparison_table_is_generated_from_the_committed_results():
     block = readme.split('<!-- comparison-table -->\n')[1].split('<!-- /comparison-table -->')[0]
     assert block == comparison_table.main([]), 'regenerate with: python3.11 studies/comparison_table.py'
     assert block.count('\n') >= 6  # header, separator and at least two folders of two windows
+
+
+def test_the_readme_speed_accuracy_table_is_generated_from_the_committed_results():
+    import speed_accuracy
+    readme = open(os.path.join(ROOT, 'README.md')).read()
+    block = readme.split('<!-- speed-accuracy-table -->\n')[1].split('<!-- /speed-accuracy-table -->')[0]
+    csv = os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')
+    assert block == speed_accuracy.markdown(csv)

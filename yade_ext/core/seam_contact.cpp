@@ -163,13 +163,11 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 	};
 	for (std::size_t ia = 0; ia < left.size(); ++ia) {
 		const std::uint64_t c0 = cellOf(left[ia].x, left[ia].y);
-		for (int dx = -1; dx <= 1; ++dx)
-			for (int dy = -1; dy <= 1; ++dy) {
-				const std::uint64_t key = c0 + (std::uint64_t(std::int64_t(dx)) << 32) + std::uint64_t(std::int64_t(dy));
-				auto it = std::lower_bound(grid.begin(), grid.end(), std::make_pair(key, std::size_t(0)));
-				for (; it != grid.end() && it->first == key; ++it)
-					visit(ia, it->second);
-			}
+		for (int dx = -1; dx <= 1; ++dx) { // the three cells of a column have consecutive keys: one search each
+			const std::uint64_t first = c0 + (std::uint64_t(std::int64_t(dx)) << 32) - 1, last = first + 2;
+			for (auto it = std::lower_bound(grid.begin(), grid.end(), std::make_pair(first, std::size_t(0))); it != grid.end() && it->first <= last; ++it)
+				visit(ia, it->second);
+		}
 	}
 	// pairs not met this step: they parted beyond the height search (both disks still in their layers), or
 	// a disk left its layer while they touched (lost). Rare, so the membership is looked up linearly.

@@ -158,7 +158,9 @@ void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vecto
 		// two sides), for the left layer S and its images at x - period, for the right layer S and its images
 		// at x + period. A layer is every candidate within `depth` of a seed, its own side, and the disks of
 		// the contacts that touch now (a rebuild never drops a touching pair). Both layers hold the whole
-		// boundary ring; only pairs that really overlap across the seam become contacts.
+		// boundary ring: seeding the left layer with the images alone missed a pair whose left disk was a
+		// detached rattler farther than `depth` from the contour. Only pairs that really overlap across the
+		// seam become contacts.
 		const double     P    = std::isnan(period) ? 0. : double(period);
 		const auto       kept = seam.state();
 		const double     d2   = depth * depth;
