@@ -17,7 +17,9 @@ summary.csv over all folders and windows. The standard error of a mean is taken 
 (the tables list it otherwise). --combos N400-I0.01,N1600-I0.001 runs only those folders, --groups
 periodicCell,weakContact only those groups. Quick (CI): N = 200, I = 1e-2, seeds 1-2, strain 1.2,
 windows 0.2-0.6 and 0.6-1.2.
-Run time of the full size on 2 cores: see the provenance line of summary.csv.
+Run time on 2 cores (2026-12-15): the folders N400-I0.01, N1600-I0.01 and N400-I0.001 took 1415 s together
+(the first line of summary.csv); N1600-I0.001 takes about ten times as long as N1600-I0.01 (ten times the
+steps), about 2 h, and is not in the committed results.
 """
 import os
 import sys

@@ -45,7 +45,7 @@ if(YADE_EXT_TESTS)
     target_link_options(bnd_core_san PUBLIC ${_san})
     add_executable(fuzz_core ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/fuzz_core.cpp)
     target_link_libraries(fuzz_core PRIVATE bnd_core_san Threads::Threads)
-    # CI size: 1e5 sets (the issue's minimum); the long run is documented at the top of fuzz_core.cpp
+    # CI size: 1e5 sets; the long run is documented at the top of fuzz_core.cpp
     add_test(NAME fuzz_core_short COMMAND fuzz_core --sets 100000 --seed 1)
     set_tests_properties(fuzz_core_short PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "fuzz: [0-9]+ passed, 0 failed"
                          ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")

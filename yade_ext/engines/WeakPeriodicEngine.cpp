@@ -291,12 +291,15 @@ void WeakPeriodicEngine::action()
 	if (identifier && (identifier->left.size() < 2 || identifier->right.size() < 2)) {
 		if (lastLeft.size() < 2 || lastRight.size() < 2) {
 			const std::string counts = std::to_string(identifier->left.size()) + "/" + std::to_string(identifier->right.size());
+			if (identifier->status == "notRun")
+				throw std::invalid_argument(
+				        "WeakPeriodicEngine: the identifier has not run yet (status 'notRun'), so there are no sides to couple: run "
+				        "identifier.identify(), or set its initRun=True, or place it before this engine with iterPeriod >= 1");
 			if (identifier->status != "ok")
 				throw std::invalid_argument(
 				        "WeakPeriodicEngine: the first boundary identification failed (" + identifier->status + ", method "
 				        + identifier->method + ", fallback '" + identifier->fallback + "'): there are no sides to couple (left/right "
-				        + counts + " particles); choose a fallback method or another neighbourTolerance"
-				        + (identifier->status == "notRun" ? " (or run identifier.identify(), or set its initRun=True)" : ""));
+				        + counts + " particles); choose a fallback method or another neighbourTolerance");
 			throw std::invalid_argument(
 			        "WeakPeriodicEngine: the identifier's left/right segments have " + counts + " particles (segmentMode '"
 			        + identifier->segmentMode + "'); at least 2 each are needed");
