@@ -474,7 +474,9 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
                                 iterPeriod=iter_period, initRun=True, segmentMode='drivenLayers', topMask=TOP_BIT,
                                 bottomMask=BOTTOM_BIT, label='boundary')
         contact = coupling != 'velocity'
-        wp = WeakPeriodicEngine(identifier=bi, coupling=coupling, stiffness=stiffness, vertical=vertical,
+        # vertical belongs to the velocity penalty: without one (coupling 'contact') the engine refuses it
+        wp = WeakPeriodicEngine(identifier=bi, coupling=coupling, stiffness=stiffness,
+                                vertical=bool(vertical) and coupling != 'contact',
                                 positionStiffness=0.0 if contact else position_stiffness,
                                 period=width if contact else float('nan'), label='weak')
         engines += [bi, wp]

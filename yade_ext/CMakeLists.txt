@@ -21,13 +21,13 @@ set(YADE_LIB_DIR "/usr/lib/x86_64-linux-gnu/yade-double" CACHE PATH "Installed Y
 set(YADE_PYTHON "/usr/bin/python3.11" CACHE FILEPATH "Python used to read YADE's config")
 
 # --- core: plain C++17, no YADE include
-add_library(bnd_core STATIC core/boundary.cpp core/weak_periodic.cpp core/seam_contact.cpp)
+add_library(bnd_core STATIC core/boundary.cpp core/contour.cpp core/weak_periodic.cpp core/seam_contact.cpp)
 target_include_directories(bnd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_compile_options(bnd_core PRIVATE -Wall -Wextra)
 
 if(YADE_EXT_TESTS)
   find_package(GTest REQUIRED)
-  add_executable(core_tests ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/test_boundary.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/test_weak_periodic.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/test_seam_contact.cpp)
+  add_executable(core_tests ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/test_boundary.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/test_weak_periodic.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/test_seam_contact.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/test_contour.cpp)
   target_link_libraries(core_tests PRIVATE bnd_core GTest::gtest_main)
   enable_testing()
   add_test(NAME core_tests COMMAND core_tests)
@@ -39,7 +39,7 @@ if(YADE_EXT_TESTS)
   if(YADE_EXT_SANITIZE)
     find_package(Threads REQUIRED)
     set(_san -fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
-    add_library(bnd_core_san STATIC core/boundary.cpp core/weak_periodic.cpp core/seam_contact.cpp)
+    add_library(bnd_core_san STATIC core/boundary.cpp core/contour.cpp core/weak_periodic.cpp core/seam_contact.cpp)
     target_include_directories(bnd_core_san PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
     target_compile_options(bnd_core_san PRIVATE -Wall -Wextra -O1 -g PUBLIC ${_san})
     target_link_options(bnd_core_san PUBLIC ${_san})
@@ -87,7 +87,7 @@ if(YADE_SOURCE_DIR)
   endforeach()
   message(STATUS "YADE runtime ${YADE_RUNTIME_VERSION}; defines: ${YADE_DEFINES}; flags: ${YADE_FLAGS}")
 
-  set(_plugin_src engines/BoundaryIdentifier.cpp engines/WeakPeriodicEngine.cpp)
+  set(_plugin_src engines/BoundaryIdentifier.cpp engines/WeakPeriodicEngine.cpp engines/BoundaryPressure.cpp)
   # ABI shim: only when the headers declare what the runtime lacks
   file(STRINGS "${YADE_SOURCE_DIR}/core/Cell.hpp" _decl REGEX "bodyFluctuationVelPy")
   execute_process(COMMAND nm -DC --defined-only ${YADE_LIB_DIR}/libyade.so OUTPUT_VARIABLE _syms)

@@ -74,7 +74,7 @@ def test_probe_and_engines_with_ids_that_do_not_exist():
         O.step()
     O.reset()
     O.bodies.append(utils.sphere((0, 0, 0), 1))
-    O.engines = [ForceResetter(), WeakPeriodicEngine(leftIds=[0, -3], rightIds=[0, 0])]
+    O.engines = [ForceResetter(), WeakPeriodicEngine(leftIds=[0, -3], rightIds=[7, 8])]
     O.dt = 1e-4
     with pytest.raises(Exception, match='id -3 is not a body'):
         O.step()

@@ -1,4 +1,5 @@
 #include "boundary.hpp"
+#include "contour.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -265,13 +266,13 @@ void validate(const Disks& d, double neighbourTolerance)
 		throw std::invalid_argument("neighbourTolerance must be finite and >= 0, got " + std::to_string(neighbourTolerance));
 	for (size_t i = 0; i < d.size(); ++i) {
 		if (!std::isfinite(d.x[i]) || !std::isfinite(d.y[i]) || !std::isfinite(d.r[i]))
-			throw std::invalid_argument("particle " + std::to_string(i) + " has a non-finite position or radius");
-		if (d.r[i] < 0) throw std::invalid_argument("particle " + std::to_string(i) + " has a negative radius");
+			throw BadParticle(i, "has a non-finite position or radius");
+		if (d.r[i] < 0) throw BadParticle(i, "has a negative radius");
 	}
 	if (d.size() > size_t(std::numeric_limits<std::int32_t>::max())) throw std::invalid_argument("too many particles");
 }
 
-NeighbourGraph buildNeighbourGraph(const Disks& d, double tol)
+NeighbourGraph buildNeighbourGraph(const Disks& d, double tol, std::size_t maxPairs)
 {
 	NeighbourGraph g;
 	const size_t   n = d.size();
@@ -298,6 +299,10 @@ NeighbourGraph buildNeighbourGraph(const Disks& d, double tol)
 			        : closerThan(xa / 4 - xs[size_t(b)] / 4, ya / 4 - ys[size_t(b)] / 4, rs[size_t(a)] / 4 + tol / 4 + rs[size_t(b)] / 4);
 			if (near) pairs.emplace_back(grid.items[size_t(a)], grid.items[size_t(b)]);
 		}
+		if (maxPairs > 0 && pairs.size() > maxPairs)
+			throw TooManyPairs(
+			        "more than " + std::to_string(maxPairs) + " neighbour pairs among " + std::to_string(n) + " particles at neighbourTolerance "
+			        + std::to_string(tol) + " m: the tolerance is far too large for these particles (given in radii instead of metres?)");
 	};
 	// half stencil: each pair of cells is visited once (same cell, then east, north-west, north, north-east)
 	static const int stencil[4][2] = { { 1, 0 }, { -1, 1 }, { 0, 1 }, { 1, 1 } };
@@ -450,6 +455,16 @@ Segments splitSegments(const Disks& d, const std::vector<std::int32_t>& c)
 	collect(seg.top, tr, tl + 1);
 	collect(seg.right, br + 1, tr);
 	collect(seg.left, tl + 1, n + bl);
+	// per position, in the same priority (a position in two ranges, the start at a corner, goes to the first)
+	seg.code.assign(n, kNoSegment);
+	auto mark = [&](std::int8_t s, size_t from, size_t to) {
+		for (size_t p = from; p < to; ++p)
+			if (seg.code[p % n] == kNoSegment) seg.code[p % n] = s;
+	};
+	mark(kBottom, bl, br + 1);
+	mark(kTop, tr, tl + 1);
+	mark(kRight, br + 1, tr);
+	mark(kLeft, tl + 1, n + bl);
 	return seg;
 }
 
@@ -460,7 +475,7 @@ Result identify(const Disks& d, const Options& opt)
 	res.usedMethod = opt.method;
 	const size_t n = d.size();
 	if (n == 0) return res;
-	const NeighbourGraph g = buildNeighbourGraph(d, opt.neighbourTolerance);
+	const NeighbourGraph g = buildNeighbourGraph(d, opt.neighbourTolerance, opt.maxNeighbourPairs);
 	res.neighbourPairs     = g.edgeCount();
 	// connected groups (iterative flood fill)
 	std::vector<std::int32_t> group(n, -1), stack;
@@ -595,12 +610,18 @@ std::size_t relocateExcluded(Disks& d, const std::vector<std::int32_t>& excluded
 }
 
 void drivenSides(const std::vector<std::int32_t>& contour, const std::vector<char>& marks, std::vector<std::int32_t>& left,
-                 std::vector<std::int32_t>& right)
+                 std::vector<std::int32_t>& right, std::vector<std::int8_t>* code)
 {
 	left.clear();
 	right.clear();
 	if (marks.size() != contour.size()) throw std::invalid_argument("drivenSides: one mark per contour entry needed");
 	const std::size_t n     = contour.size();
+	if (code) {
+		code->assign(n, kNoSegment);
+		for (std::size_t k = 0; k < n; ++k)
+			(*code)[k] = marks[k] == 'T' ? kTop : marks[k] == 'B' ? kBottom : kNoSegment;
+	}
+	std::vector<std::size_t> runPos; // positions of the current run
 	auto              isRun = [&](std::size_t k) { return marks[k] == 'T' || marks[k] == 'B'; };
 	std::size_t       first = 0;
 	while (first < n && !isRun(first))
@@ -618,12 +639,18 @@ void drivenSides(const std::vector<std::int32_t>& contour, const std::vector<cha
 		const std::size_t k = (first + step) % n;
 		if (!isRun(k)) {
 			run.push_back(contour[k]);
+			runPos.push_back(k);
 			continue;
 		}
-		if (prev == 'T' && marks[k] == 'B') addUnique(left, run);
-		else if (prev == 'B' && marks[k] == 'T')
+		const std::int8_t side = (prev == 'T' && marks[k] == 'B') ? kLeft : (prev == 'B' && marks[k] == 'T') ? kRight : kNoSegment;
+		if (side == kLeft) addUnique(left, run);
+		else if (side == kRight)
 			addUnique(right, run);
+		if (code && side != kNoSegment)
+			for (std::size_t p : runPos)
+				(*code)[p] = side;
 		run.clear();
+		runPos.clear();
 		prev = marks[k];
 	}
 }

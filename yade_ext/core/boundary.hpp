@@ -25,12 +25,26 @@ struct NeighbourGraph {
 	std::size_t               edgeCount() const { return adj.size() / 2; }
 };
 
+// A bad particle: the message names its index; `index` lets a caller name its own id instead.
+struct BadParticle : std::invalid_argument {
+	std::size_t index;
+	std::string problem; // e.g. "has a negative radius"
+	BadParticle(std::size_t i, const std::string& what)
+	        : std::invalid_argument("particle " + std::to_string(i) + " " + what), index(i), problem(what) {}
+};
+
+// Too many neighbour pairs (see Options::maxNeighbourPairs).
+struct TooManyPairs : std::invalid_argument {
+	using std::invalid_argument::invalid_argument;
+};
+
 // Checks sizes, finiteness (NaN/inf coordinate or radius), negative radius and tolerance.
-// Throws std::invalid_argument naming the first bad particle index.
+// Throws BadParticle for the first bad particle, std::invalid_argument for the rest.
 void validate(const Disks& d, double neighbourTolerance);
 
 // Pairs whose gap |c_i - c_j| - r_i - r_j is below neighbourTolerance [m]; cell grid, O(N).
-NeighbourGraph buildNeighbourGraph(const Disks& d, double neighbourTolerance);
+// With maxPairs > 0, throws TooManyPairs as soon as more pairs than that are found (before storing them all).
+NeighbourGraph buildNeighbourGraph(const Disks& d, double neighbourTolerance, std::size_t maxPairs = 0);
 
 enum class Method {
 	mostRight,        // eq. 1-2: the candidate with the most clockwise turn (hugs the outside)
@@ -72,6 +86,9 @@ struct Segments {
 	// Unique particle indices in counter-clockwise order along each side. Corners belong to the
 	// bottom and top segments (the driven ones in a shear box); left and right hold what lies strictly between.
 	std::vector<std::int32_t> left, bottom, right, top;
+	// Segment of each contour entry (SegmentCode of contour.hpp: 0 left, 1 bottom, 2 right, 3 top, -1 none), by
+	// position along the contour: an entry that repeats keeps the code of its own position.
+	std::vector<std::int8_t> code;
 };
 // Corners are the contour particles extremal in (u+v), (u-v), (u+v), (v-u) with u, v the coordinates
 // scaled to the contour's bounding box, searched in that order along the contour.
@@ -83,14 +100,16 @@ Segments splitSegments(const Disks& d, const std::vector<std::int32_t>& contour)
 // next 'T' run the right side (unique, in contour order); runs between two 'T' (or two 'B') runs, such as
 // a bump on a driven surface, belong to neither. Works for the parallelogram a sheared box becomes, where
 // corner-based segments do not. Both sides are empty when there is no 'T' or no 'B' mark.
+// `code`, if given, receives each entry's segment: 'T' top, 'B' bottom, the left and right runs, -1 the rest.
 void drivenSides(const std::vector<std::int32_t>& contour, const std::vector<char>& marks, std::vector<std::int32_t>& left,
-                 std::vector<std::int32_t>& right);
+                 std::vector<std::int32_t>& right, std::vector<std::int8_t>* code = nullptr);
 
 struct Options {
 	Method      method = Method::mostRight;
 	bool        useFallback = false;
 	Method      fallback = Method::smallestDeviation;
 	double      neighbourTolerance = 0; // [m]
+	std::size_t maxNeighbourPairs  = 0; // > 0: identify throws TooManyPairs beyond this many pairs
 };
 
 struct Result {

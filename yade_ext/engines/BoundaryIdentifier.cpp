@@ -1,5 +1,7 @@
 #include "BoundaryIdentifier.hpp"
 
+#include "../core/contour.hpp"
+
 #include <core/Omega.hpp>
 #include <pkg/common/Sphere.hpp>
 
@@ -28,6 +30,72 @@ void BoundaryIdentifier::checkSettings() const
 		        + std::to_string(topMask) + " and " + std::to_string(bottomMask));
 	if (!std::isfinite(neighbourTolerance) || neighbourTolerance < 0)
 		throw std::invalid_argument("BoundaryIdentifier.neighbourTolerance: must be finite and >= 0 [m], got " + std::to_string(neighbourTolerance));
+	if (!std::isnan(relativeTolerance) && (!std::isfinite(relativeTolerance) || relativeTolerance < 0))
+		throw std::invalid_argument("BoundaryIdentifier.relativeTolerance: must be finite and >= 0 [-] or NaN (unused), got " + std::to_string(relativeTolerance));
+	if (!std::isnan(relativeTolerance) && neighbourTolerance != 0)
+		throw std::invalid_argument(
+		        "BoundaryIdentifier: set neighbourTolerance (absolute, m) or relativeTolerance (x mean radius), not both (got "
+		        + std::to_string(neighbourTolerance) + " m and " + std::to_string(relativeTolerance) + ")");
+	if (maxPairsPerSphere < 1)
+		throw std::invalid_argument("BoundaryIdentifier.maxPairsPerSphere: must be >= 1, got " + std::to_string(maxPairsPerSphere));
+}
+
+bool BoundaryIdentifier::isActivated()
+{
+	if (iterPeriod < 0 || virtPeriod < 0 || realPeriod < 0)
+		throw std::invalid_argument(
+		        "BoundaryIdentifier: iterPeriod, virtPeriod and realPeriod must be >= 0 (got " + std::to_string(iterPeriod) + ", "
+		        + std::to_string(double(virtPeriod)) + ", " + std::to_string(double(realPeriod)) + ")");
+	if (iterPeriod == 0 && virtPeriod == 0 && realPeriod == 0 && !initRun)
+		throw std::invalid_argument(
+		        "BoundaryIdentifier is in O.engines with no period (iterPeriod, virtPeriod and realPeriod all 0): it would never run. "
+		        "Set iterPeriod (e.g. 50 steps), or initRun=True to identify once at the first step, or take it out of O.engines and call identify()");
+	return PeriodicEngine::isActivated();
+}
+
+double BoundaryIdentifier::effectiveTolerance() const
+{
+	if (std::isnan(relativeTolerance)) return double(neighbourTolerance);
+	double sum = 0;
+	for (double r : disks.r)
+		sum += r;
+	return disks.size() ? double(relativeTolerance) * sum / double(disks.size()) : 0.;
+}
+
+void BoundaryIdentifier::clearGeometry()
+{
+	normals.clear();
+	weights.clear();
+	segmentOf.clear();
+	segmentStart.assign(bnd::kSegments, -1);
+	segmentEnd.assign(bnd::kSegments, -1);
+	area      = 0;
+	perimeter = 0;
+}
+
+void BoundaryIdentifier::updateGeometry(const std::vector<std::int32_t>& contour, const std::vector<std::int8_t>& code)
+{
+	std::vector<double> x, y;
+	x.reserve(contour.size());
+	y.reserve(contour.size());
+	for (auto i : contour) {
+		x.push_back(disks.x[size_t(i)]);
+		y.push_back(disks.y[size_t(i)]);
+	}
+	const bnd::ContourGeometry g = bnd::contourGeometry(x, y);
+	normals.resize(contour.size());
+	weights.resize(contour.size());
+	for (size_t k = 0; k < contour.size(); ++k) {
+		normals[k] = Vector3r(g.nx[k], g.ny[k], 0);
+		weights[k] = g.weight[k];
+	}
+	area      = g.area;
+	perimeter = g.perimeter;
+	segmentOf.assign(code.begin(), code.end());
+	int start[bnd::kSegments], end[bnd::kSegments];
+	bnd::segmentRanges(code, start, end);
+	segmentStart.assign(start, start + bnd::kSegments);
+	segmentEnd.assign(end, end + bnd::kSegments);
 }
 
 void BoundaryIdentifier::gather()
@@ -75,12 +143,29 @@ void BoundaryIdentifier::identify()
 	opt.method             = bnd::parseMethod(method);
 	opt.useFallback        = !fallback.empty();
 	opt.fallback           = opt.useFallback ? bnd::parseMethod(fallback) : opt.method;
-	opt.neighbourTolerance = double(neighbourTolerance);
+	opt.neighbourTolerance = effectiveTolerance();
+	opt.maxNeighbourPairs  = size_t(maxPairsPerSphere) * std::max<size_t>(disks.size(), 1);
+	double meanR = 0;
+	for (double r : disks.r)
+		meanR += r;
+	meanR = disks.size() ? meanR / double(disks.size()) : 0.;
+	// a tolerance in radii given as metres passes every check of the walk and returns the convex hull as ok
+	if (std::isfinite(meanR) && meanR > 0 && opt.neighbourTolerance > 10 * meanR)
+		throw std::invalid_argument(
+		        "BoundaryIdentifier: the neighbour tolerance " + std::to_string(opt.neighbourTolerance) + " m is "
+		        + std::to_string(opt.neighbourTolerance / meanR) + " mean radii (mean radius " + std::to_string(meanR)
+		        + " m), more than 10: the contour would be close to the convex hull. neighbourTolerance is in metres; for a "
+		        "tolerance in radii set relativeTolerance (and neighbourTolerance=0)");
+	tolerance = opt.neighbourTolerance;
 	bnd::Result res;
 	try {
 		res = bnd::identify(disks, opt);
-	} catch (const std::invalid_argument& e) {
+	} catch (const bnd::BadParticle& e) {
 		// name the body, not the internal index
+		throw std::invalid_argument("BoundaryIdentifier: body " + std::to_string(bodyOf[e.index]) + " " + e.problem);
+	} catch (const bnd::TooManyPairs& e) {
+		throw std::invalid_argument(std::string("BoundaryIdentifier: ") + e.what() + " (cap: maxPairsPerSphere = " + std::to_string(maxPairsPerSphere) + ")");
+	} catch (const std::invalid_argument& e) {
 		const std::string msg = e.what();
 		throw std::invalid_argument("BoundaryIdentifier: " + msg + " (spheres considered: " + std::to_string(disks.size()) + ")");
 	}
@@ -112,11 +197,14 @@ void BoundaryIdentifier::identify()
 				p[1]        = disks.y[size_t(i)];
 			}
 		}
-		if (segmentMode == "drivenLayers") drivenSegments();
+		if (segmentMode == "drivenLayers") drivenSegments(res.contour);
+		else
+			updateGeometry(res.contour, res.segments.code);
 	} else {
 		failedContour = toIds(res.contour);
 		keptPrevious  = keepOnFailure && !boundary.empty();
 		if (!keptPrevious) {
+			clearGeometry();
 			boundary.clear();
 			left.clear();
 			bottom.clear();
@@ -133,7 +221,7 @@ void BoundaryIdentifier::identify()
 	}
 }
 
-void BoundaryIdentifier::drivenSegments()
+void BoundaryIdentifier::drivenSegments(const std::vector<std::int32_t>& contourIdx)
 {
 	marks.assign(boundary.size(), '.');
 	for (size_t k = 0; k < boundary.size(); ++k) {
@@ -149,7 +237,9 @@ void BoundaryIdentifier::drivenSegments()
 		}
 	}
 	std::vector<std::int32_t> contour(boundary.begin(), boundary.end()), l, r;
-	bnd::drivenSides(contour, marks, l, r);
+	std::vector<std::int8_t>  code;
+	bnd::drivenSides(contour, marks, l, r, &code);
+	updateGeometry(contourIdx, code);
 	left.assign(l.begin(), l.end());
 	right.assign(r.begin(), r.end());
 	top.clear();

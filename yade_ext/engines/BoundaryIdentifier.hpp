@@ -13,14 +13,18 @@ class BoundaryIdentifier : public PeriodicEngine {
 	std::vector<Body::id_t>   bodyOf;  // index in `disks` -> body id
 	std::vector<int>          toIds(const std::vector<std::int32_t>& idx) const;
 	void                      gather();
+	void                      updateGeometry(const std::vector<std::int32_t>& contour, const std::vector<std::int8_t>& code);
+	void                      clearGeometry();
+	double                    effectiveTolerance() const; // [m], from neighbourTolerance or relativeTolerance
 
 public:
 	void                action() override { identify(); }
+	bool                isActivated() override; // refuses a period that would never run it
 	void                identify();
 	void                identifyPy(); // from Python: on the current scene (a loaded engine may hold a stale one)
 	boost::python::dict failureCountsPy() const;
 	boost::python::list failureLogPy() const;
-	void                drivenSegments(); // segmentMode 'drivenLayers'
+	void                drivenSegments(const std::vector<std::int32_t>& contourIdx); // segmentMode 'drivenLayers'
 	std::vector<char>   marks;            // buffer: what each contour entry touches
 	static std::vector<std::string> failureKindsPy() { return bnd::failureNames(); }
 	void                checkSettings() const; // throws std::invalid_argument naming the attribute
@@ -36,6 +40,13 @@ public:
 		"The walk ends when it comes back to its first edge, so a dangling chain is walked out and back. Failures "
 		"are detected and classified (see :yref:`failureKinds`); on failure the :yref:`fallback` method, if set, "
 		"is tried. The closed contour is split into left, bottom, right and top segments.\n\n"
+		"``BoundaryIdentifier.failureKinds`` (class attribute, read-only) lists the outcome kinds in the order of :yref:`failureCount`: "
+		"ok; deadEnd (no candidate next sphere); stepBound (the walk exceeded 2*edges+4 steps); cycleMissesStart (it closed a loop "
+		"without the start); selfCrossing (the contour crosses itself: too large a tolerance, paper Fig. 3); particlesOutside (spheres "
+		"of the walked group outside the contour beyond what the method allows); clockwise (the closed contour encloses a negative "
+		"area).\n\n"
+		"Contour geometry, updated at each successful identification: :yref:`normals`, :yref:`weights`, :yref:`area`, :yref:`perimeter`, "
+		":yref:`segmentOf`, :yref:`segmentStart`, :yref:`segmentEnd`; :yref:`BoundaryPressure` loads the contour with them.\n\n"
 		"Only bodies with a Sphere shape are considered (walls, facets, clump bodies are ignored; clump members "
 		"that are spheres count as spheres); x and y of their centres are used (a 2D scene, typically "
 		"``blockedDOFs='zXY'``); if the centres' z differ by more than half the smallest radius, identify() raises ValueError. A PeriodicEngine: set ``iterPeriod`` to re-identify as the assembly deforms; "
@@ -43,7 +54,10 @@ public:
 		"place it before NewtonIntegrator). :yref:`identify` runs it immediately.",
 		((std::string, method, "mostRight", Attr::triggerPostLoad, "Primary rule: ``'mostRight'`` or ``'smallestDeviation'``."))
 		((std::string, fallback, "", Attr::triggerPostLoad, "Secondary rule tried when the primary fails: ``''`` (none) or the other method."))
-		((Real, neighbourTolerance, 0, Attr::triggerPostLoad, "Two spheres are neighbours when their gap (centre distance minus both radii) is below this value [m]; >= 0. With 0 only overlapping (contacting) spheres are neighbours."))
+		((Real, neighbourTolerance, 0, Attr::triggerPostLoad, "Two spheres are neighbours when their gap (centre distance minus both radii) is below this value [m]; >= 0. With 0 only overlapping (contacting) spheres are neighbours. An absolute length: for a tolerance in radii use :yref:`relativeTolerance`. A tolerance above 10 mean radii is refused (ValueError): the contour would be close to the convex hull, and such a value is almost always a relative one given here by mistake."))
+		((Real, relativeTolerance, NaN, Attr::triggerPostLoad, "Neighbour tolerance relative to the mean radius of the spheres considered [-] (like YADE's aabbEnlargeFactor is relative): the gap tolerance used is relativeTolerance * mean radius, recomputed at each identification. NaN (default): use :yref:`neighbourTolerance`. Setting both (a finite relativeTolerance and a non-zero neighbourTolerance) is an error."))
+		((Real, tolerance, 0, Attr::readonly, "Gap tolerance used in the last identification [m] (:yref:`neighbourTolerance`, or :yref:`relativeTolerance` times the mean radius)."))
+		((long, maxPairsPerSphere, 100, Attr::triggerPostLoad, "Cap on the neighbour pairs, per sphere considered [-]: beyond it the identification raises ValueError before building the rest of the graph (a tolerance far too large otherwise builds millions of pairs)."))
 		((int, mask, 0, , "If non-zero, only spheres with ``groupMask & mask`` are considered [-]."))
 		((bool, keepOnFailure, true, , "When the walk (and the fallback) fails: keep the last successful boundary and segments (true) or empty them (false). :yref:`status` reports the failure in both cases; the failed contour is in :yref:`failedContour`."))
 		((bool, moveExcluded, false, , "After a successful identification, move each excluded sphere along the line to its nearest contour sphere until first contact (the paper's optional routine); a move never creates an overlap. Off by default."))
@@ -57,6 +71,13 @@ public:
 		((std::string, segmentMode, "corners", Attr::triggerPostLoad, "How the contour is split into segments: ``'corners'`` (by the four extremal corners, see :yref:`left`) or ``'drivenLayers'`` (a shear box: :yref:`top` and :yref:`bottom` are the contour spheres in contact with a body of :yref:`topMask` / :yref:`bottomMask`, :yref:`left` the contour run from the top contacts down to the bottom ones, :yref:`right` the run from the bottom up to the top; runs between two contacts with the same layer, such as a bump on a driven surface, belong to no segment). Works for the parallelogram a sheared box becomes, where corners do not. After a failed identification that kept no boundary, the segments are empty."))
 		((int, topMask, 0, Attr::triggerPostLoad, "groupMask bits of the top driven layer (``segmentMode='drivenLayers'``): a contour sphere in a real interaction with a body with ``groupMask & topMask`` touches the top layer [-]."))
 		((int, bottomMask, 0, Attr::triggerPostLoad, "groupMask bits of the bottom driven layer (``segmentMode='drivenLayers'``), disjoint from :yref:`topMask` [-]."))
+		((std::vector<Vector3r>, normals, , Attr::readonly, "Unit outward normal of each :yref:`boundary` entry (z = 0), from the identification's positions: the direction of a_k = 1/2 rot(p[k+1] - p[k-1]) with p the centres of the entry's contour neighbours and rot(x, y) = (y, -x). At the tip of a dangling chain (both neighbours the same sphere) a_k = 0: the normal then points along the chain, away from it, and the weight is 0. A sphere that appears twice gets one normal per entry [-]."))
+		((std::vector<Real>, weights, , Attr::readonly, "Length of contour each :yref:`boundary` entry carries [m]: |a_k| (see :yref:`normals`), the distance between the midpoints of its two contour edges. A pressure p on a thickness t puts -p t weight normal on the entry, exactly the pressure on the polygon of centres with each edge's share split half to each end; so sum(weights * normals) = 0 on the closed contour, and sum(weights) <= perimeter (equal where the contour is straight). 0 at the tip of a dangling chain; along a chain walked out and back the two entries of a sphere get opposite loads."))
+		((Real, area, 0, Attr::readonly, "Area enclosed by the polygon of the contour's centres [m^2] (shoelace, > 0 counter-clockwise; a chain walked out and back adds nothing). Smaller than the area inside the spheres' outer surface by about a mean radius times the perimeter."))
+		((Real, perimeter, 0, Attr::readonly, "Length of the polygon of the contour's centres [m]; a dangling chain counts twice (out and back)."))
+		((std::vector<int>, segmentOf, , Attr::readonly, "Segment of each :yref:`boundary` entry: 0 left, 1 bottom, 2 right, 3 top, -1 none (``'drivenLayers'``: a run between two contacts with the same layer) [-]. Per entry, so an id that repeats is unambiguous."))
+		((std::vector<int>, segmentStart, , Attr::readonly, "Index in :yref:`boundary` of the first entry of each segment, in the order left, bottom, right, top (-1: empty). The segment runs counter-clockwise from segmentStart to :yref:`segmentEnd` (inclusive), wrapping past the last entry; entries of that range with another :yref:`segmentOf` (a bump on a driven surface) are not in it [-]."))
+		((std::vector<int>, segmentEnd, , Attr::readonly, "Index in :yref:`boundary` of the last entry of each segment (left, bottom, right, top; -1: empty), see :yref:`segmentStart` [-]."))
 		((std::vector<int>, logIter, , Attr::hidden, "Iteration of each identification whose primary method failed (see :yref:`failureLog`)."))
 		((std::vector<std::string>, logPrimary, , Attr::hidden, "Primary status of each logged identification."))
 		((std::vector<std::string>, logStatus, , Attr::hidden, "Final status of each logged identification."))
@@ -77,7 +98,7 @@ public:
 		.def("identify", &BoundaryIdentifier::identifyPy, "Identify the boundary now, whatever the period.")
 		.add_property("failureLog", &BoundaryIdentifier::failureLogPy, "Every identification whose primary method failed, as a list of dicts {iter, primaryStatus, status, usedMethod, keptPrevious}: status 'ok' means the fallback took over; otherwise the previous boundary was kept (keptPrevious 1) or the segments were emptied.")
 		.add_property("failureCounts", &BoundaryIdentifier::failureCountsPy, "Cumulative outcomes of the primary method per kind, as a dict {kind: count} [-].")
-		.add_static_property("failureKinds", &BoundaryIdentifier::failureKindsPy, "Outcome kinds in the order of :yref:`failureCount`: ok, deadEnd (no candidate next sphere), stepBound (walk exceeded 2*edges+4 steps), cycleMissesStart (closed a loop without the start), selfCrossing (contour crosses itself, too large a tolerance), particlesOutside (spheres outside the contour beyond what the method allows), clockwise (the closed contour encloses a negative area).")
+		.add_static_property("failureKinds", &BoundaryIdentifier::failureKindsPy)
 	);
 	// clang-format on
 };

@@ -1,5 +1,7 @@
 #include "WeakPeriodicEngine.hpp"
 
+#include "EngineOrder.hpp"
+
 #include <pkg/common/ElastMat.hpp>
 #include <pkg/common/Sphere.hpp>
 
@@ -25,6 +27,10 @@ void WeakPeriodicEngine::checkSettings() const
 		throw std::invalid_argument("WeakPeriodicEngine.period: must be > 0 [m] or NaN (computed from the layers), got " + std::to_string(period));
 	if (!std::isnan(layerDepth) && (!std::isfinite(layerDepth) || layerDepth < 0))
 		throw std::invalid_argument("WeakPeriodicEngine.layerDepth: must be >= 0 [m] or NaN (2 largest diameters), got " + std::to_string(layerDepth));
+	if (vertical && coupling == "contact")
+		throw std::invalid_argument(
+		        "WeakPeriodicEngine.vertical: applies to the velocity penalty, which coupling 'contact' does not have; use coupling "
+		        "'contact+velocity' or vertical=False");
 	if (stiffness > maxStiffness)
 		throw std::invalid_argument(
 		        "WeakPeriodicEngine.stiffness: " + std::to_string(stiffness) + " exceeds maxStiffness " + std::to_string(maxStiffness)
@@ -282,13 +288,35 @@ void WeakPeriodicEngine::contactStep(bool sidesChanged, const std::vector<int>& 
 	if (scene->trackEnergy) scene->energy->add(seamEnergy, "seamElastic", seamEnergyIndex, /*reset*/ true);
 }
 
+namespace {
+	// the first id found on both sides, or -1
+	int sharedId(const std::vector<int>& a, const std::vector<int>& b)
+	{
+		std::vector<int> sa(a), sb(b), both;
+		std::sort(sa.begin(), sa.end());
+		std::sort(sb.begin(), sb.end());
+		std::set_intersection(sa.begin(), sa.end(), sb.begin(), sb.end(), std::back_inserter(both));
+		return both.empty() ? -1 : both.front();
+	}
+}
+
 void WeakPeriodicEngine::action()
 {
 	checkSettings();
+	requireBeforeNewton(scene, this, "WeakPeriodicEngine");
 	// With an identifier, a re-identification may leave a side with fewer than 2 particles for a while
 	// (a deforming assembly): the sides of the last step are kept then, and counted in nKeptSides.
 	bool keep = false;
-	if (identifier && (identifier->left.size() < 2 || identifier->right.size() < 2)) {
+	if (!identifier && (leftIds != lastLeft || rightIds != lastRight)) {
+		const int both = sharedId(leftIds, rightIds);
+		if (both >= 0)
+			throw std::invalid_argument(
+			        "WeakPeriodicEngine: body " + std::to_string(both) + " is in both leftIds and rightIds; a particle cannot be coupled with itself");
+	}
+	// an identification whose sides share a sphere (a contour one sphere thick somewhere) is not coupled: previous sides kept
+	const bool sharedSides = identifier && identifier->left.size() >= 2 && identifier->right.size() >= 2
+	        && (identifier->left != lastLeft || identifier->right != lastRight) && sharedId(identifier->left, identifier->right) >= 0;
+	if (identifier && (identifier->left.size() < 2 || identifier->right.size() < 2 || sharedSides)) {
 		if (lastLeft.size() < 2 || lastRight.size() < 2) {
 			const std::string counts = std::to_string(identifier->left.size()) + "/" + std::to_string(identifier->right.size());
 			if (identifier->status == "notRun")
@@ -300,6 +328,11 @@ void WeakPeriodicEngine::action()
 				        "WeakPeriodicEngine: the first boundary identification failed (" + identifier->status + ", method "
 				        + identifier->method + ", fallback '" + identifier->fallback + "'): there are no sides to couple (left/right "
 				        + counts + " particles); choose a fallback method or another neighbourTolerance");
+			if (sharedSides)
+				throw std::invalid_argument(
+				        "WeakPeriodicEngine: body " + std::to_string(sharedId(identifier->left, identifier->right))
+				        + " is on both the identifier's left and right segments (segmentMode '" + identifier->segmentMode
+				        + "'): the assembly is one sphere wide there, there are no two sides to couple");
 			throw std::invalid_argument(
 			        "WeakPeriodicEngine: the identifier's left/right segments have " + counts + " particles (segmentMode '"
 			        + identifier->segmentMode + "'); at least 2 each are needed");
@@ -336,7 +369,9 @@ void WeakPeriodicEngine::action()
 			sideL.v[i] = double((*scene->bodies)[L[i]]->state->vel[1]);
 		for (size_t i = 0; i < R.size(); ++i)
 			sideR.v[i] = double((*scene->bodies)[R[i]]->state->vel[1]);
-		work += penalty.reevaluate(sideL, sideR, double(K), &forceLy, &forceRy).work;
+		const wpbc::Evaluation ey = penalty.reevaluate(sideL, sideR, double(K), &forceLy, &forceRy);
+		work += ey.work;
+		mismatch = std::sqrt(ex.mismatch * ex.mismatch + ey.mismatch * ey.mismatch); // RMS of |v - v~| over both components
 	}
 	// Width between the boundary lines: with x positions as the coupled quantity, the residuals are
 	// r = -w on the left terms and r = +w on the right terms, so w = (mean r_right - mean r_left) / 2.

@@ -52,7 +52,7 @@ public:
 		"K = :yref:`stiffness` * (mean mass of the coupled particles) / dt. Sides come from :yref:`identifier` "
 		"(its ``left`` and ``right`` segments, so they follow re-identification; while a segment has fewer than 2 particles the previous sides are kept, see :yref:`nKeptSides`) or, if no identifier is set, from "
 		":yref:`leftIds` and :yref:`rightIds`. Runs every step; place it after InteractionLoop and before "
-		"NewtonIntegrator. Cost O(B log B) for B coupled particles, no scan of the scene.\n\n"
+		"NewtonIntegrator (it raises otherwise). A body on both sides is refused (:yref:`leftIds`/:yref:`rightIds`: ValueError; from the identifier: the previous sides are kept and counted in :yref:`nKeptSides`, or ValueError at the first step). Cost O(B log B) for B coupled particles, no scan of the scene.\n\n"
 		"Stability with YADE's explicit integrator: the velocity update is stable while dt*lambda_max(M^-1 H) <= 2 "
 		"(H = d2W/dv2); :yref:`lastStabilityBound` gives a Gershgorin upper bound of it (refreshed when the sides change and every 100 steps) and a warning is "
 		"logged once when it exceeds 2 (the bound is conservative: runs with bounds up to 2.9 stayed stable). For two "
@@ -77,13 +77,13 @@ public:
 		((std::vector<int>, rightIds, , , "Ids of the right boundary particles, used when :yref:`identifier` is None."))
 		((Real, stiffness, 0.05, Attr::triggerPostLoad, "Dimensionless penalty: K = stiffness * mean coupled mass / dt [-]; 0 <= stiffness <= maxStiffness."))
 		((Real, maxStiffness, 0.25, Attr::triggerPostLoad, "Largest accepted :yref:`stiffness` [-] (measured stability limit, see the class doc); raise it at your own risk."))
-		((bool, vertical, false, , "Also couple the vertical velocity component with the same rule (the paper couples the horizontal one only)."))
+		((bool, vertical, false, , "Also couple the vertical velocity component with the same rule (the paper couples the horizontal one only). Only with a velocity term (:yref:`coupling` ``'velocity'`` or ``'contact+velocity'``): with ``'contact'`` it is refused."))
 		((Real, positionStiffness, 0, Attr::triggerPostLoad, "Optional width-holding term, off (0) by default so that the paper's formulation stays available: a spring E = 1/2 k (w - targetWidth)^2 on the mean width w (see :yref:`width`), k = positionStiffness * (sum of coupled masses) / dt^2 [N/m], its force distributed over the coupled particles by dw/dx (like a cell of fixed width). The velocity penalty holds the width only in rate, so a residual mismatch integrates into a drift; this term stops it. 0 <= positionStiffness <= 0.25 [-]."))
 		((Real, targetWidth, NaN, , "Width held by the position term [m]; NaN: taken from the geometry at the first step in which :yref:`positionStiffness` > 0. When the coupled sides change (re-identification) it is shifted by the jump of the measured width, so that the spring does not kick."))
 		((Real, width, 0, Attr::readonly, "Mean horizontal distance between the right and the left boundary lines at equal heights, last step [m] (computed whether or not the position term is on)."))
 		((Real, springEnergy, 0, Attr::readonly, "Energy stored in the position term, last step [J]; in O.energy['weakPeriodicSpring'] when O.trackEnergy is on."))
 		((Real, work, 0, Attr::readonly, "W of eq. (7) in the last step [W]; with K in kg/s it is a rate despite the paper's name. Sum over both components when :yref:`vertical`."))
-		((Real, mismatch, 0, Attr::readonly, "RMS of the differences between each coupled particle's horizontal velocity and the interpolated velocity of the opposite side, last step [m/s]."))
+		((Real, mismatch, 0, Attr::readonly, "RMS of the differences between each coupled particle's velocity and the velocity interpolated on the opposite side, last step [m/s]: of the horizontal component, or with :yref:`vertical` (and a velocity term) of the vector of both components, as in :yref:`work`."))
 		((Real, dissipatedPower, 0, Attr::readonly, "Power removed by the coupling forces over the last step under YADE's leapfrog update: (2 W dt - sum F^2 dt^2 / 2m) / dt [W] (2 W at the start of the step, less the second-order term)."))
 		((Real, dissipatedEnergy, 0, Attr::readonly, "Cumulative energy removed by the coupling, sum of dissipatedPower*dt [J]; also in O.energy['weakPeriodic'] when O.trackEnergy is on."))
 		((Real, K, 0, Attr::readonly, "Penalty coefficient of the last step [kg/s]."))

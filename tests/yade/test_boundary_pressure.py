@@ -1,0 +1,258 @@
+"""BoundaryPressure and the contour geometry of BoundaryIdentifier; the guards against silent mistakes."""
+import math
+import random
+
+import numpy as np
+import pytest
+from yade import O, utils
+from yade.wrapper import (BoundaryIdentifier, BoundaryPressure, FrictMat, ForceResetter, InsertionSortCollider,
+                          Bo1_Sphere_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
+                          Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, WeakPeriodicEngine)
+
+from helpers import lattice
+
+P, T = 1e5, 2e-3  # pressure [Pa], thickness [m]
+
+
+def loose_packing(n=12, seed=1):
+    """n*n disks of radius 0.8-1 mm on a staggered lattice, barely apart: a free packing to compress."""
+    rng = random.Random(seed)
+    mat = O.materials.append(FrictMat(young=1e8, poisson=0.3, density=2600, frictionAngle=0.3))
+    ids = []
+    for j in range(n):
+        for i in range(n):
+            b = utils.sphere((2e-3 * i + 1e-3 * (j % 2), 1.8e-3 * j, 0), 1e-3 * rng.uniform(0.8, 1.0), material=mat)
+            b.state.blockedDOFs = 'zXY'
+            ids.append(O.bodies.append(b))
+    return ids
+
+
+def engines(*middle, damping=0.5):
+    return [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
+            InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
+                            [Law2_ScGeom_FrictPhys_CundallStrack()])] + list(middle) + [NewtonIntegrator(damping=damping)]
+
+
+def love_weber(area, thickness):
+    """In-plane Love-Weber stress of the contacts over area*thickness [Pa], compression positive."""
+    s = np.zeros((2, 2))
+    for i in O.interactions:
+        if not i.isReal:
+            continue
+        f = i.phys.normalForce + i.phys.shearForce
+        branch = O.bodies[i.id2].state.pos - O.bodies[i.id1].state.pos
+        s += np.outer([f[0], f[1]], [branch[0], branch[1]])
+    return s / (area * thickness)
+
+
+# ---------------------------------------------------------------- the engine
+def test_pressure_on_the_whole_contour_gives_an_isotropic_internal_stress_equal_to_p():
+    loose_packing()
+    bi = BoundaryIdentifier(relativeTolerance=0.5, iterPeriod=50, initRun=True)
+    bp = BoundaryPressure(identifier=bi, pressure=P, thickness=T)
+    O.engines = engines(bi, bp)
+    O.dt = 0.5 * utils.PWaveTimeStep()
+    O.run(6000, True)
+    bi.identify()
+    assert bi.status == 'ok'
+    s = love_weber(bi.area, T)
+    # static equilibrium: sum of contact f (x) l equals sum of x (x) F on the contour = p t area I
+    assert s[0, 0] == pytest.approx(P, rel=0.01) and s[1, 1] == pytest.approx(P, rel=0.01)
+    assert abs(s[0, 1]) < 0.01 * P and abs(s[1, 0]) < 0.01 * P
+    # a closed contour: the loads have no resultant, to rounding
+    assert bp.totalForce.norm() < 1e-12 * P * T * bi.perimeter
+    assert bp.nLoaded == len(bi.boundary)
+    assert bp.loadedLength == pytest.approx(sum(bi.weights), rel=1e-3)
+
+
+def test_loads_equal_p_t_weight_normal_at_an_identification():
+    ids = lattice(6, 5)
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    bp = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5)
+    O.engines = [ForceResetter(), bp]
+    O.dt = 1e-3
+    O.step()
+    want = {}
+    for k, i in enumerate(bi.boundary):
+        want[i] = want.get(i, np.zeros(2)) - 3.0 * 0.5 * bi.weights[k] * np.array([bi.normals[k][0], bi.normals[k][1]])
+    for i in ids:
+        f = O.forces.f(i)
+        assert np.allclose([f[0], f[1]], want.get(i, np.zeros(2)), atol=1e-14)
+
+
+def test_only_the_chosen_segments_are_loaded():
+    ids = lattice(6, 5)
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0, segments=['left', 'right'])
+    O.engines = [ForceResetter(), bp]
+    O.dt = 1e-3
+    O.step()
+    sides = set(bi.left) | set(bi.right)
+    for i in ids:
+        loaded = O.forces.f(i).norm() > 0
+        assert loaded == (i in sides), i
+    # left and right of a rectangle: loads point inwards, along x
+    assert all(O.forces.f(i)[0] > 0 for i in bi.left) and all(O.forces.f(i)[0] < 0 for i in bi.right)
+    assert bp.nLoaded == len(bi.left) + len(bi.right)
+
+
+@pytest.mark.parametrize('attr,value,message', [
+    ('thickness', 0.0, 'thickness'), ('pressure', float('nan'), 'pressure'),
+    ('segments', ['side'], "unknown segment 'side'"), ('segments', ['all', 'left'], 'cannot be combined'),
+    ('segments', [], 'empty')])
+def test_bad_settings_are_refused_by_name(attr, value, message):
+    bp = BoundaryPressure(pressure=1.0, thickness=1.0)
+    with pytest.raises(ValueError, match=message):
+        setattr(bp, attr, value)
+
+
+def test_missing_or_unrun_identifier_and_wrong_engine_order_raise():
+    lattice(4, 4)
+    bp = BoundaryPressure(pressure=1.0, thickness=1.0)
+    O.engines = [ForceResetter(), bp]
+    O.dt = 1e-3
+    with pytest.raises(Exception, match='identifier: not set'):
+        O.step()
+    bp.identifier = BoundaryIdentifier(neighbourTolerance=0.1)
+    with pytest.raises(Exception, match="status 'notRun'"):
+        O.step()
+    bp.identifier.identify()
+    O.engines = [ForceResetter(), NewtonIntegrator(), bp]
+    with pytest.raises(Exception, match='after NewtonIntegrator'):
+        O.step()
+
+
+# ---------------------------------------------------------------- contour geometry of the identifier
+def resultant(bi):
+    """|sum of weight * normal| over the contour [m]."""
+    return float(np.linalg.norm(sum(w * np.array([v[0], v[1]]) for w, v in zip(bi.weights, bi.normals))))
+
+
+def test_geometry_of_a_rectangular_lattice():
+    lattice(5, 4)  # centres span 8 x 6 m
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    n = len(bi.boundary)
+    assert len(bi.normals) == len(bi.weights) == len(bi.segmentOf) == n
+    assert bi.area == pytest.approx(48.0) and bi.perimeter == pytest.approx(28.0)
+    assert all(abs(v.norm() - 1) < 1e-12 for v in bi.normals)
+    assert resultant(bi) < 1e-12
+    # an entry in the middle of the bottom row carries one spacing and points down
+    k = bi.boundary.index(2)
+    assert bi.weights[k] == pytest.approx(2.0) and tuple(bi.normals[k]) == pytest.approx((0, -1, 0))
+    # per-entry segments agree with the id lists, and the ranges hold them
+    names = ['left', 'bottom', 'right', 'top']
+    for k, code in enumerate(bi.segmentOf):
+        assert bi.boundary[k] in getattr(bi, names[code])
+    for s in range(4):
+        a, b = bi.segmentStart[s], bi.segmentEnd[s]
+        span = [(a + j) % n for j in range((b - a) % n + 1)]
+        assert {bi.boundary[k] for k in span if bi.segmentOf[k] == s} == set(getattr(bi, names[s]))
+
+
+def test_geometry_of_a_dangling_chain():
+    ids = lattice(3, 3)
+    tip = O.bodies.append(utils.sphere((8.0, 4.0, 0), 1.0))   # a chain of two disks off the right column
+    mid = O.bodies.append(utils.sphere((6.0, 4.0, 0), 1.0))
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    assert bi.status == 'ok' and bi.boundary.count(mid) == 2 and bi.boundary.count(tip) == 1
+    k = bi.boundary.index(tip)
+    assert bi.weights[k] == 0 and tuple(bi.normals[k]) == pytest.approx((1, 0, 0))
+    assert bi.area == pytest.approx(16.0)  # the chain encloses nothing
+    assert bi.perimeter == pytest.approx(16.0 + 2 * 4.0)
+    assert resultant(bi) < 1e-12
+    del ids
+
+
+# ---------------------------------------------------------------- pitfalls that used to pass silently
+def mm_disks(n=400):
+    rng = random.Random(3)
+    for k in range(n):
+        O.bodies.append(utils.sphere((2.1e-3 * (k % 20), 2.1e-3 * (k // 20), 0), 1e-3 * rng.uniform(0.9, 1.0)))
+
+
+def test_tolerance_in_radii_given_as_metres_is_refused():
+    mm_disks()
+    bi = BoundaryIdentifier(neighbourTolerance=0.3)  # meant: 0.3 radii
+    with pytest.raises(ValueError, match='relativeTolerance'):
+        bi.identify()
+    bi.neighbourTolerance = 0
+    bi.relativeTolerance = 0.3
+    bi.identify()
+    mean_r = np.mean([b.shape.radius for b in O.bodies])
+    assert bi.status == 'ok' and bi.tolerance == pytest.approx(0.3 * mean_r, rel=1e-12)
+    same = BoundaryIdentifier(neighbourTolerance=bi.tolerance)
+    same.identify()
+    assert same.boundary == bi.boundary
+    with pytest.raises(ValueError, match='not both'):
+        bi.neighbourTolerance = 1e-4
+
+
+def test_pair_cap_stops_a_huge_graph():
+    mm_disks()
+    bi = BoundaryIdentifier(neighbourTolerance=5e-3, maxPairsPerSphere=2)  # 5 radii: allowed, but many pairs
+    with pytest.raises(ValueError, match='maxPairsPerSphere'):
+        bi.identify()
+
+
+@pytest.mark.parametrize('settings,message', [
+    (dict(), 'no period'), (dict(iterPeriod=-5), 'must be >= 0'), (dict(virtPeriod=-1.0), 'must be >= 0')])
+def test_identifier_without_a_usable_period_raises(settings, message):
+    lattice(3, 3)
+    O.engines = [ForceResetter(), BoundaryIdentifier(neighbourTolerance=0.1, **settings)]
+    O.dt = 1e-3
+    with pytest.raises(Exception, match=message):
+        O.step()
+
+
+def test_identifier_with_init_run_only_runs_once():
+    lattice(3, 3)
+    bi = BoundaryIdentifier(neighbourTolerance=0.1, initRun=True)
+    O.engines = [ForceResetter(), bi]
+    O.dt = 1e-3
+    O.run(3, True)
+    assert bi.nIdentify == 1 and bi.status == 'ok'
+
+
+def test_bad_particle_is_named_by_body_id():
+    O.bodies.append(utils.wall(0, axis=1))  # id 0 is not a sphere: index and id differ
+    ids = lattice(3, 3)
+    O.bodies[ids[4]].state.pos = (float('nan'), 0, 0)
+    with pytest.raises(ValueError, match='body %d has a non-finite' % ids[4]):
+        BoundaryIdentifier(neighbourTolerance=0.1).identify()
+
+
+def wp_columns():
+    left = [O.bodies.append(utils.sphere((0, 2.0 * j, 0), 1.0)) for j in range(4)]
+    right = [O.bodies.append(utils.sphere((10, 2.0 * j, 0), 1.0)) for j in range(4)]
+    for i in left + right:
+        O.bodies[i].state.blockedDOFs = 'zXY'
+    return left, right
+
+
+def test_weak_periodic_after_newton_or_with_one_body_on_both_sides_raises():
+    left, right = wp_columns()
+    O.dt = 1e-4
+    O.engines = [ForceResetter(), NewtonIntegrator(), WeakPeriodicEngine(leftIds=left, rightIds=right)]
+    with pytest.raises(Exception, match='after NewtonIntegrator'):
+        O.step()
+    O.engines = [ForceResetter(), WeakPeriodicEngine(leftIds=left, rightIds=right + [left[1]]), NewtonIntegrator()]
+    with pytest.raises(Exception, match='body %d is in both' % left[1]):
+        O.step()
+
+
+def test_vertical_mismatch_counts_the_vertical_velocity():
+    left, right = wp_columns()
+    for i in left:
+        O.bodies[i].state.vel = (0, 0.3, 0)
+    wp = WeakPeriodicEngine(leftIds=left, rightIds=right, vertical=True)
+    O.dt = 1e-4
+    O.engines = [ForceResetter(), wp, NewtonIntegrator(damping=0)]
+    O.step()
+    assert wp.mismatch == pytest.approx(0.3, rel=1e-3)  # all of it in v_y
+    assert wp.work > 0
+    with pytest.raises(ValueError, match='vertical'):
+        WeakPeriodicEngine(coupling='contact', vertical=True)

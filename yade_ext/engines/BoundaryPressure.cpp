@@ -1,0 +1,92 @@
+#include "BoundaryPressure.hpp"
+
+#include "../core/contour.hpp"
+#include "EngineOrder.hpp"
+
+#include <cmath>
+
+namespace yade {
+
+YADE_PLUGIN((BoundaryPressure));
+CREATE_LOGGER(BoundaryPressure);
+
+void BoundaryPressure::checkSettings() const
+{
+	if (!std::isfinite(pressure)) throw std::invalid_argument("BoundaryPressure.pressure: must be finite [Pa], got " + std::to_string(pressure));
+	if (!std::isfinite(thickness) || thickness <= 0)
+		throw std::invalid_argument("BoundaryPressure.thickness: must be > 0 [m] (the out-of-plane thickness of the 2D assembly), got " + std::to_string(thickness));
+	if (segments.empty()) throw std::invalid_argument("BoundaryPressure.segments: empty; use ['all'] or any of 'left', 'bottom', 'right', 'top'");
+	for (const std::string& s : segments)
+		if (s != "all" && s != "left" && s != "bottom" && s != "right" && s != "top")
+			throw std::invalid_argument("BoundaryPressure.segments: unknown segment '" + s + "' (allowed: 'all', 'left', 'bottom', 'right', 'top')");
+	if (segments.size() > 1)
+		for (const std::string& s : segments)
+			if (s == "all") throw std::invalid_argument("BoundaryPressure.segments: 'all' cannot be combined with other segments");
+}
+
+void BoundaryPressure::parseSegments()
+{
+	// index: segment code + 1
+	loaded.assign(bnd::kSegments + 1, 0);
+	for (const std::string& s : segments) {
+		if (s == "all") loaded.assign(bnd::kSegments + 1, 1);
+		if (s == "left") loaded[bnd::kLeft + 1] = 1;
+		if (s == "bottom") loaded[bnd::kBottom + 1] = 1;
+		if (s == "right") loaded[bnd::kRight + 1] = 1;
+		if (s == "top") loaded[bnd::kTop + 1] = 1;
+	}
+	checkedSegments = segments;
+}
+
+void BoundaryPressure::action()
+{
+	if (!identifier) throw std::invalid_argument("BoundaryPressure.identifier: not set (a BoundaryIdentifier is required)");
+	if (checkedSegments != segments) {
+		checkSettings();
+		parseSegments();
+	}
+	requireBeforeNewton(scene, this, "BoundaryPressure");
+	const std::vector<int>& ids  = identifier->boundary;
+	const std::vector<int>& code = identifier->segmentOf;
+	totalForce                   = Vector3r::Zero();
+	nLoaded                      = 0;
+	loadedLength                 = 0;
+	if (ids.empty()) {
+		if (identifier->status == "notRun")
+			throw std::invalid_argument(
+			        "BoundaryPressure: the identifier has not run yet (status 'notRun'), so there is no contour to load: run identifier.identify(), "
+			        "or set its initRun=True and place it before this engine");
+		++nUnloadedSteps;
+		return;
+	}
+	if (code.size() != ids.size()) throw std::logic_error("BoundaryPressure: the identifier's segmentOf does not match its boundary");
+	// current centres; an erased body is left out of the polygon until the next identification
+	x.clear();
+	y.clear();
+	std::vector<int>& live = liveIds;
+	std::vector<int>& liveCode = liveCodes;
+	live.clear();
+	liveCode.clear();
+	for (size_t k = 0; k < ids.size(); ++k) {
+		if (!scene->bodies->exists(ids[k])) continue;
+		const Vector3r& p = (*scene->bodies)[ids[k]]->state->pos;
+		x.push_back(double(p[0]));
+		y.push_back(double(p[1]));
+		live.push_back(ids[k]);
+		liveCode.push_back(code[k]);
+	}
+	const double pt = double(pressure * thickness);
+	for (size_t k = 0; k < live.size(); ++k) {
+		const int c = liveCode[k];
+		if (c < -1 || c >= bnd::kSegments || !loaded[size_t(c + 1)]) continue;
+		double ax, ay;
+		bnd::loadVector(x, y, k, ax, ay);
+		const Vector3r f(-pt * ax, -pt * ay, 0);
+		scene->forces.addForce(live[k], f);
+		totalForce += f;
+		loadedLength += std::hypot(ax, ay);
+		++nLoaded;
+	}
+}
+
+} // namespace yade

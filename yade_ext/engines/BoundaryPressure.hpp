@@ -1,0 +1,56 @@
+// A uniform pressure on the contour found by BoundaryIdentifier (a flexible membrane in 2D).
+#pragma once
+
+#include <core/GlobalEngine.hpp>
+#include <core/Scene.hpp>
+
+#include "BoundaryIdentifier.hpp"
+
+namespace yade {
+
+class BoundaryPressure : public GlobalEngine {
+	std::vector<double> x, y;         // current centres of the contour entries (buffer)
+	std::vector<char>   loaded;       // per segment code + 1 (none, left, bottom, right, top): loaded?
+	std::vector<std::string> checkedSegments; // the segments value `loaded` was built from
+	std::vector<int>    liveIds, liveCodes;   // contour entries whose bodies exist (buffer)
+	void                parseSegments();
+
+public:
+	void action() override;
+	void checkSettings() const;
+	void postLoad(BoundaryPressure&) { checkSettings(); }
+	DECLARE_LOGGER;
+
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(BoundaryPressure, GlobalEngine,
+		"Uniform pressure on the boundary found by a :yref:`BoundaryIdentifier` (2D): the flexible membrane of a biaxial test, or "
+		"a confining pressure on a free packing. Each step, contour entry k of a loaded segment receives the force "
+		"-:yref:`pressure` * :yref:`thickness` * a_k, a_k = 1/2 rot(p[k+1] - p[k-1]) from the *current* centres of its two "
+		"contour neighbours (rot(x, y) = (y, -x), outward for the counter-clockwise contour): the pressure on the polygon of "
+		"centres, each edge's share split half to each end. At an identification this is exactly -p t weights[k] normals[k] of the "
+		"identifier; between identifications the load follows the contour spheres as they move. Loading the whole contour "
+		"(``segments=['all']``) puts no resultant force on the assembly (the a_k of a closed polygon sum to zero) and, in static "
+		"equilibrium, an internal Love-Weber stress of -p times the identity over the polygon's area times the thickness.\\n\\n"
+		"Between identifications only the spheres of the last contour are loaded: a sphere that becomes exposed is loaded from the "
+		"next identification on (its neighbours on the contour carry the pressure meanwhile, the polygon spanning it), and one that "
+		"goes inside keeps its load until then; choose the identifier's iterPeriod short against the time the contour takes to "
+		"change by one sphere. A contour entry whose body has been erased is skipped, with its neighbours' loads computed from the "
+		"remaining positions, until the next identification. While the identifier holds no boundary (a failed identification with "
+		"keepOnFailure=False) nothing is loaded and :yref:`nUnloadedSteps` counts the steps. Runs every step; place it after "
+		"InteractionLoop and before NewtonIntegrator (it raises otherwise). Cost O(B) for B contour entries.",
+		((shared_ptr<BoundaryIdentifier>, identifier, , , "The BoundaryIdentifier whose contour is loaded (required)."))
+		((Real, pressure, 0, Attr::triggerPostLoad, "Pressure on the contour [Pa]; > 0 pushes inwards (compression), < 0 pulls outwards."))
+		((Real, thickness, 0, Attr::triggerPostLoad, "Out-of-plane thickness of the 2D assembly [m], > 0: the force per unit contour length is pressure * thickness. Use the thickness the scene's stresses are referred to (e.g. the mean diameter)."))
+		((std::vector<std::string>, segments, std::vector<std::string>({ "all" }), Attr::triggerPostLoad, "Which entries are loaded: ``['all']`` (every contour entry, including those in no segment) or any of ``'left'``, ``'bottom'``, ``'right'``, ``'top'`` (the identifier's :yref:`segmentOf`; with ``segmentMode='drivenLayers'`` and platens as the driven bodies, ``['left', 'right']`` is a lateral membrane)."))
+		((Vector3r, totalForce, Vector3r::Zero(), Attr::readonly, "Sum of the forces applied in the last step [N]; zero for the whole closed contour."))
+		((int, nLoaded, 0, Attr::readonly, "Contour entries loaded in the last step [-]."))
+		((Real, loadedLength, 0, Attr::readonly, "Sum of |a_k| over the loaded entries in the last step [m]."))
+		((long, nUnloadedSteps, 0, Attr::readonly, "Steps in which the identifier held no boundary and nothing was loaded [-]."))
+		, /*ctor*/
+		, /*py*/
+	);
+	// clang-format on
+};
+REGISTER_SERIALIZABLE(BoundaryPressure);
+
+} // namespace yade
