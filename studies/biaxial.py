@@ -6,17 +6,24 @@ rectangle) and share everything but the lateral boundary:
   membrane   BoundaryPressure(pressure=sigma3, segments=['left', 'right']) on the contour of a
              BoundaryIdentifier with segmentMode='drivenLayers' whose driven layers are the platens: the
              membrane follows every bulge and lets a shear band cross the side.
-  walls      two frictionless rigid walls, each a piston free in x, pushed by the force sigma3 * t * h
-             (h the platen gap, updated every 10 steps): the sides stay straight and vertical.
-Platens: rough and rigid, the disks whose centres lie within one mean diameter of the packing's top and bottom edges,
-glued (all degrees of freedom imposed) and moved towards each other at the axial strain rate set by the inertial
-number I = rate * d * sqrt(rho / sigma3) (d the mean diameter). Grain platens make the ends flat at the grains'
-scale: every free disk of the end rows touches a platen disk, so the identifier's drivenLayers split puts the whole
-end surface in the top and bottom segments and the membrane acts on the sides only (rigid walls as platens touch
-a cut packing's rough end at a few disks, and a membrane on the rest of the end surface would add about a third of
-sigma3 to the axial stress of a 400-disk sample, measured). Stresses are Love-Weber averages of the disk-disk
-contacts over the identified contour's polygon area times t = d (the thickness), compression positive; the
-volumetric strain is -(A - A0) / A0 of that area, the same measure in both set-ups.
+  walls      two frictionless rigid walls, each a piston free in x, pushed by the force that puts sigma3 on the
+             sample (sigma3 t A / (wall gap - d), A the contour area, updated every 10 steps): the sides stay
+             straight and vertical.
+Platens: two frictionless rigid walls moved towards each other at the axial strain rate set by the inertial number
+I = rate * d * sqrt(rho / sigma3) (d the mean diameter). The identifier splits the contour by its corners
+(segmentMode 'corners'): the whole end surfaces, touching the platen or in a hollow under it, are the top and
+bottom segments, and the membrane acts on the left and right ones only. (Splitting by contact with the platens,
+segmentMode 'drivenLayers', fails here: a flat wall touches a cut packing's rough end at a few disks only, the rest
+of the end surface falls into the sides, and a membrane there added about a third of sigma3 to the axial stress of
+a 400-disk sample, measured. Platens of glued disks make every end disk touch, but their bumps restrain the ends
+laterally: the Love-Weber lateral stress then rose 40-60 % above sigma3, measured.)
+Stresses, compression positive: sigma1 and sigma3 are the principal values of the Love-Weber average of the
+disk-disk contacts over the contour's area times t (t = d, the thickness), the stress the material carries,
+measured the same way in both set-ups. Recorded too: platenStress (the platens' mean force over the sample's
+width times t, what a laboratory reads; with the membrane it is below the Love-Weber axial stress by the
+membrane's share at the rounded corners, where its pressure has a vertical component) and lateralStress (the
+membrane's pressure, or the walls' force over the height times t). The volumetric strain is -(A - A0) / A0 of the contour area A, the same measure in
+both set-ups.
 
 Functions: build(...) makes the scene and returns a Test; Test.record() one row of the series; Test.snapshot()
 the disks' state. run_biaxial.py is the command-line driver.
@@ -25,6 +32,7 @@ import math
 
 import numpy as np
 from yade import O, utils
+from yade import Vector3
 from yade.wrapper import (Bo1_Sphere_Aabb, Bo1_Wall_Aabb, BoundaryIdentifier, BoundaryPressure, ForceResetter,
                           FrictMat, Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom, InsertionSortCollider,
                           InteractionLoop, Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack,
@@ -33,9 +41,6 @@ from yade.wrapper import (Bo1_Sphere_Aabb, Bo1_Wall_Aabb, BoundaryIdentifier, Bo
 import shear_box
 
 SETUPS = ('membrane', 'walls')
-# groupMask bits: 1 every disk (disk-disk contacts), 2 the free disks (the identifier walks them), 8 / 16 the top /
-# bottom platen layers (the identifier's drivenLayers marks), 32 the rigid side walls and the free disks they touch
-FREE_MASK, TOP_MASK, BOTTOM_MASK, SIDE_MASK = 1 | 2 | 32, 1 | 8, 1 | 16, 32
 
 
 class Test:
@@ -49,39 +54,51 @@ class Test:
         self.ref = None  # reference positions for the displacement field
 
     def platen_gap(self):
-        """Distance between the mean centre lines of the two platen layers [m]."""
-        return self.walls['topY']() - self.walls['bottomY']()
+        """Distance between the two platens [m]."""
+        return O.bodies[self.walls['top']].state.pos[1] - O.bodies[self.walls['bottom']].state.pos[1]
+
+    def wall_force(self, name):
+        """Magnitude of the contact forces on wall `name` [N] (summed from its interactions)."""
+        f = Vector3.Zero
+        for i in O.bodies[self.walls[name]].intrs():
+            if i.isReal:
+                f = f + i.phys.normalForce + i.phys.shearForce
+        return f.norm()
 
     def platen_stress(self):
-        """Mean of the two platens' forces over the sample's width times t [Pa], compression > 0; width = contour
-        area / (platen gap - d), d the mean diameter (the contour runs through centres)."""
-        f = 0.5 * (sum(O.forces.f(i)[1] for i in self.walls['top']) - sum(O.forces.f(i)[1] for i in self.walls['bottom']))
-        width = self.centre_width()
-        return f / (width * self.t)
+        """sigma1: the two platens' mean contact force over the sample's width times t [Pa], compression > 0;
+        width = the contour's area over its height (platen gap less d: the contour runs through centres)."""
+        return 0.5 * (self.wall_force('top') + self.wall_force('bottom')) / (self.centre_width() * self.t)
+
+    def lateral_stress(self):
+        """sigma3 as the boundary applies it [Pa]: the membrane's pressure, or the mean of the two walls' contact
+        forces over the height of the centre polygon (its area over the wall gap less d) times t."""
+        if self.setup == 'membrane':
+            return self.sigma3
+        gap = O.bodies[self.walls['right']].state.pos[0] - O.bodies[self.walls['left']].state.pos[0] - 2 * self.mean_r
+        return 0.5 * (self.wall_force('left') + self.wall_force('right')) / (self.t * self.bi.area / gap)
 
     def centre_width(self):
-        """Mean width of the polygon of the free disks' centres [m]: its area over its height, the platen layers'
-        centre-line distance less two mean diameters."""
-        return self.bi.area / max(self.platen_gap() - 4 * self.mean_r, 1e-300)
+        """Mean width of the polygon of the disks' centres [m]: its area over its height (platen gap less d)."""
+        return self.bi.area / max(self.platen_gap() - 2 * self.mean_r, 1e-300)
 
     def set_platens(self, rate):
         """Platens approach each other at the axial strain rate `rate` [1/s] (negative: apart)."""
         h = self.platen_gap()
-        for name, sign in (('top', -1), ('bottom', 1)):
-            for i in self.walls[name]:
-                O.bodies[i].state.vel = (0, sign * 0.5 * rate * h, 0)
+        O.bodies[self.walls['top']].state.vel = (0, -0.5 * rate * h, 0)
+        O.bodies[self.walls['bottom']].state.vel = (0, 0.5 * rate * h, 0)
 
     def consolidate(self, tolerance=0.02, checks=5, chunk=50, max_steps=200000, verbose=True):
-        """Servo the platens until the axial stress (Love-Weber, see stress) is within `tolerance` of sigma3 for
+        """Servo the platens until their stress (platen_stress) is within `tolerance` of sigma3 for
         `checks` chunks of `chunk` steps in a row (the cut packing's rough ends and sides need to settle against the
         platens, membrane or walls); then stops the platens. Raises RuntimeError if it does not settle within max_steps."""
         done, start = 0, O.iter
         while done < checks:
             if O.iter - start > max_steps:
-                raise RuntimeError('biaxial consolidation did not settle within %d steps (axial stress %.4g Pa, '
-                                   'target %.4g)' % (max_steps, self.stress()[1, 1], self.sigma3))
+                raise RuntimeError('biaxial consolidation did not settle within %d steps (platen stress %.4g Pa, '
+                                   'target %.4g)' % (max_steps, self.platen_stress(), self.sigma3))
             self.bi.identify()
-            err = self.stress()[1, 1] / self.sigma3 - 1
+            err = self.platen_stress() / self.sigma3 - 1
             done = done + 1 if abs(err) < tolerance and utils.unbalancedForce() < 0.05 else 0
             # strain rate proportional to the deficit, at most the test's
             self.set_platens(max(-1.0, min(1.0, -2 * err)) * self.rate)
@@ -116,13 +133,15 @@ class Test:
             self.area0, self.height0 = self.bi.area, self.platen_gap()
         s = self.stress()
         h = self.platen_gap()
-        s1, s3 = s[1, 1], s[0, 0]
+        s3, s1 = np.linalg.eigvalsh(0.5 * (s + s.T))  # principal stresses, ascending
         width = self.centre_width()
         return dict(axialStrain=1 - h / self.height0, volumetricStrain=-(self.bi.area - self.area0) / self.area0,
-                    sigma1=s1, sigma3=s3, shearStress=s[0, 1],
+                    sigma1=s1, sigma3=s3,
                     mobilisedFriction=(s1 - s3) / (s1 + s3) if s1 + s3 > 0 else float('nan'),
                     stressRatio=s1 / s3 if s3 > 0 else float('nan'),
-                    platenStress=self.platen_stress(), width=width, height=h, area=self.bi.area,
+                    loveWeberXX=s[0, 0], loveWeberYY=s[1, 1], loveWeberXY=s[0, 1],
+                    platenStress=self.platen_stress(), lateralStress=self.lateral_stress(),
+                    width=width, height=h, area=self.bi.area,
                     boundaryStatus=self.bi.status, nBoundary=len(self.bi.boundary),
                     unbalancedForce=utils.unbalancedForce(), iter=O.iter)
 
@@ -154,38 +173,31 @@ def build(setup, comp, inertial=1e-3, friction=0.5, damping=0.2, iter_period=20,
     if not inertial > 0:
         raise ValueError('inertial must be > 0, got %r' % inertial)
     sigma3, t = comp['pressure'], comp['thickness']
-    rs = [O.bodies[i].shape.radius for i in comp['ids']]
-    d = 2 * float(np.mean(rs))
-    top, bottom, ids = shear_box.cut_layers(comp['ids'], d)
-    shear_box.to_box(comp['ids'])
+    ids = comp['ids']
+    shear_box.to_box(ids)
     grains = O.bodies[ids[0]].material
     grains.frictionAngle = math.atan(friction)
-    for group, mask in ((ids, FREE_MASK), (top, TOP_MASK), (bottom, BOTTOM_MASK)):
-        for i in group:
-            O.bodies[i].groupMask = mask
-            if group is not ids:
-                O.bodies[i].state.blockedDOFs = 'xyzXYZ'
-                O.bodies[i].state.angVel = (0, 0, 0)
-    mean_y = lambda group: (lambda: sum(O.bodies[i].state.pos[1] for i in group) / len(group))
-    walls = dict(top=top, bottom=bottom, topY=mean_y(top), bottomY=mean_y(bottom))
+    smooth = O.materials.append(FrictMat(young=grains.young, poisson=grains.poisson, density=grains.density,
+                                         frictionAngle=0.0, label='smooth'))
+    xs = [O.bodies[i].state.pos[0] for i in ids]
+    ys = [O.bodies[i].state.pos[1] for i in ids]
+    rs = [O.bodies[i].shape.radius for i in ids]
+    d = 2 * float(np.mean(rs))
+    walls = {}
+    for name, pos, axis in (('bottom', min(y - r for y, r in zip(ys, rs)), 1), ('top', max(y + r for y, r in zip(ys, rs)), 1)):
+        walls[name] = O.bodies.append(utils.wall(pos, axis=axis, material=smooth))
     if setup == 'walls':
-        smooth = O.materials.append(FrictMat(young=grains.young, poisson=grains.poisson, density=grains.density,
-                                             frictionAngle=0.0, label='smooth'))
-        xs = [O.bodies[i].state.pos[0] for i in ids]
-        rf = [O.bodies[i].shape.radius for i in ids]
         col_mass = sum(O.bodies[i].state.mass for i in ids) / math.sqrt(len(ids))
-        for name, x in (('left', min(a - r for a, r in zip(xs, rf))), ('right', max(a + r for a, r in zip(xs, rf)))):
+        for name, x in (('left', min(a - r for a, r in zip(xs, rs))), ('right', max(a + r for a, r in zip(xs, rs)))):
             b = utils.wall(x, axis=0, material=smooth)
-            b.groupMask = SIDE_MASK  # touches the free disks only: the platens slide along the walls
-            b.state.blockedDOFs = 'yzXYZ'  # a piston free in x
+            b.state.blockedDOFs = 'yzXYZ'  # a piston free in x; the platens slide along it
             b.state.mass = col_mass
             b.state.inertia = (1, 1, 1)
             b.dynamic = True
             walls[name] = O.bodies.append(b)
     rate = inertial / d * math.sqrt(sigma3 / grains.density)
-    bi = BoundaryIdentifier(relativeTolerance=tolerance_in_radii, mask=2, method='mostRight',  # mask: the free disks
-                            fallback='smallestDeviation', segmentMode='drivenLayers', topMask=8, bottomMask=16,
-                            iterPeriod=iter_period, initRun=True, label='identifier')
+    bi = BoundaryIdentifier(relativeTolerance=tolerance_in_radii, method='mostRight', fallback='smallestDeviation',
+                            segmentMode='corners', iterPeriod=iter_period, initRun=True, label='identifier')
     membrane = None
     middle = [bi]
     if setup == 'membrane':

@@ -13,6 +13,7 @@ with standard errors across seeds (std of the run values / sqrt(seeds), the runs
   runs-summary.csv   the same per run (runs.csv is the sweep's index of the runs); <setup>-s<seed>/ the runs' own
                 outputs, plus local-strain.csv (x, y, r, localShearStrain per disk over the last half of the test)
 Figures by studies/fig_biaxial.py (reads only these CSV files): biaxial-curves.png, biaxial-localisation.png.
+`biaxial_study.py --table [SUMMARY_CSV]` prints the Markdown table of docs/boundary-pressure.md.
 Full size: N = 2000 disks, seeds 1-3, axial strain 0.2 at inertial number 1e-3. Quick (CI): N = 300, seeds 1-2,
 axial strain 0.06.
 """
@@ -108,7 +109,26 @@ def summarise(runs):
     return pd.DataFrame(rows)
 
 
+def markdown(summary_csv):
+    """The summary as the Markdown table docs/boundary-pressure.md shows: mean +- standard error across seeds."""
+    t = pd.read_csv(summary_csv, comment='#')
+    cols = [('peakFriction', 'peak (s1−s3)/(s1+s3)', '%.3f'), ('strainAtPeak', 'axial strain at peak', '%.3f'),
+            ('residualFriction', 'residual (last quarter)', '%.3f'),
+            ('finalVolumetricStrain', 'final volumetric strain', '%+.4f'),
+            ('localisation', 'localisation index', '%.3f'), ('sideStraightness', 'side roughness [d]', '%.2f')]
+    lines = ['| set-up | runs | ' + ' | '.join(c[1] for c in cols) + ' |', '|' + '---|' * (len(cols) + 2)]
+    for _, r in t.iterrows():
+        cells = [(f + ' ± ' + f.replace('+', '')) % (r[c], r[c + 'Err']) for c, _, f in cols]
+        lines.append('| %s | %d | %s |' % (r.setup, r.nRuns, ' | '.join(cells)))
+    return '\n'.join(lines) + '\n'
+
+
 def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ['--table']:  # the docs' table from a summary.csv (default: the committed one)
+        print(markdown(argv[1] if len(argv) > 1 else os.path.join(sweep.ROOT, 'studies', 'results', 'biaxial',
+                                                                   'summary.csv')), end='')
+        return
     a = sweep.study_arguments(__doc__, os.path.join('out', 'biaxial'), argv)
     if a.quick:
         n, seeds, strain, snaps = 300, [1, 2], 0.06, [0.03, 0.06]

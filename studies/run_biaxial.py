@@ -11,10 +11,12 @@ Parameters (KEY=VALUE, defaults in DEFAULTS):
   iterPeriod      steps between identifications [-]; toleranceInRadii: the identifier's relativeTolerance [-]
   records         rows of series.csv; snapshots: axial strains at which particles-<strain>.csv is written
 Writes (tidy CSV, pandas reads them):
-  series.csv      per record: axialStrain, volumetricStrain (-(A - A0)/A0 of the contour polygon), sigma1, sigma3,
-                  shearStress [Pa] (Love-Weber over the contour area times t), mobilisedFriction ((s1-s3)/(s1+s3)),
-                  stressRatio, platenStress [Pa], width, height [m], area [m^2], boundaryStatus, nBoundary,
-                  unbalancedForce, iter
+  series.csv      per record: axialStrain, volumetricStrain (-(A - A0)/A0 of the contour polygon), sigma1, sigma3
+                  [Pa] (principal values of loveWeberXX, YY, XY, the contacts' average over the contour area times t),
+                  mobilisedFriction ((s1-s3)/(s1+s3)), stressRatio, platenStress, lateralStress [Pa] (the
+                  boundaries' own), width [m] (the centre polygon's area over its height), height [m] (platen gap),
+                  area [m^2],
+                  boundaryStatus, nBoundary, unbalancedForce, iter
   particles-<e>.csv   per disk at axial strain e: id, x, y, r [m], rotation [rad], ux, uy [m] (since strain 0)
   sides-final.csv per disk of the final contour's left and right segments: side, id, x, y [m]
   params.json     parameters, compaction result, run time, YADE version, git commit
