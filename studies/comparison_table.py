@@ -1,6 +1,7 @@
-"""The shear comparison's summary as a Markdown table (the one the README shows), from summary.csv.
+"""The shear comparison's summary as Markdown tables (docs/shear-box.md and, brief, README.md), from summary.csv.
 
-Run:  python3.11 studies/comparison_table.py [SUMMARY_CSV]   (default: the committed results)
+Run:  python3.11 studies/comparison_table.py [--brief] [SUMMARY_CSV]   (default: the committed results)
+(--brief: the README's short table, the steady-state window only; without it, the full table of docs/shear-box.md)
 One row per (N, inertial number, window): the periodic cell's stress ratio, and each set-up's difference
 from the cell in per cent, +- one standard error across the seeds; for the weak box with contacts also
 solid fraction, dilatancy, disks lost (each run's largest number at any frame of the whole run, averaged
@@ -46,10 +47,28 @@ def markdown(summary):
     return '\n'.join(lines) + '\n'
 
 
+def brief(summary):
+    """The README's short table: the steady-state window (strain 2-5) only, contact coupling and the paper's."""
+    head = ('| N | I | contact: stress ratio vs cell | solid fraction | dilatancy | disks lost | paper\'s velocity coupling: '
+            'stress ratio |')
+    lines = [head, '|' + '|'.join(['---'] * (head.count('|') - 1)) + '|']
+    steady = summary[(summary.strainFrom == 2) & (summary.strainTo == 5)]
+    for (n, i), t in steady.groupby(['nParticles', 'inertial'], sort=True):
+        lines.append('| %d | %g | %s | %s | %s | %s | %s |' % (
+            n, i, _diff(t, 'stressRatio', 'weakContact'), _diff(t, 'solidFraction', 'weakContact'),
+            _diff(t, 'dilatancy', 'weakContact'), _value(t, 'maxLost', 'weakContact', '%.2g'),
+            _diff(t, 'stressRatio', 'weakVelocity')))
+    return '\n'.join(lines) + '\n'
+
+
 def main(argv=None):
-    argv = sys.argv[1:] if argv is None else argv
+    argv = list(sys.argv[1:] if argv is None else argv)
+    short = '--brief' in argv
+    if short:
+        argv.remove('--brief')
     path = argv[0] if argv else DEFAULT
-    text = markdown(pd.read_csv(path, comment='#'))
+    summary = pd.read_csv(path, comment='#')
+    text = brief(summary) if short else markdown(summary)
     sys.stdout.write(text)
     return text
 

@@ -21,7 +21,7 @@ Parameters (defaults in readParamsFromTable below):
   coupling          WeakPeriodicEngine.coupling: contact (the default: contacts with the opposite layer's images,
                     period = the compaction cell's width), velocity (the paper's eq. 7) or contact+velocity
   stiffness, positionStiffness, vertical   WeakPeriodicEngine's velocity coupling (positionStiffness 0: the paper's
-                    velocity-only coupling; vertical 1, the default here: also couple vy, see README for why);
+                    velocity-only coupling; vertical 1, the default here: also couple vy, see docs/shear-box.md for why);
                     with coupling=contact only `stiffness` matters, and only in contact+velocity
   sideKick          test aid: after the first identification the right side's disks get vx += sideKick * V,
                     a left/right mismatch that the weak periodic coupling must remove (0: off)

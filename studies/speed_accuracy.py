@@ -7,7 +7,7 @@ Settings (each a `variant` of studies/run_shear_box.py, seeds 1-4; quick: seeds 
   boundary and the seam layers are rebuilt), N 200 / 400 / 800; the weak box with the paper's velocity
   coupling (vx and vy, stiffness 0.01 / 0.05 / 0.2); periodic cell with N 200 / 400 / 800; rigid walls with N 400.
 All at inertial number 1e-2, strain 0.6, compared over strain 0.2-0.6 (the weak box's valid window, see
-README). Reference: the periodic cell at the largest N. Error of a setting: the RMS over stress ratio and
+docs/shear-box.md). Reference: the periodic cell at the largest N. Error of a setting: the RMS over stress ratio and
 dilatancy of its relative error against the reference [%]; the standard errors of the means behind it
 are taken across the seeds (independent runs). Cost: CPU seconds of the shear
 phase per unit strain, measured in this one sweep on this machine (two runs at a time on 2 cores).
@@ -146,7 +146,7 @@ def label(setting):
 
 
 def markdown(csv_path):
-    """The README's table of a speed-accuracy.csv: cost, error and its parts (+- one standard error across
+    """The table of docs/studies.md of a speed-accuracy.csv: cost, error and its parts (+- one standard error across
     the seeds), Pareto flag."""
     res = pd.read_csv(csv_path)
     lines = ['| setting | CPU s / strain | error [%] | stress ratio err. [%] | dilatancy err. [%] | Pareto |', '|---|---|---|---|---|---|']

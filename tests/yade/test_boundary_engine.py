@@ -205,10 +205,13 @@ def test_move_excluded_never_creates_overlap():
 
 # ---------------------------------------------------------------- the command-line tools
 def _readme_example(marker):
-    text = open(os.path.join(ROOT, 'README.md')).read()
-    m = re.search(r'<!-- %s -->\s*```python\n(.*?)```' % marker, text, re.S)
-    assert m, 'README.md has no example block marked <!-- %s -->' % marker
-    return m.group(1)
+    """The example marked <!-- marker --> in README.md or a page of docs/."""
+    import glob
+    for path in [os.path.join(ROOT, 'README.md')] + sorted(glob.glob(os.path.join(ROOT, 'docs', '*.md'))):
+        m = re.search(r'<!-- %s -->\s*```python\n(.*?)```' % marker, open(path).read(), re.S)
+        if m:
+            return m.group(1)
+    raise AssertionError('no example block marked <!-- %s --> in README.md or docs/' % marker)
 
 
 def _run_readme_example(marker, tmp_path):

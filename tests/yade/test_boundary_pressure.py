@@ -1,6 +1,8 @@
 """BoundaryPressure and the contour geometry of BoundaryIdentifier; the guards against silent mistakes."""
 import math
+import os
 import random
+import subprocess
 
 import numpy as np
 import pytest
@@ -9,6 +11,7 @@ from yade.wrapper import (BoundaryIdentifier, BoundaryPressure, FrictMat, ForceR
                           Bo1_Sphere_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
                           Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, WeakPeriodicEngine)
 
+from conftest import ROOT
 from helpers import lattice
 
 P, T = 1e5, 2e-3  # pressure [Pa], thickness [m]
@@ -256,3 +259,34 @@ def test_vertical_mismatch_counts_the_vertical_velocity():
     assert wp.work > 0
     with pytest.raises(ValueError, match='vertical'):
         WeakPeriodicEngine(coupling='contact', vertical=True)
+
+
+# ---------------------------------------------------------------- the docs
+DOC = os.path.join(ROOT, 'docs', 'boundary-pressure.md')
+
+
+def _block(text, marker):
+    return text.split('<!-- %s -->' % marker)[1].split('<!-- /%s -->' % marker)[0]
+
+
+def test_docs_example_runs_as_printed(tmp_path):
+    code = open(DOC).read().split('<!-- example-pressure -->\n```python\n')[1].split('```')[0]
+    script = tmp_path / 'example.py'
+    script.write_text(code)
+    r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', str(script)], capture_output=True,
+                       text=True, timeout=300, cwd=str(tmp_path), stdin=subprocess.DEVNULL)
+    assert r.returncode == 0 and 'Traceback' not in r.stdout + r.stderr, r.stdout + r.stderr
+    line = [l for l in r.stdout.splitlines() if l.startswith('contour ')][0]
+    assert 'stress xx 1e+05 Pa, yy 1e+05 Pa' in line, line
+
+
+def test_docs_numbers_come_from_the_committed_measurements():
+    doc = open(DOC).read()
+    bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'boundary-pressure-2026-12-15.txt')).read()
+    share = _block(doc, 'bp-share').replace(' %', '')
+    assert 'N = 3000: %s %%, met' % share in bench
+    resume = open(os.path.join(ROOT, 'studies', 'benchmarks', 'resume-divergence-2026-12-15.txt')).read().splitlines()
+    text = _block(doc, 'resume')
+    rows = {l.split('  ')[0]: l.split()[-1] for l in resume if not l.startswith('#') and not l.startswith('scene')}
+    assert rows['BoundaryIdentifier + BoundaryPressure'] + ' m' in text
+    assert rows['plain YADE, packing falling on a floor'] + ' m' in text

@@ -233,17 +233,23 @@ def test_a_sweep_table_also_runs_under_yade_batch(tmp_path):
         assert len(res) == rows and (res.nDisks <= 80).all()
 
 
-def test_the_readme_comparison_table_is_generated_from_the_committed_results():
+def _block(path, marker):
+    text = open(os.path.join(ROOT, path)).read()
+    return text.split('<!-- %s -->\n' % marker)[1].split('<!-- /%s -->' % marker)[0]
+
+
+def test_the_comparison_tables_are_generated_from_the_committed_results():
     import comparison_table
-    readme = open(os.path.join(ROOT, 'README.md')).read()
-    block = readme.split('<!-- comparison-table -->\n')[1].split('<!-- /comparison-table -->')[0]
+    block = _block(os.path.join('docs', 'shear-box.md'), 'comparison-table')
     assert block == comparison_table.main([]), 'regenerate with: python3.11 studies/comparison_table.py'
     assert block.count('\n') >= 6  # header, separator and at least two folders of two windows
+    brief = _block('README.md', 'brief-comparison')
+    assert brief == comparison_table.main(['--brief']), 'regenerate with: python3.11 studies/comparison_table.py --brief'
+    assert brief.count('\n') >= 4
 
 
-def test_the_readme_speed_accuracy_table_is_generated_from_the_committed_results():
+def test_the_docs_speed_accuracy_table_is_generated_from_the_committed_results():
     import speed_accuracy
-    readme = open(os.path.join(ROOT, 'README.md')).read()
-    block = readme.split('<!-- speed-accuracy-table -->\n')[1].split('<!-- /speed-accuracy-table -->')[0]
+    block = _block(os.path.join('docs', 'studies.md'), 'speed-accuracy-table')
     csv = os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')
     assert block == speed_accuracy.markdown(csv)

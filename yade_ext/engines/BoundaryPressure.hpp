@@ -30,7 +30,7 @@ public:
 		"centres, each edge's share split half to each end. At an identification this is exactly -p t weights[k] normals[k] of the "
 		"identifier; between identifications the load follows the contour spheres as they move. Loading the whole contour "
 		"(``segments=['all']``) puts no resultant force on the assembly (the a_k of a closed polygon sum to zero) and, in static "
-		"equilibrium, an internal Love-Weber stress of -p times the identity over the polygon's area times the thickness.\\n\\n"
+		"equilibrium, an internal Love-Weber stress of -p times the identity over the polygon's area times the thickness.\n\n"
 		"Between identifications only the spheres of the last contour are loaded: a sphere that becomes exposed is loaded from the "
 		"next identification on (its neighbours on the contour carry the pressure meanwhile, the polygon spanning it), and one that "
 		"goes inside keeps its load until then; choose the identifier's iterPeriod short against the time the contour takes to "
