@@ -2,17 +2,26 @@
 
 Run:  python3.11 studies/boundary_stability.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
 A sweep (studies/sweep.py, resumable) of studies/run_shear_box.py: the weak-periodic box (N = 400, inertial
-number 1e-2, strain 1; quick: N = 200, strain 0.4) with each setting - mostRight and smallestDeviation alone
-and each as primary with the other as fallback - at neighbour tolerances 0.3, 1.0 and 1.5 mean radii. Every
-identification whose primary method fails is in the run's events.csv with what the simulation did about it
-(fallback, keptPrevious, keptSides). Writes into DIR:
-  stability.csv   one row per run: setting, tolerance, outcome (completed, aborted at start and why, or
-                  failed during the run and why), strain
-                  reached, identifications, primary failures per kind, actions taken, disks lost (max),
-                  kinetic energy (mean, max) [J], weak-periodic mismatch / V (mean)
+number 1e-2, strain 1; quick: N = 200, strain 0.4), in two parts:
+  settings   each method setting - mostRight and smallestDeviation alone and each as primary with the other as
+             fallback - at neighbour tolerances 0.3, 1.0 and 1.5 mean radii, re-identifying every 100 steps.
+             Every identification whose primary method fails is in the run's events.csv with what the
+             simulation did about it (fallback, keptPrevious, keptSides). Settings that end on the same
+             contours give the same run to the last bit: the column identicalTo names such runs, so that a
+             table of equal rows is not read as robustness.
+  staleness  what a failure costs: a failed identification keeps the previous boundary for one more period.
+             mostRight at 0.3 r re-identifying every 100, 400, 1600 and 6400 steps (quick: 100 and 1600)
+             shows how stale a boundary the box tolerates.
+Writes into DIR:
+  stability.csv   one row per run: part, setting, tolerance, iterPeriod, outcome (completed, aborted at start and
+                  why, or failed during the run and why), strain reached, identifications, primary failures per
+                  kind, actions taken, disks lost (max), seam contacts lost (cumulative), kinetic energy (mean,
+                  max) [J], weak-periodic mismatch / V (mean), stress ratio (mean over the second half), and
+                  identicalTo (the first run whose recorded series is the same to the last digit, or empty)
   stability.png   kinetic energy, mismatch / V and disks lost against strain, failures marked as ticks
-Full size: about 1 min on 2 cores; quick: about 30 s.
+Full size: about 5 min on 2 cores; quick: about 1 min.
 """
+import hashlib
 import os
 import re
 import sys
@@ -27,18 +36,23 @@ import sweep  # noqa: E402
 SETTINGS = [('mostRight', 'none'), ('smallestDeviation', 'none'), ('mostRight', 'smallestDeviation'),
             ('smallestDeviation', 'mostRight')]
 TOLERANCES = [0.3, 1.0, 1.5]
+PERIODS = [100, 400, 1600, 6400]
+QUICK_PERIODS = [100, 1600]
 
 
 def label(method, fallback):
     return method + ('' if fallback == 'none' else '+' + fallback)
 
 
-def write_table(path, n, strain):
+def write_table(path, n, strain, periods):
     with open(path, 'w') as f:
-        f.write('description method fallback toleranceInRadii nParticles strain inertial records\n')
+        f.write('description method fallback toleranceInRadii iterPeriod nParticles strain inertial records\n')
         for m, fb in SETTINGS:
             for tol in TOLERANCES:
-                f.write("%s-t%g '%s' '%s' %g %d %g 1e-2 100\n" % (label(m, fb), tol, m, fb, tol, n, strain))
+                f.write("%s-t%g '%s' '%s' %g 100 %d %g 1e-2 100\n" % (label(m, fb), tol, m, fb, tol, n, strain))
+        for p in periods:
+            if p != 100:  # mostRight-t0.3 above is the period-100 run
+                f.write("mostRight-t0.3-p%d 'mostRight' 'none' 0.3 %d %d %g 1e-2 100\n" % (p, p, n, strain))
     return path
 
 
@@ -46,8 +60,9 @@ def collect(out, rows):
     recs = []
     for name, params in rows:
         folder = os.path.join(out, name)
-        rec = dict(run=name, setting=label(params['method'], params['fallback']), method=params['method'],
-                   fallback=params['fallback'], toleranceInRadii=params['toleranceInRadii'])
+        rec = dict(run=name, part='staleness' if '-p' in name else 'settings',
+                   setting=label(params['method'], params['fallback']), method=params['method'],
+                   fallback=params['fallback'], toleranceInRadii=params['toleranceInRadii'], iterPeriod=params['iterPeriod'])
         if not sweep.is_done(out, name, params):
             log = open(os.path.join(folder, 'log.txt'), errors='replace').read() if os.path.exists(os.path.join(folder, 'log.txt')) else ''
             start = re.findall(r'(the first boundary identification failed \([^)]*\))', log)
@@ -64,12 +79,25 @@ def collect(out, rows):
         events = pd.read_csv(os.path.join(folder, 'events.csv'), comment='#')
         rec.update(outcome='completed', strainReached=float(series.strain.iloc[-1]), identifications=int(series.nIdentify.iloc[-1]),
                    primaryFailures=len(events), maxLost=int(series.nLost.max()), meanKineticEnergy=series.kineticEnergy.mean(),
-                   maxKineticEnergy=series.kineticEnergy.max(), meanMismatchOverV=series.mismatchOverV.mean())
+                   maxKineticEnergy=series.kineticEnergy.max(), meanMismatchOverV=series.mismatchOverV.mean(),
+                   lostSeamContacts=int(series.nLostContacts.max()),
+                   meanStressRatio=series.stressRatio[series.strain >= 0.5 * series.strain.iloc[-1]].mean())
+        # the recorded physics, without timings: equal to the last digit means the same run
+        skip = ('second', 'time', 'status', 'method', 'fallback', 'fail', 'identify', 'kept')
+        physics = series.select_dtypes('number')
+        physics = physics.drop(columns=[c for c in physics if any(k in c.lower() for k in skip)])
+        rec['_digest'] = hashlib.sha1(physics.to_csv(index=False).encode()).hexdigest()
         for kind, k in events.primaryStatus.value_counts().items():
             rec['fail_' + kind] = int(k)
         for act, k in events.action.value_counts().items():
             rec['action_' + act] = int(k)
         recs.append(rec)
+    first = {}
+    for rec in recs:
+        d = rec.pop('_digest', None)
+        rec['identicalTo'] = first.setdefault(d, rec['run']) if d else ''
+        if rec['identicalTo'] == rec['run']:
+            rec['identicalTo'] = ''
     table = pd.DataFrame(recs).fillna({c: 0 for c in [c for r in recs for c in r if c.startswith(('fail_', 'action_'))]})
     table.to_csv(os.path.join(out, 'stability.csv'), index=False)
     return table
@@ -117,11 +145,12 @@ def chart(out, table):
 def main(argv=None):
     a = sweep.study_arguments(__doc__, os.path.join('out', 'boundary-stability'), argv)
     n, strain = (200, 0.4) if a.quick else (400, 1.0)
-    table_path = write_table(os.path.join(a.out, 'runs.table'), n, strain)
+    table_path = write_table(os.path.join(a.out, 'runs.table'), n, strain, QUICK_PERIODS if a.quick else PERIODS)
     sweep.sweep(table_path, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs, backend=a.backend)
     table = collect(a.out, sweep.read_table(table_path))
     cols = [c for c in ['run', 'outcome', 'strainReached', 'identifications', 'primaryFailures', 'action_fallback',
-                        'action_keptPrevious', 'action_keptSides', 'maxLost', 'meanMismatchOverV'] if c in table]
+                        'action_keptPrevious', 'action_keptSides', 'maxLost', 'lostSeamContacts', 'meanStressRatio',
+                        'identicalTo'] if c in table]
     with pd.option_context('display.width', 220, 'display.max_colwidth', 90):
         print(table[cols].to_string(index=False, float_format=lambda v: '%.3g' % v))
     print('wrote', chart(a.out, table))

@@ -1,11 +1,11 @@
-"""Largest stable WeakPeriodicEngine.stiffness with YADE's explicit integrator (issue: stability).
+"""Largest stable WeakPeriodicEngine.stiffness with YADE's explicit integrator.
 
 Run:  scripts/yade-ext -n -x studies/weak_periodic_stability.py [OUT_CSV]
 For contact-free pairs of columns (n disks per side, radii uniform in r*(0.7..1), so masses differ by up
 to 2.9x; heights jittered, the right column shifted by half a spacing), runs 1e5 steps at each stiffness
 and calls a run unstable when the kinetic energy ever exceeds its initial value (the coupling only
 dissipates, so any growth is the integrator's). Prints a table and writes tidy CSV (default
-studies/results/weak-periodic-stability.csv). Takes about a minute.
+out/weak-periodic-stability/weak-periodic-stability.csv). Takes about a minute.
 """
 import csv
 import os
@@ -19,7 +19,7 @@ import yade.config
 from scenes import two_columns
 
 STEPS = 100000
-out = sys.argv[1] if len(sys.argv) > 1 else os.path.join('studies', 'results', 'weak-periodic-stability.csv')
+out = sys.argv[1] if len(sys.argv) > 1 else os.path.join('out', 'weak-periodic-stability', 'weak-periodic-stability.csv')
 rows = []
 t0 = time.time()
 cases = [(n, seed) for n in (5, 20, 60) for seed in (1, 2)]

@@ -1,11 +1,11 @@
 """Width drift of the weak-periodic shear box with and without WeakPeriodicEngine's position term.
 
-Run:  scripts/yade-ext -n -x studies/width_drift.py [STRAIN]        (default strain 0.6, about 40 s)
+Run:  scripts/yade-ext -n -x studies/width_drift.py [OUT_DIR [STRAIN]]   (default out/width-drift, strain 0.6, about 40 s)
 Runs studies/run_shear_box.py (400 disks, inertial number 1e-3, p0 = 100 kPa, the top's height fixed:
 constant volume, horizontal coupling only as in the paper) for positionStiffness 0 (the paper's
 velocity-only coupling), 0.001 and 0.01, each in its own YADE process, and prints the
 relative width change and the normal stress at strain 0.15, 0.3, 0.45 and the end. Writes
-studies/results/width-drift.csv (tidy: one row per setting and strain).
+OUT_DIR/width-drift.csv (tidy: one row per setting and strain) and each run in OUT_DIR/ps<value>/.
 """
 import csv
 import os
@@ -14,11 +14,12 @@ import subprocess
 import sys
 import time
 
-strain = float(sys.argv[1]) if len(sys.argv) > 1 else 0.6
-root = os.path.abspath('.')
+root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
+out_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join('out', 'width-drift')
+strain = float(sys.argv[2]) if len(sys.argv) > 2 else 0.6
 rows = []
 for ps in (0.0, 0.001, 0.01):
-    out = os.path.join('out', 'width-drift', 'ps%g' % ps)
+    out = os.path.join(out_dir, 'ps%g' % ps)
     t = time.time()
     r = subprocess.run([os.path.join(root, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(root, 'studies', 'run_shear_box.py'),
                         out, 'positionStiffness=%r' % ps, 'inertial=1e-3', 'strain=%r' % strain, 'normalControl=fixed',
@@ -38,8 +39,8 @@ for ps in (0.0, 0.001, 0.01):
                          normalStress=float(r['normalStress']), stressRatio=float(r['stressRatio']),
                          mismatchOverV=float(r['mismatchOverV']), wallSeconds=time.time() - t, outcome='completed'))
     print('width-drift: positionStiffness %g done in %.0f s' % (ps, time.time() - t), flush=True)
-os.makedirs(os.path.join('studies', 'results'), exist_ok=True)
-with open(os.path.join('studies', 'results', 'width-drift.csv'), 'w', newline='') as f:
+os.makedirs(out_dir, exist_ok=True)
+with open(os.path.join(out_dir, 'width-drift.csv'), 'w', newline='') as f:
     f.write('# width drift, shear box N=400, I=1e-3, p0=1e5 Pa, height fixed, horizontal coupling, %s\n' % time.strftime('%Y-%m-%d'))
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
     w.writeheader()

@@ -76,6 +76,7 @@ def test_reference_values_are_unchanged(comparison):
         with open(REFERENCE, 'w') as f:
             json.dump(dict(about='means over strain 0.3-1.5 of seeds %s, N = 200, I = 1e-2, one thread; '
                                  'tests/yade/test_contact_coupling_science.py' % (SEEDS,), values=got), f, indent=1, sort_keys=True)
+        pytest.skip('reference rewritten from this run: nothing to compare it with')  # never passes against itself
     ref = json.load(open(REFERENCE))['values']
     assert set(ref) == set(got)
     for key, value in got.items():

@@ -123,7 +123,7 @@ def test_save_and_resume_equals_an_uninterrupted_run(tmp_path):
     assert O.iter == 200
     # Not bit for bit here: after O.load YADE's collider starts afresh, so contacts that appear later are
     # created in another order and forces are summed in another order (YADE alone behaves the same way
-    # once contacts change). The bound: 1e-12 relative.
+    # once contacts change). Bound: 1e-12 relative.
     got = _state(ids)
     scale = max(max(abs(c) for c in v) for _, v in reference)
     for (p, v), (p0, v0) in zip(got, reference):

@@ -1,4 +1,4 @@
-"""Issue 5's studies: the referee, the sweep runner (resume, Dask, SLURM) and each study at its quick size."""
+"""The studies: the referee, the sweep runner (resume, Dask, SLURM) and each study at its quick size."""
 import math
 import os
 import signal
@@ -185,14 +185,22 @@ def test_boundary_study_quick(tmp_path):
 def test_stability_study_quick(tmp_path):
     import boundary_stability
     assert boundary_stability.main(['--quick', '--out', str(tmp_path)]) == 0
-    t = pd.read_csv(os.path.join(str(tmp_path), 'stability.csv'))
-    assert len(t) == 12
+    t = pd.read_csv(os.path.join(str(tmp_path), 'stability.csv')).fillna({'identicalTo': ''}).set_index('run')
+    assert len(t) == 13
     done = t[t.outcome == 'completed']
-    assert len(done) >= 3 and (done.maxLost == 0).all()
-    pair = done[done.run == 'smallestDeviation+mostRight-t0.3'].iloc[0]
-    assert pair.primaryFailures > 0 and pair.action_fallback == pair.primaryFailures  # every failure recovered
+    assert len(done) >= 4 and (done.maxLost == 0).all()
     sd = t[t.setting == 'smallestDeviation']  # pure smallestDeviation cannot start a box (what the study found)
     assert len(sd) == 3 and sd.outcome.str.startswith('aborted at start: the first boundary identification failed').all()
+    # every primary failure of smallestDeviation+mostRight is rescued by the fallback, whose contours are
+    # mostRight's: the run is the mostRight run to the last digit, and the table says so
+    pair = t.loc['smallestDeviation+mostRight-t0.3']
+    assert pair.primaryFailures == pair.identifications > 0 and pair.action_fallback == pair.primaryFailures
+    assert pair.identicalTo == 'mostRight-t0.3' and t.loc['mostRight+smallestDeviation-t0.3'].identicalTo == 'mostRight-t0.3'
+    assert t.loc['mostRight-t0.3'].identicalTo == ''
+    # a stale boundary (16 times fewer identifications) is a different run, and it still completes
+    stale = t.loc['mostRight-t0.3-p1600']
+    assert stale.outcome == 'completed' and stale.identicalTo == ''
+    assert stale.identifications < t.loc['mostRight-t0.3'].identifications / 8
     assert os.path.getsize(os.path.join(str(tmp_path), 'stability.png')) > 20000
 
 
@@ -218,6 +226,13 @@ def test_shear_comparison_quick(tmp_path):
         assert {'weakContact', 'weakVelocity', 'periodicCell', 'walls'} <= set(t.setup)
         assert (t.runs == 2).all()  # two seeds each, errors across them
         assert open(os.path.join(folder, window, 'comparison.txt')).read().startswith('Shear comparison over strain')
+        # the science at this size (measured: contact -4 and -2 %, velocity -52 and -55 %, walls +73 and +58 %)
+        q = t[t.quantity == 'stressRatio'].set_index('setup').diffToCellPercent
+        assert abs(q['weakContact']) < 15, q          # contacts carry the stresses
+        assert q['weakVelocity'] < -30, q             # the paper's velocity penalty cannot
+        assert q['walls'] > 25, q                     # rigid walls over-constrain the layer
+        lost = t[t.quantity == 'maxLost'].set_index('setup')['mean']
+        assert lost['weakContact'] == 0, lost
     summary = pd.read_csv(os.path.join(str(tmp_path), 'summary.csv'), comment='#')
     assert set(summary.strainFrom) == {0.2, 0.6} and set(summary.nParticles) == {200}
 
@@ -253,3 +268,42 @@ def test_the_docs_speed_accuracy_table_is_generated_from_the_committed_results()
     block = _block(os.path.join('docs', 'studies.md'), 'speed-accuracy-table')
     csv = os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')
     assert block == speed_accuracy.markdown(csv)
+
+
+# ---------------------------------------------------------------- scripts/reproduce
+REPRODUCE = os.path.join(ROOT, 'scripts', 'reproduce')
+
+
+def test_reproduce_lists_every_study_with_its_outputs():
+    import reproduce
+    r = subprocess.run([REPRODUCE, '--list'], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    listed = [l.split()[0] for l in r.stdout.splitlines() if l.strip()]
+    assert listed == list(reproduce.STUDIES)
+    assert 'biaxial-localisation.png' in r.stdout and 'stability.png' in r.stdout
+    bad = subprocess.run([REPRODUCE, 'no-such-study'], capture_output=True, text=True, timeout=60)
+    assert bad.returncode != 0 and 'unknown study' in bad.stderr
+
+
+def test_reproduce_quick_rebuilds_a_study_from_an_empty_folder(tmp_path):
+    import json
+    out = tmp_path / 'results'
+    r = subprocess.run([REPRODUCE, '--quick', '--out', str(out), 'boundary-stability'], capture_output=True,
+                       text=True, timeout=900, stdin=subprocess.DEVNULL)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    folder = out / 'boundary-stability'
+    for f in ('stability.csv', 'stability.png', 'provenance.json'):
+        assert (folder / f).exists(), f
+    prov = json.loads((folder / 'provenance.json').read_text())
+    assert prov['returncode'] == 0 and prov['quick'] and len(prov['commit']) == 40 and prov['wallSeconds'] > 0
+    assert 'boundary_stability.py' in prov['command'] and 'cores' in prov['machine']
+
+
+def test_reproduce_rewrites_only_the_marked_block(tmp_path):
+    import reproduce
+    p = tmp_path / 'doc.md'
+    p.write_text('before\n<!-- t -->\nold\n<!-- /t -->\nafter\n')
+    reproduce.rewrite_block(str(p), 't', 'new\nlines\n')
+    assert p.read_text() == 'before\n<!-- t -->\nnew\nlines\n<!-- /t -->\nafter\n'
+    with pytest.raises(ValueError, match='no block'):
+        reproduce.rewrite_block(str(p), 'absent', 'x')

@@ -1,0 +1,167 @@
+"""Rebuild every committed result: each study's runs, aggregation and figures, then the docs' generated tables.
+
+Run:  scripts/reproduce [--quick] [--out ROOT] [--jobs 2] [--list] [--docs-only] [STUDY ...]
+  STUDY ...     only these (default: all, in the order of --list)
+  --quick       the small sizes CI runs, into out/reproduce-quick/<study>/ (never over the committed results)
+  --out ROOT    results into ROOT/<study>/ (default: studies/results, or out/reproduce-quick with --quick)
+  --list        name each study with its command, run time, figures and tables, and exit
+  --docs-only   only rewrite the docs' generated tables from the committed results
+Each study runs its table through studies/sweep.py, which skips runs already done with the same parameters: a
+rerun after an interruption repeats only what had not finished. Each study folder gets provenance.json (commit and
+whether the tree had uncommitted changes, command, date, machine, run time). At full size, with the committed
+results' folder as ROOT, the tables between <!-- name --> markers in README.md and docs/*.md are rewritten from
+the new results (tests check that they match).
+"""
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..'))
+PY = '/usr/bin/python3.11'
+YADE = os.path.join(ROOT, 'scripts', 'yade-ext')
+RESULTS = os.path.join(ROOT, 'studies', 'results')
+
+
+def _py(script):
+    return [PY, os.path.join(ROOT, 'studies', script)]
+
+
+def _yade(script):
+    return [YADE, '-n', '-x', os.path.join(ROOT, 'studies', script)]
+
+
+# name: (command with OUT for the folder, quick extra arguments, run time of the full size on 2 cores, outputs)
+STUDIES = {
+    'boundary-study': (_py('boundary_study.py') + ['--out', 'OUT'], ['--quick'], '3.5 min',
+                       ['failure-rate.png', 'accuracy.png', 'fig3-large-tolerance.png', 'fig4-dangling.png',
+                        'boundary-summary.csv', 'boundary-sweep.csv', 'boundary-by-scene.csv']),
+    'boundary-stability': (_py('boundary_stability.py') + ['--out', 'OUT'], ['--quick'], '1 min',
+                           ['stability.png', 'stability.csv']),
+    'weak-periodic-stability': (_yade('weak_periodic_stability.py') + ['OUT/weak-periodic-stability.csv'], None, '1 min',
+                                ['weak-periodic-stability.csv']),
+    'width-drift': (_yade('width_drift.py') + ['OUT'], ['0.2'], '1 min', ['width-drift.csv']),
+    'shear-box': (_yade('run_shear_box.py') + ['OUT', 'strain=0.6'], ['strain=0.3'], '1.5 min',
+                  ['fig6a.png', 'fig6b.png', 'series.png', 'vortices.png', 'profile.png', 'series.csv']),
+    'speed-accuracy': (_py('speed_accuracy.py') + ['--out', 'OUT'], ['--quick'], '3 min',
+                       ['speed-accuracy.png', 'speed-accuracy.csv']),
+    'biaxial': (_py('biaxial_study.py') + ['--out', 'OUT'], ['--quick'], '15 min',
+                ['biaxial-curves.png', 'biaxial-localisation.png', 'summary.csv', 'runs-summary.csv']),
+    'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '2.5 h',
+                         ['summary.csv', 'N*-I*/window-*/comparison.txt', 'N*-I*/window-*/compare-series.png',
+                          'N*-I*/window-*/compare-profile.png']),
+}
+# after a study: figure steps that read only its CSV
+FIGURES = {'shear-box': [PY, os.path.join(ROOT, 'studies', 'fig_shear_box.py'), 'OUT']}
+
+
+def docs_tables():
+    """(file, marker, function returning the block) for every generated table in README.md and docs/."""
+    sys.path.insert(0, os.path.join(ROOT, 'studies'))
+    import biaxial_study
+    import comparison_table
+    import speed_accuracy
+    return [
+        ('README.md', 'brief-comparison', lambda: comparison_table.main(['--brief'])),
+        (os.path.join('docs', 'shear-box.md'), 'comparison-table', lambda: comparison_table.main([])),
+        (os.path.join('docs', 'studies.md'), 'speed-accuracy-table',
+         lambda: speed_accuracy.markdown(os.path.join(RESULTS, 'speed-accuracy', 'speed-accuracy.csv'))),
+        (os.path.join('docs', 'boundary-pressure.md'), 'biaxial-table',
+         lambda: biaxial_study.markdown(os.path.join(RESULTS, 'biaxial', 'summary.csv'))),
+    ]
+
+
+def rewrite_block(path, marker, block):
+    text = open(path).read()
+    start, end = '<!-- %s -->\n' % marker, '<!-- /%s -->' % marker
+    if start not in text or end not in text:
+        raise ValueError('%s has no block <!-- %s --> ... <!-- /%s -->' % (path, marker, marker))
+    head, rest = text.split(start, 1)
+    tail = rest.split(end, 1)[1]
+    with open(path, 'w') as f:
+        f.write(head + start + block + end + tail)
+
+
+def update_docs():
+    import io
+    import contextlib
+    for rel, marker, make in docs_tables():
+        with contextlib.redirect_stdout(io.StringIO()):
+            block = make()
+        rewrite_block(os.path.join(ROOT, rel), marker, block)
+        print('reproduce: %s <!-- %s --> rewritten' % (rel, marker), flush=True)
+
+
+def machine():
+    cpu = ''
+    try:
+        cpu = next(l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name'))
+    except (OSError, StopIteration):
+        pass
+    return '%s, %d cores, %s' % (platform.platform(), os.cpu_count() or 0, cpu)
+
+
+def git(*args):
+    try:
+        return subprocess.run(['git'] + list(args), capture_output=True, text=True, cwd=ROOT).stdout.strip()
+    except OSError:
+        return ''
+
+
+def command(name, out, quick):
+    full, quick_args, _, _ = STUDIES[name]
+    cmd = [c.replace('OUT', out) for c in full]
+    return cmd + quick_args if quick and quick_args else cmd  # later KEY=VALUE overrides win
+
+
+def run_study(name, out, quick):
+    os.makedirs(out, exist_ok=True)
+    cmd = command(name, out, quick)
+    t0 = time.time()
+    print('reproduce: %s: %s' % (name, ' '.join(cmd)), flush=True)
+    rc = subprocess.run(cmd, cwd=ROOT, stdin=subprocess.DEVNULL).returncode
+    if rc == 0 and name in FIGURES:
+        rc = subprocess.run([c.replace('OUT', out) for c in FIGURES[name]], cwd=os.path.join(ROOT, 'studies'),
+                            stdin=subprocess.DEVNULL).returncode
+    seconds = time.time() - t0
+    with open(os.path.join(out, 'provenance.json'), 'w') as f:
+        json.dump(dict(study=name, command=' '.join(cmd), quick=quick, returncode=rc,
+                       commit=git('rev-parse', 'HEAD'), uncommittedChanges=bool(git('status', '--porcelain', '--untracked-files=no')),
+                       date=time.strftime('%Y-%m-%d %H:%M:%S %Z'), machine=machine(), wallSeconds=round(seconds, 1)),
+                  f, indent=1)
+    print('reproduce: %s %s in %.0f s -> %s' % (name, 'done' if rc == 0 else 'FAILED (rc %d)' % rc, seconds, out), flush=True)
+    return rc
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('studies', nargs='*')
+    ap.add_argument('--quick', action='store_true')
+    ap.add_argument('--out')
+    ap.add_argument('--list', action='store_true')
+    ap.add_argument('--docs-only', action='store_true')
+    a = ap.parse_args(argv)
+    unknown = [s for s in a.studies if s not in STUDIES]
+    if unknown:
+        ap.error('unknown study %s (known: %s)' % (', '.join(unknown), ', '.join(STUDIES)))
+    if a.list:
+        for name, (_, quick, minutes, outputs) in STUDIES.items():
+            print('%-24s %-8s %s%s' % (name, minutes, ' '.join(outputs), '' if quick else '  (no quick size: full size)'))
+        return 0
+    if a.docs_only:
+        update_docs()
+        return 0
+    root = a.out or (os.path.join(ROOT, 'out', 'reproduce-quick') if a.quick else RESULTS)
+    failed = [n for n in (a.studies or list(STUDIES)) if run_study(n, os.path.join(os.path.abspath(root), n), a.quick)]
+    if not a.quick and os.path.abspath(root) == RESULTS and not failed:
+        update_docs()
+    if failed:
+        print('reproduce: failed: %s' % ', '.join(failed), flush=True)
+    return 1 if failed else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
