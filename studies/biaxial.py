@@ -142,7 +142,7 @@ class Test:
                     loveWeberXX=s[0, 0], loveWeberYY=s[1, 1], loveWeberXY=s[0, 1],
                     platenStress=self.platen_stress(), lateralStress=self.lateral_stress(),
                     width=width, height=h, area=self.bi.area,
-                    boundaryStatus=self.bi.status, nBoundary=len(self.bi.boundary),
+                    boundaryStatus=self.bi.status, nBoundary=len(self.bi.boundary), nDetached=len(self.bi.detached),
                     unbalancedForce=utils.unbalancedForce(), iter=O.iter)
 
     def snapshot(self):

@@ -16,7 +16,7 @@ Writes (tidy CSV, pandas reads them):
                   mobilisedFriction ((s1-s3)/(s1+s3)), stressRatio, platenStress, lateralStress [Pa] (the
                   boundaries' own), width [m] (the centre polygon's area over its height), height [m] (platen gap),
                   area [m^2],
-                  boundaryStatus, nBoundary, unbalancedForce, iter
+                  boundaryStatus, nBoundary, nDetached (disks outside the walked group: escaped), unbalancedForce, iter
   particles-<e>.csv   per disk at axial strain e: id, x, y, r [m], rotation [rad], ux, uy [m] (since strain 0)
   sides-final.csv per disk of the final contour's left and right segments: side, id, x, y [m]
   params.json     parameters, compaction result, run time, YADE version, git commit

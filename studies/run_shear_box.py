@@ -26,6 +26,7 @@ Parameters (defaults in readParamsFromTable below):
   sideKick          test aid: after the first identification the right side's disks get vx += sideKick * V,
                     a left/right mismatch that the weak periodic coupling must remove (0: off)
   records           number of output frames; variant: a free label that studies/compare_shear.py groups by
+  fieldFrom         shear strain from which every frame's particle field goes to fields.csv (< 0, the default: none)
   packing           '' (compact nParticles disks in YADE's periodic cell) or FILE.csv: start from a packing of your own
                     (columns x, y, r in metres; at least 50 disks, 2D, finite): the driven layers are cut from its
                     top and bottom, its sides are coupled with the period at which its side images just touch
@@ -53,6 +54,9 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
   events.csv    one row per boundary identification whose primary method failed: failure kind, final status,
                 method used, action taken (fallback, keptPrevious, keptSides)
   particles.csv, boundary.csv   final snapshot (positions, radii, velocities, spins; contour and segments)
+  fields.csv    with fieldFrom >= 0: one row per free disk per frame from that strain on: frame, strain, id, x, y
+                (positions as YADE holds them, never wrapped: displacements between frames are differences),
+                xm (x in the material frame, as in series.csv), ym, vx, vy [m, m/s]
   params.json   parameters, compaction result, YADE version, git commit; failure and strainReached (a run that
                 breaks down still writes what it recorded, then exits with an error)
 """
@@ -76,7 +80,7 @@ import vortices
 
 readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, polydispersity=0.3, young=1e8, density=2600.0, strain=1.0, inertial=1e-2, pressure=1e5,
                     normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
-                    iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='',
+                    iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
                     noTableOk=True)
 import yade.params.table as P  # noqa: E402
 cli.apply_overrides(P, sys.argv[2:])
@@ -138,7 +142,7 @@ bi = shear_box.engine('boundary') if weak else None
 wp = shear_box.engine('weak') if weak else None
 total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
 record_every = max(1, total_steps // P.records)
-series, profile, vortex_rows, side_profile = [], [], [], []
+series, profile, vortex_rows, side_profile, field_rows = [], [], [], [], []
 side_sums = {'left': [0.0] * 10, 'right': [0.0] * 10}
 side_counts = {'left': [0] * 10, 'right': [0] * 10}
 NBINS = 10
@@ -204,6 +208,12 @@ def record():
                                 diameterOverD=v['diameter'] / dmean, cells=v['cells'], sign=v['sign']))
     row.update(nVortices=len(found), vortexDiameter=float(np.mean([v['diameter'] for v in found]) / dmean) if found else NAN)
     series.append(row)
+    if P.fieldFrom >= 0 and gamma >= P.fieldFrom:
+        frame = len(series) - 1
+        for k, i in enumerate(d.free):
+            p_ = O.bodies[i].state.pos
+            field_rows.append(dict(frame=frame, strain=gamma, id=i, x=float(p_[0]), y=float(p_[1]), xm=float(x[k]),
+                                   ym=float(y[k]), vx=float(vx[k]), vy=float(vy[k])))
     k = np.clip((y / height * NBINS).astype(int), -1, NBINS)
     for b in range(NBINS):
         sel = k == b
@@ -257,6 +267,8 @@ write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head,
           keys=['iter', 'strain', 'vortex', 'x', 'y', 'diameter', 'diameterOverD', 'cells', 'sign'])
 write_csv(os.path.join(out, 'events.csv'), d.events(), head,
           keys=['iter', 'strain', 'primaryStatus', 'status', 'usedMethod', 'action', 'keptPrevious'])
+if P.fieldFrom >= 0:
+    write_csv(os.path.join(out, 'fields.csv'), field_rows, head, keys=['frame', 'strain', 'id', 'x', 'y', 'xm', 'ym', 'vx', 'vy'])
 roles = {'drivenTop': list(d.top), 'drivenBottom': list(d.bottom)}  # with the layers' images
 if weak:
     roles.update(weakLeft=list(bi.left), weakRight=list(bi.right))

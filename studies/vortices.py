@@ -116,15 +116,16 @@ def swirling_strength(gu, gv, dx, dy):
     return dvx - duy, lam
 
 
-def census(x, y, ux, uy, diameter=None, cell=None, threshold=3.0, remove_shear=True):
+def census(x, y, ux, uy, diameter=None, cell=None, threshold=1.5, remove_shear=True, min_nodes=4):
     """Vortices of a 2D field of points: positions x, y [m] and velocities or displacements ux, uy ([m/s] or [m]).
 
     diameter: the particles' mean diameter [m] (default: the mean spacing of the points, sqrt(area / N) of their
     bounding box); cell: the coarse-graining scale [m] (default 2 diameters): the grid spacing is cell / 2 and
     the Gaussian kernel's width cell / 2. The mean linear profile of ux over y (simple shear) and the mean of uy
     are removed first (remove_shear). A vortex is a connected region where the swirling strength exceeds
-    `threshold` times the field's noise scale, 1.4826 * the median absolute deviation of the vorticity (robust: a
-    few strong vortices do not raise it); regions below 4 nodes are dropped. Per vortex: centre (x, y) [m], the
+    `threshold` times the RMS of the vorticity over the field; regions below `min_nodes` nodes are dropped. (With
+    the default 1.5 and 4, planted Lamb-Oseen vortices in noise are found and noise alone gives none; a granular
+    field's swirls are weaker than that, see correlation_size for a measure that needs no threshold.) Per vortex: centre (x, y) [m], the
     vorticity-weighted centroid of its region; diameter [m], twice the radius at which the mean azimuthal
     velocity around the centre peaks (2.24 core radii for a Lamb-Oseen vortex, whose azimuthal velocity peaks at
     1.12 rc), searched out to 3 times the region's equivalent radius; sign (+1 counter-clockwise); circulation
@@ -154,14 +155,14 @@ def census(x, y, ux, uy, diameter=None, cell=None, threshold=3.0, remove_shear=T
     gu, gv, gx, gy = smooth_field(x, y, ux, uy, h, h)
     omega, lam = swirling_strength(gu, gv, h, h)
     finite = np.isfinite(omega)
-    noise = 1.4826 * np.median(np.abs(omega[finite] - np.median(omega[finite]))) if finite.any() else 0.0
+    noise = float(np.std(omega[finite])) if finite.any() else 0.0
     core = np.nan_to_num(lam, nan=0.0) > threshold * noise if noise > 0 else np.zeros(lam.shape, bool)
     labels, n = ndimage.label(core)
     X, Y = np.meshgrid(gx, gy, indexing='ij')
     found = []
     for k in range(1, n + 1):
         where = labels == k
-        if where.sum() < 4:
+        if where.sum() < min_nodes:
             labels[where] = 0
             continue
         w = np.abs(omega[where])
@@ -211,7 +212,7 @@ def main(argv=None):
     ap.add_argument('field', help='CSV file with columns x, y, ux, uy (- for stdin)')
     ap.add_argument('--diameter', type=float, help='mean particle diameter [m] (default: the mean point spacing)')
     ap.add_argument('--cell', type=float, help='coarse-graining scale [m] (default: 2 diameters)')
-    ap.add_argument('--threshold', type=float, default=3.0, help='swirling strength over the vorticity noise (default 3)')
+    ap.add_argument('--threshold', type=float, default=1.5, help='swirling strength over the RMS vorticity (default 1.5)')
     a = ap.parse_args(argv)
     try:
         t = pd.read_csv(sys.stdin if a.field == '-' else a.field, comment='#')

@@ -1,0 +1,149 @@
+"""Vortex study: the vortices of the non-affine displacement in a sheared layer, against the inertial number.
+
+Run:  python3.11 studies/vortex_study.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
+Shear runs (studies/run_shear_box.py through studies/sweep.py, resumable) of the weak-periodic box (contacts
+across the seam) and YADE's periodic cell, N = 4000 disks, inertial numbers 1e-3, 3e-3 and 1e-2, to shear strain
+1.5, recording every disk's position at each strain step 0.01 from strain 1 on (past the peak). For each run and
+strain increment dgamma (0.01, 0.02, 0.05, 0.1 and 0.2), the displacement of every disk over each
+non-overlapping increment goes to the census (studies/vortices.py: the mean linear profile of ux over y is
+removed, the rest coarse-grained at 2 mean diameters; positions in the material's frame). Writes into DIR:
+  census.csv    one row per vortex: run, setup, inertial, dgamma, pair (the increment's index), x, y [m],
+                diameterOverD, sign, circulation [m^2]
+  summary.csv   one row per set-up, inertial number and dgamma: pairs, vortices per increment, per unit area
+                (times d^2), mean and median diameter over d, their standard error across increments
+  fig6b-field.csv, fig6b-vortices.csv   the field and vortices of one increment (weak box, smallest I,
+                dgamma 0.05) for the redrawn Fig. 6b
+Figures by studies/fig_vortices.py (reads only these files): vortex-sizes.png (size distributions per inertial
+number, both set-ups), vortex-scaling.png (mean size against I with the d I^(-1/2) scaling and the count per
+area; and against dgamma), fig6b-vortices.png. Quick (CI): N = 400, inertial numbers 1e-2 and 3e-3, strain
+0.5, fields from 0.2.
+"""
+import json
+import os
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+
+import sweep
+import vortices
+
+SETUPS = [('weakContact', "'weakPeriodic'", "'contact'"), ('periodicCell', "'periodicCell'", "'velocity'")]
+DGAMMAS = [0.01, 0.02, 0.05, 0.1, 0.2]
+FIG_DGAMMA = 0.05
+
+
+def write_table(path, n, inertials, strain, field_from, records, seeds):
+    with open(path, 'w') as f:
+        f.write('description setup variant coupling nParticles strain inertial records fieldFrom seed\n')
+        for name, setup, coupling in SETUPS:
+            for i in inertials:
+                for s in seeds:
+                    f.write("%s-I%g-s%d %s '%s' %s %d %g %g %d %g %d\n"
+                            % (name, i, s, setup, name, coupling, n, strain, i, records, field_from, s))
+    return path
+
+
+def increments(fields, dgamma):
+    """Pairs of frames (a, b) whose strains differ by about dgamma, consecutive and not overlapping."""
+    frames = fields.groupby('frame').strain.first().sort_index()
+    fr, st = list(frames.index), list(frames.values)
+    pairs, k = [], 0
+    while k < len(fr):
+        j = next((j for j in range(k + 1, len(fr)) if st[j] - st[k] >= dgamma * (1 - 1e-6)), None)
+        if j is None:
+            break
+        pairs.append((fr[k], fr[j]))
+        k = j
+    return pairs
+
+
+def displacement(fields, a, b):
+    """Disks present in frames a and b: positions at a in the material's frame and displacement from a to b."""
+    fa = fields[fields.frame == a].set_index('id')
+    fb = fields[fields.frame == b].set_index('id')
+    j = fa.join(fb[['x', 'y']], rsuffix='1', how='inner')
+    return j.xm.values, j.ym.values, (j.x1 - j.x).values, (j.y1 - j.y).values
+
+
+def analyse_run(folder, name, params, dmean):
+    fields = pd.read_csv(os.path.join(folder, 'fields.csv'), comment='#')
+    rows, area = [], None
+    extra = {}
+    for dg in DGAMMAS:
+        for k, (a, b) in enumerate(increments(fields, dg)):
+            x, y, ux, uy = displacement(fields, a, b)
+            found, _ = vortices.census(x, y, ux, uy, diameter=dmean, cell=2 * dmean)
+            area = (x.max() - x.min()) * (y.max() - y.min())
+            for v in found:
+                rows.append(dict(run=name, setup=params['variant'], inertial=params['inertial'], dgamma=dg, pair=k,
+                                 x=v['x'], y=v['y'], diameterOverD=v['diameter'] / dmean, sign=v['sign'],
+                                 circulation=v['circulation']))
+            if not found:  # an increment without vortices still counts
+                rows.append(dict(run=name, setup=params['variant'], inertial=params['inertial'], dgamma=dg, pair=k,
+                                 x=np.nan, y=np.nan, diameterOverD=np.nan, sign=0, circulation=np.nan))
+            if dg == FIG_DGAMMA and k == 0:
+                extra = dict(field=pd.DataFrame(dict(x=x, y=y, ux=ux, uy=uy)), vortices=pd.DataFrame(found))
+    return rows, area, extra
+
+
+def summarise(census, areas, dmean):
+    out = []
+    for (setup, inertial, dg), g in census.groupby(['setup', 'inertial', 'dgamma']):
+        per_pair = g.groupby(['run', 'pair']).sign.apply(lambda s: int((s != 0).sum()))
+        sizes = g.diameterOverD.dropna()
+        area = np.mean([areas[r] for r in g.run.unique()])
+        out.append(dict(setup=setup, inertial=inertial, dgamma=dg, increments=len(per_pair),
+                        vorticesPerIncrement=per_pair.mean(),
+                        vorticesPerIncrementErr=per_pair.std(ddof=1) / np.sqrt(len(per_pair)) if len(per_pair) > 1 else np.nan,
+                        perAreaTimesD2=per_pair.mean() / area * dmean ** 2,
+                        meanDiameterOverD=sizes.mean() if len(sizes) else np.nan,
+                        meanDiameterErr=sizes.std(ddof=1) / np.sqrt(len(sizes)) if len(sizes) > 1 else np.nan,
+                        medianDiameterOverD=sizes.median() if len(sizes) else np.nan, vortices=len(sizes)))
+    return pd.DataFrame(out)
+
+
+def main(argv=None):
+    a = sweep.study_arguments(__doc__, os.path.join('out', 'vortex-study'), argv)
+    if a.quick:
+        n, inertials, strain, field_from, records, seeds = 400, [1e-2, 3e-3], 0.5, 0.2, 50, [1]
+    else:
+        n, inertials, strain, field_from, records, seeds = 4000, [1e-2, 3e-3, 1e-3], 1.5, 1.0, 150, [1]
+    t0 = time.time()
+    table = write_table(os.path.join(a.out, 'runs.table'), n, inertials, strain, field_from, records, seeds)
+    res = sweep.sweep(table, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs, backend=a.backend)
+    failed = sorted(k for k, (rc, _) in res.items() if rc != 0)
+    if failed:
+        raise SystemExit('vortex study: failed runs (see %s/runs.csv): %s' % (a.out, ', '.join(failed)))
+    rows, areas, dmean = [], {}, None
+    fig_extra = {}
+    for name, params in sweep.read_table(table):
+        folder = os.path.join(a.out, name)
+        with open(os.path.join(folder, 'params.json')) as f:
+            dmean = json.load(f)['meanDiameter']
+        r, areas[name], extra = analyse_run(folder, name, params, dmean)
+        rows += r
+        if params['variant'] == 'weakContact' and params['inertial'] == min(inertials) and extra:
+            fig_extra = extra
+        print('vortex study: %s analysed (%d rows)' % (name, len(r)), flush=True)
+    census = pd.DataFrame(rows)
+    census.to_csv(os.path.join(a.out, 'census.csv'), index=False)
+    summary = summarise(census, areas, dmean)
+    with open(os.path.join(a.out, 'summary.csv'), 'w') as f:
+        f.write('# vortex study: N = %d, inertial numbers %s, fields from strain %g to %g, mean diameter %.6g m; '
+                '%.0f s wall time on this machine\n' % (n, ','.join('%g' % i for i in inertials), field_from, strain,
+                                                        dmean, time.time() - t0))
+        summary.to_csv(f, index=False)
+    if fig_extra:
+        fig_extra['field'].to_csv(os.path.join(a.out, 'fig6b-field.csv'), index=False)
+        fig_extra['vortices'].to_csv(os.path.join(a.out, 'fig6b-vortices.csv'), index=False)
+    print(summary.to_string(index=False), flush=True)
+    import fig_vortices
+    fig_vortices.main([a.out])
+    print('vortex study: done in %.0f s; results in %s' % (time.time() - t0, a.out), flush=True)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))
