@@ -8,8 +8,9 @@ with standard errors across seeds (std of the run values / sqrt(seeds), the runs
                 (mean over the last quarter of the axial strain), finalVolumetricStrain (< 0: dilation),
                 localisation (share of the summed local shear strain carried by the 20 % most strained disks over
                 the last half of the test: 0.2 for a uniform field, more when it localises), sideStraightness (RMS
-                deviation of the final contour's side disks from a straight line, in mean diameters), each with
-                <name>Err, the standard error across seeds
+                deviation of the final contour's side disks from a straight line, in mean diameters), escapedDisks
+                (disks whose nearest neighbour's centre is more than 2 mean diameters away at the end: they left the
+                sample), each with <name>Err, the standard error across seeds
   runs-summary.csv   the same per run (runs.csv is the sweep's index of the runs); <setup>-s<seed>/ the runs' own
                 outputs, plus local-strain.csv (x, y, r, localShearStrain per disk over the last half of the test)
 Figures by studies/fig_biaxial.py (reads only these CSV files): biaxial-curves.png, biaxial-localisation.png.
@@ -65,6 +66,13 @@ def localisation_index(strain, share=0.2):
     return float(s[:max(1, int(round(share * s.size)))].sum() / s.sum())
 
 
+def escaped(x, y, d):
+    """Disks whose nearest neighbour's centre lies more than 2 mean diameters `d` away: outside the sample."""
+    from scipy.spatial import cKDTree
+    dist, _ = cKDTree(np.column_stack([x, y])).query(np.column_stack([x, y]), k=2)
+    return int(np.sum(dist[:, 1] > 2 * d))
+
+
 def increment(folder, e0, e1):
     """Disks of particles-<e1>.csv with their displacement since particles-<e0>.csv."""
     a = pd.read_csv(os.path.join(folder, 'particles-%g.csv' % e0)).set_index('id')
@@ -93,6 +101,7 @@ def analyse_run(folder, strain, snaps):
     return dict(peakFriction=s.mobilisedFriction[k], strainAtPeak=s.axialStrain[k],
                 residualFriction=tail.mobilisedFriction.mean(), finalVolumetricStrain=s.volumetricStrain.iloc[-1],
                 localisation=localisation_index(inc.localShearStrain.values),
+                escapedDisks=escaped(inc.x.values, inc.y.values, d),
                 sideStraightness=float(np.mean(rms)) if rms else float('nan'))
 
 
@@ -101,7 +110,9 @@ def summarise(runs):
     for setup, g in runs.groupby('setup', sort=False):
         row = dict(setup=setup, nRuns=len(g))
         for c in ('peakFriction', 'strainAtPeak', 'residualFriction', 'finalVolumetricStrain', 'localisation',
-                  'sideStraightness'):
+                  'sideStraightness', 'escapedDisks'):
+            if c not in g:
+                continue
             v = g[c].dropna()
             row[c] = v.mean()
             row[c + 'Err'] = v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else float('nan')
@@ -115,7 +126,8 @@ def markdown(summary_csv):
     cols = [('peakFriction', 'peak (s1−s3)/(s1+s3)', '%.3f'), ('strainAtPeak', 'axial strain at peak', '%.3f'),
             ('residualFriction', 'residual (last quarter)', '%.3f'),
             ('finalVolumetricStrain', 'final volumetric strain', '%+.4f'),
-            ('localisation', 'localisation index', '%.3f'), ('sideStraightness', 'side roughness [d]', '%.2f')]
+            ('localisation', 'localisation index', '%.3f'), ('sideStraightness', 'side roughness [d]', '%.2f'),
+            ('escapedDisks', 'disks outside the sample', '%.1f')]
     lines = ['| set-up | runs | ' + ' | '.join(c[1] for c in cols) + ' |', '|' + '---|' * (len(cols) + 2)]
     for _, r in t.iterrows():
         cells = [(f + ' ± ' + f.replace('+', '')) % (r[c], r[c + 'Err']) for c, _, f in cols]
@@ -152,8 +164,9 @@ def main(argv=None):
     runs.to_csv(os.path.join(a.out, 'runs-summary.csv'), index=False)
     summary = summarise(runs)
     with open(os.path.join(a.out, 'summary.csv'), 'w') as f:
-        f.write('# biaxial study: N = %d, seeds %s, axial strain %g; %.0f s wall time on this machine\n'
-                % (n, ','.join(map(str, seeds)), strain, time.time() - t0))
+        run_seconds = sum((sweep._marker(os.path.join(a.out, name), 'DONE') or {}).get('seconds', 0) for name in res)
+        f.write('# biaxial study: N = %d, seeds %s, axial strain %g; the runs took %.0f s in all (sum over runs, one '
+                'thread each); this invocation %.0f s\n' % (n, ','.join(map(str, seeds)), strain, run_seconds, time.time() - t0))
         summary.to_csv(f, index=False)
     print(summary.to_string(index=False), flush=True)
     import fig_biaxial

@@ -48,7 +48,7 @@ STUDIES = {
                   ['fig6a.png', 'fig6b.png', 'series.png', 'vortices.png', 'profile.png', 'series.csv']),
     'speed-accuracy': (_py('speed_accuracy.py') + ['--out', 'OUT'], ['--quick'], '3 min',
                        ['speed-accuracy.png', 'speed-accuracy.csv']),
-    'biaxial': (_py('biaxial_study.py') + ['--out', 'OUT'], ['--quick'], '15 min',
+    'biaxial': (_py('biaxial_study.py') + ['--out', 'OUT'], ['--quick'], '13 min',
                 ['biaxial-curves.png', 'biaxial-localisation.png', 'summary.csv', 'runs-summary.csv']),
     'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '2.5 h',
                          ['summary.csv', 'N*-I*/window-*/comparison.txt', 'N*-I*/window-*/compare-series.png',

@@ -72,4 +72,16 @@ def test_biaxial_study_quick(tmp_path):
 def test_the_docs_biaxial_table_is_generated_from_the_committed_results():
     doc = open(os.path.join(ROOT, 'docs', 'boundary-pressure.md')).read()
     block = doc.split('<!-- biaxial-table -->\n')[1].split('<!-- /biaxial-table -->')[0]
-    assert block == biaxial_study.markdown(os.path.join(ROOT, 'studies', 'results', 'biaxial', 'summary.csv'))
+    summary = os.path.join(ROOT, 'studies', 'results', 'biaxial', 'summary.csv')
+    assert block == biaxial_study.markdown(summary)
+    import re
+    seconds = float(re.search(r'(\d+) s of wall time', open(summary).readline()).group(1))
+    assert '%d min of wall time' % round(seconds / 60) in doc
+
+
+def test_escaped_disks_are_those_far_from_every_other():
+    x, y = grid(10)  # spacing 2e-3 = d
+    x = np.append(x, [1.0, 0.05])  # one far away, one 16 d beyond the grid's last column (x 0.018)
+    y = np.append(y, [1.0, 0.0])
+    assert biaxial_study.escaped(x, y, 2e-3) == 2
+    assert biaxial_study.escaped(x[:-2], y[:-2], 2e-3) == 0
