@@ -3,8 +3,8 @@
 Run:  python3.11 studies/fig_vortices.py DIR      (DIR: the output of studies/vortex_study.py)
   vortex-sizes.png     distribution of vortex diameters (over the mean diameter d) per inertial number, both
                        set-ups, at the study's reference strain increment
-  vortex-scaling.png   mean diameter against the inertial number with the d I^(-1/2) scaling, the count per area,
-                       and the mean diameter against the strain increment
+  vortex-scaling.png   vortex size (correlation size, and the census's mean diameter) against the inertial number
+                       with the d I^(-1/2) scaling, the census count per area, and the size against the increment
   fig6b-vortices.png   the paper's Fig. 6b redrawn: non-affine displacement of one increment of the weak box at the
                        smallest inertial number, with the vortices found outlined
 """
@@ -53,21 +53,22 @@ def main(argv):
         g = s[s.setup == setup].sort_values('inertial')
         if not len(g):
             continue
-        axs[0].errorbar(g.inertial, g.meanDiameterOverD, yerr=g.meanDiameterErr.fillna(0), marker='o', color=COLOURS[setup],
-                        label=LABELS[setup], capsize=3)
+        axs[0].errorbar(g.inertial, g.correlationSizeOverD, yerr=g.correlationSizeErr.fillna(0), marker='o',
+                        color=COLOURS[setup], label=LABELS[setup] + ': correlation size', capsize=3)
+        axs[0].plot(g.inertial, g.meanDiameterOverD, 's:', color=COLOURS[setup], label=LABELS[setup] + ': census diameter')
         axs[1].errorbar(g.inertial, g.perAreaTimesD2, marker='o', color=COLOURS[setup], label=LABELS[setup])
         h = summary[(summary.setup == setup) & np.isclose(summary.inertial, min(inertials))].sort_values('dgamma')
-        axs[2].errorbar(h.dgamma, h.meanDiameterOverD, yerr=h.meanDiameterErr.fillna(0), marker='o', color=COLOURS[setup],
-                        label='%s, I = %g' % (LABELS[setup], min(inertials)), capsize=3)
-    g = s[s.setup == 'periodicCell'].sort_values('inertial')
+        axs[2].errorbar(h.dgamma, h.correlationSizeOverD, yerr=h.correlationSizeErr.fillna(0), marker='o',
+                        color=COLOURS[setup], label='%s, I = %g' % (LABELS[setup], min(inertials)), capsize=3)
+    g = s[s.setup == 'periodicCell'].sort_values('inertial').dropna(subset=['correlationSizeOverD'])
     if len(g):
-        i0, d0 = g.inertial.iloc[-1], g.meanDiameterOverD.iloc[-1]
+        i0, d0 = g.inertial.iloc[-1], g.correlationSizeOverD.iloc[-1]
         ii = np.array(inertials)
         axs[0].plot(ii, d0 * (ii / i0) ** -0.5, 'k--', lw=1, label='∝ I^(-1/2)')
-    axs[0].set(xscale='log', yscale='log', xlabel='inertial number I', ylabel='mean vortex diameter / d',
+    axs[0].set(xscale='log', yscale='log', xlabel='inertial number I', ylabel='vortex size / d',
                title='size against I (dgamma %g)' % REF_DGAMMA)
     axs[1].set(xscale='log', xlabel='inertial number I', ylabel='vortices per area × d²', title='count per area')
-    axs[2].set(xscale='log', xlabel='strain increment dgamma', ylabel='mean vortex diameter / d',
+    axs[2].set(xscale='log', xlabel='strain increment dgamma', ylabel='correlation size / d',
                title='dependence on the increment')
     for ax in axs:
         ax.grid(alpha=0.3, which='both')

@@ -8,9 +8,13 @@ strain increment dgamma (0.01, 0.02, 0.05, 0.1 and 0.2), the displacement of eve
 non-overlapping increment goes to the census (studies/vortices.py: the mean linear profile of ux over y is
 removed, the rest coarse-grained at 2 mean diameters; positions in the material's frame). Writes into DIR:
   census.csv    one row per vortex: run, setup, inertial, dgamma, pair (the increment's index), x, y [m],
-                diameterOverD, sign, circulation [m^2]
-  summary.csv   one row per set-up, inertial number and dgamma: pairs, vortices per increment, per unit area
-                (times d^2), mean and median diameter over d, their standard error across increments
+                diameterOverD, sign, circulation [m^2] (an increment without a vortex: one row with sign 0)
+  correlation.csv   one row per increment: the threshold-free vortex size (studies/vortices.correlation_size:
+                where the field's autocorrelation first turns back, over d) and the depth of that minimum
+  summary.csv   one row per set-up, inertial number and dgamma: increments, vortices per increment, per unit
+                area (times d^2), mean and median census diameter over d, the mean correlation size over d, with
+                standard errors across increments (successive increments of one run: correlated, so these
+                understate the uncertainty; one seed per setting)
   fig6b-field.csv, fig6b-vortices.csv   the field and vortices of one increment (weak box, smallest I,
                 dgamma 0.05) for the redrawn Fig. 6b
 Figures by studies/fig_vortices.py (reads only these files): vortex-sizes.png (size distributions per inertial
@@ -69,12 +73,15 @@ def displacement(fields, a, b):
 
 def analyse_run(folder, name, params, dmean):
     fields = pd.read_csv(os.path.join(folder, 'fields.csv'), comment='#')
-    rows, area = [], None
+    rows, sizes, area = [], [], None
     extra = {}
     for dg in DGAMMAS:
         for k, (a, b) in enumerate(increments(fields, dg)):
             x, y, ux, uy = displacement(fields, a, b)
             found, _ = vortices.census(x, y, ux, uy, diameter=dmean, cell=2 * dmean)
+            size, _, corr = vortices.correlation_size(x, y, ux, uy, diameter=dmean, cell=2 * dmean)
+            sizes.append(dict(run=name, setup=params['variant'], inertial=params['inertial'], dgamma=dg, pair=k,
+                              correlationSizeOverD=size / dmean, correlationMinimum=float(np.nanmin(corr))))
             area = (x.max() - x.min()) * (y.max() - y.min())
             for v in found:
                 rows.append(dict(run=name, setup=params['variant'], inertial=params['inertial'], dgamma=dg, pair=k,
@@ -85,12 +92,13 @@ def analyse_run(folder, name, params, dmean):
                                  x=np.nan, y=np.nan, diameterOverD=np.nan, sign=0, circulation=np.nan))
             if dg == FIG_DGAMMA and k == 0:
                 extra = dict(field=pd.DataFrame(dict(x=x, y=y, ux=ux, uy=uy)), vortices=pd.DataFrame(found))
-    return rows, area, extra
+    return rows, sizes, area, extra
 
 
-def summarise(census, areas, dmean):
+def summarise(census, corr, areas, dmean):
     out = []
     for (setup, inertial, dg), g in census.groupby(['setup', 'inertial', 'dgamma']):
+        c = corr[(corr.setup == setup) & (corr.inertial == inertial) & (corr.dgamma == dg)].correlationSizeOverD.dropna()
         per_pair = g.groupby(['run', 'pair']).sign.apply(lambda s: int((s != 0).sum()))
         sizes = g.diameterOverD.dropna()
         area = np.mean([areas[r] for r in g.run.unique()])
@@ -100,7 +108,9 @@ def summarise(census, areas, dmean):
                         perAreaTimesD2=per_pair.mean() / area * dmean ** 2,
                         meanDiameterOverD=sizes.mean() if len(sizes) else np.nan,
                         meanDiameterErr=sizes.std(ddof=1) / np.sqrt(len(sizes)) if len(sizes) > 1 else np.nan,
-                        medianDiameterOverD=sizes.median() if len(sizes) else np.nan, vortices=len(sizes)))
+                        medianDiameterOverD=sizes.median() if len(sizes) else np.nan, vortices=len(sizes),
+                        correlationSizeOverD=c.mean() if len(c) else np.nan,
+                        correlationSizeErr=c.std(ddof=1) / np.sqrt(len(c)) if len(c) > 1 else np.nan))
     return pd.DataFrame(out)
 
 
@@ -116,24 +126,28 @@ def main(argv=None):
     failed = sorted(k for k, (rc, _) in res.items() if rc != 0)
     if failed:
         raise SystemExit('vortex study: failed runs (see %s/runs.csv): %s' % (a.out, ', '.join(failed)))
-    rows, areas, dmean = [], {}, None
+    rows, corr_rows, areas, dmean = [], [], {}, None
     fig_extra = {}
     for name, params in sweep.read_table(table):
         folder = os.path.join(a.out, name)
         with open(os.path.join(folder, 'params.json')) as f:
             dmean = json.load(f)['meanDiameter']
-        r, areas[name], extra = analyse_run(folder, name, params, dmean)
+        r, c, areas[name], extra = analyse_run(folder, name, params, dmean)
         rows += r
+        corr_rows += c
         if params['variant'] == 'weakContact' and params['inertial'] == min(inertials) and extra:
             fig_extra = extra
         print('vortex study: %s analysed (%d rows)' % (name, len(r)), flush=True)
     census = pd.DataFrame(rows)
     census.to_csv(os.path.join(a.out, 'census.csv'), index=False)
-    summary = summarise(census, areas, dmean)
+    corr = pd.DataFrame(corr_rows)
+    corr.to_csv(os.path.join(a.out, 'correlation.csv'), index=False)
+    summary = summarise(census, corr, areas, dmean)
     with open(os.path.join(a.out, 'summary.csv'), 'w') as f:
-        f.write('# vortex study: N = %d, inertial numbers %s, fields from strain %g to %g, mean diameter %.6g m; '
-                '%.0f s wall time on this machine\n' % (n, ','.join('%g' % i for i in inertials), field_from, strain,
-                                                        dmean, time.time() - t0))
+        run_seconds = sum((sweep._marker(os.path.join(a.out, name), 'DONE') or {}).get('seconds', 0) for name in res)
+        f.write('# vortex study: N = %d, inertial numbers %s, fields from strain %g to %g, mean diameter %.6g m; the runs '
+                'took %.0f s in all (one thread each); this invocation %.0f s\n'
+                % (n, ','.join('%g' % i for i in inertials), field_from, strain, dmean, run_seconds, time.time() - t0))
         summary.to_csv(f, index=False)
     if fig_extra:
         fig_extra['field'].to_csv(os.path.join(a.out, 'fig6b-field.csv'), index=False)

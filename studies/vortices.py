@@ -201,6 +201,54 @@ def census(x, y, ux, uy, diameter=None, cell=None, threshold=1.5, remove_shear=T
     return kept, dict(ux=gu, uy=gv, omega=omega, swirl=lam, x=gx, y=gy, labels=labels, noise=noise)
 
 
+def correlation_size(x, y, ux, uy, diameter=None, cell=None, remove_shear=True):
+    """Vortex size without a threshold: the distance at which the spatial autocorrelation of the (non-affine)
+    field reaches its first negative minimum [m], where the flow on the far side of a swirl runs back. The field is
+    coarse-grained as in census (grid and kernel cell / 2); the correlation C(r) = <u(p) . u(p + r)> / <u . u> is
+    averaged over directions, with the material's mask so that the empty grid outside it does not count. For a
+    lattice of counter-rotating square cells of side a (Taylor-Green vortices of diameter a) it is a. Returns
+    (size [m] or NaN when C never turns negative, r [m], C(r))."""
+    x, y, ux, uy = (np.asarray(a_, float) for a_ in (x, y, ux, uy))
+    if len(x) < 10 or not (len(x) == len(y) == len(ux) == len(uy)):
+        raise ValueError('need at least 10 points and x, y, ux, uy of the same length')
+    if diameter is None:
+        diameter = np.sqrt((x.max() - x.min()) * (y.max() - y.min()) / len(x))
+    if cell is None:
+        cell = 2.0 * diameter
+    if remove_shear:
+        ux, uy = fluctuation(y, ux), uy - uy.mean()
+    h = 0.5 * cell
+    gu, gv, gx, gy = smooth_field(x, y, ux, uy, h, h)
+    mask = np.isfinite(gu) & np.isfinite(gv)
+    gu, gv = np.where(mask, gu, 0.0), np.where(mask, gv, 0.0)
+    shape = [2 * n for n in gu.shape]  # zero padding: no wrap-around
+
+    def auto(f):
+        F = np.fft.rfft2(f, shape)
+        return np.fft.irfft2(F * np.conj(F), shape)
+
+    num = auto(gu) + auto(gv)
+    cnt = auto(mask.astype(float))
+    ix = np.fft.fftfreq(shape[0], 1.0 / shape[0])
+    iy = np.fft.fftfreq(shape[1], 1.0 / shape[1])
+    r = np.hypot(*np.meshgrid(ix * h, iy * h, indexing='ij'))
+    valid = cnt > 0.25 * cnt.max()  # separations that enough of the material pairs up
+    rmax = 0.5 * min((x.max() - x.min()), (y.max() - y.min()))
+    edges = np.arange(0, rmax + h, h)
+    corr = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        sel = valid & (r >= lo) & (r < hi)
+        corr.append(num[sel].sum() / cnt[sel].sum() if sel.any() else np.nan)
+    corr = np.array(corr) / corr[0]
+    rc = 0.5 * (edges[:-1] + edges[1:])
+    size = np.nan
+    for k in range(1, len(corr) - 1):
+        if corr[k] < 0 and corr[k] <= corr[k - 1] and corr[k] <= corr[k + 1]:
+            size = rc[k]
+            break
+    return size, rc, corr
+
+
 def main(argv=None):
     """scripts/vortices FIELD.csv [--diameter D] [--cell C] [--threshold T]: the census as CSV on stdout."""
     import argparse

@@ -93,3 +93,39 @@ def test_command_line_writes_the_census_as_csv(tmp_path):
     bad.write_text('x,y,vx\n0,0,0\n')
     r = subprocess.run([tool, str(bad)], capture_output=True, text=True, timeout=120)
     assert r.returncode != 0 and 'no column ux, uy' in r.stderr
+
+
+@pytest.mark.parametrize('side', [4, 6, 10])
+def test_correlation_size_of_a_vortex_lattice_in_noise_and_shear(side):
+    # counter-rotating square cells of side a (Taylor-Green): the flow reverses one cell away
+    rng = np.random.default_rng(side)
+    x, y = rng.uniform(0, 120 * D, 7200), rng.uniform(0, 60 * D, 7200)
+    k = np.pi / (side * D)
+    ux = np.sin(k * x) * np.cos(k * y) + 2 * (y - 30 * D) / (60 * D) + rng.normal(0, 0.3, len(x))
+    uy = -np.cos(k * x) * np.sin(k * y) + rng.normal(0, 0.3, len(x))
+    size, r, c = vortices.correlation_size(x, y, ux, uy, diameter=D)
+    assert size == pytest.approx(side * D, abs=max(1.01 * D, 0.2 * side * D))  # a bin of the coarse grid, or 20 %
+    assert c[0] == 1 and np.nanmin(c) < -0.2
+
+
+def test_noise_alone_has_no_marked_anticorrelation():
+    rng = np.random.default_rng(3)
+    x, y = rng.uniform(0, 60 * D, 3000), rng.uniform(0, 60 * D, 3000)
+    _, _, c = vortices.correlation_size(x, y, rng.normal(0, 1, 3000), rng.normal(0, 1, 3000), diameter=D)
+    assert np.nanmin(c) > -0.1  # against below -0.2 for the vortex lattices
+
+
+def test_vortex_study_quick(tmp_path):
+    import vortex_study
+    out = str(tmp_path)
+    assert vortex_study.main(['--quick', '--out', out]) == 0
+    s = pd.read_csv(os.path.join(out, 'summary.csv'), comment='#')
+    assert set(s.setup) == {'weakContact', 'periodicCell'} and set(s.inertial) == {1e-2, 3e-3}
+    assert set(s.dgamma) == set(vortex_study.DGAMMAS)
+    # a 400-disk box is about 20 diameters across: the correlation size is capped by it (what the study says)
+    c = s[s.dgamma == 0.01].correlationSizeOverD
+    assert c.notna().all() and ((c > 3) & (c < 12)).all(), c
+    corr = pd.read_csv(os.path.join(out, 'correlation.csv'))
+    assert len(corr) == s.increments.sum()
+    for f in ('vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png'):
+        assert os.path.getsize(os.path.join(out, f)) > 20000, f
