@@ -77,177 +77,6 @@ import cli
 import shear_box
 import snapshots
 import vortices
-
-readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, polydispersity=0.3, young=1e8, density=2600.0, strain=1.0, inertial=1e-2, pressure=1e5,
-                    normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
-                    iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
-                    noTableOk=True)
-import yade.params.table as P  # noqa: E402
-cli.apply_overrides(P, sys.argv[2:])
-if P.setup not in shear_box.SETUPS:
-    raise ValueError("setup must be one of %s, got %r" % (", ".join(shear_box.SETUPS), P.setup))
-if P.normalControl not in ('servo', 'fixed'):
-    raise ValueError("normalControl must be 'servo' or 'fixed', got %r" % P.normalControl)
-for _name in ('strain', 'inertial', 'records', 'nParticles', 'pressure', 'young', 'density', 'layerDepthInRadii'):
-    if not getattr(P, _name) > 0:
-        raise ValueError('%s must be > 0, got %r' % (_name, getattr(P, _name)))
-for _name, _lo, _hi in (('servoGain', 0, 1), ('polydispersity', 0, 0.99), ('friction', 0, 10), ('damping', 0, 0.99),
-                        ('toleranceInRadii', 0, 10), ('stiffness', 0, 0.25), ('positionStiffness', 0, 0.25)):
-    if not _lo <= getattr(P, _name) <= _hi or (_name == 'servoGain' and P.servoGain == 0):
-        raise ValueError('%s must be in %s%g, %g], got %r' % (_name, '(' if _name == 'servoGain' else '[', _lo, _hi, getattr(P, _name)))
-if P.servoPeriod < 0 or P.iterPeriod < 1:
-    raise ValueError('servoPeriod must be >= 0 (0: automatic) and iterPeriod >= 1, got %r, %r' % (P.servoPeriod, P.iterPeriod))
-if P.method not in ('mostRight', 'smallestDeviation') or P.fallback not in ('', 'none', 'mostRight', 'smallestDeviation') \
-        or P.fallback == P.method:
-    raise ValueError("method must be mostRight or smallestDeviation and fallback none or the other one, got %r, %r"
-                     % (P.method, P.fallback))
-if P.coupling not in shear_box.COUPLINGS:
-    raise ValueError('coupling must be one of %s, got %r' % (', '.join(shear_box.COUPLINGS), P.coupling))
-if P.sideKick and P.setup != 'weakPeriodic':
-    raise ValueError('sideKick needs setup=weakPeriodic')
-if P.packing:
-    if P.setup == 'periodicCell':
-        raise ValueError('packing=FILE needs setup=weakPeriodic or walls: a packing of its own is not periodic in height')
-    shear_box.read_packing(P.packing)  # a packing that cannot be used fails here, before anything runs
-
-out = cli.output_folder(sys.argv, 'shear-box', O.tags)
-t_start = time.time()
-radius = 1e-3
-if P.packing:
-    comp = shear_box.load_packing(P.packing, young=P.young, friction=P.friction, density=P.density)
-    print('shear-box [%s]: %d disks from %s, period %.6g m (the images just touch), solid fraction %.4f'
-          % (P.setup, len(comp['ids']), P.packing, comp['width'], comp['solidFraction']), flush=True)
-else:
-    print('shear-box [%s]: compacting %d disks to %.3g Pa ...' % (P.setup, P.nParticles, P.pressure), flush=True)
-    comp = shear_box.compact_periodic(P.nParticles, radius=radius, rel_fuzz=P.polydispersity, seed=P.seed, young=P.young,
-                                      density=P.density, pressure=P.pressure, friction=P.friction)
-    print('shear-box [%s]: compacted in %.1f s: p = %.4g Pa, solid fraction %.4f, %d steps'
-          % (P.setup, time.time() - t_start, comp['pressure'], comp['solidFraction'], comp['iters']), flush=True)
-ids = comp['ids']
-P.nParticles = len(ids)
-rmean = sum(O.bodies[i].shape.radius for i in ids) / len(ids)
-dmean = 2 * rmean
-density = O.materials[0].density
-gamma_dot = P.inertial / (dmean * math.sqrt(density / P.pressure))
-O.dt = 0.5 * __import__('yade').utils.PWaveTimeStep()  # before build: the servo's period depends on it
-d = shear_box.build(P.setup, ids, comp, gamma_dot, layer_depth=P.layerDepthInRadii * rmean,
-                    normal_stress=P.pressure if P.normalControl == 'servo' else None, servo_gain=P.servoGain, servo_period=P.servoPeriod,
-                    tolerance=P.toleranceInRadii * rmean, iter_period=P.iterPeriod, method=P.method,
-                    fallback='' if P.fallback in ('', 'none') else P.fallback, stiffness=P.stiffness,
-                    position_stiffness=P.positionStiffness, damping=P.damping, vertical=bool(P.vertical),
-                    coupling=P.coupling)
-velocity = d.velocity
-weak = P.setup == 'weakPeriodic'
-bi = shear_box.engine('boundary') if weak else None
-wp = shear_box.engine('weak') if weak else None
-total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
-record_every = max(1, total_steps // P.records)
-series, profile, vortex_rows, side_profile, field_rows = [], [], [], [], []
-side_sums = {'left': [0.0] * 10, 'right': [0.0] * 10}
-side_counts = {'left': [0] * 10, 'right': [0] * 10}
-NBINS = 10
-NAN = float('nan')
-
-
-def record():
-    yb, yt = d.layer_lines()
-    height = yt - yb
-    width = d.current_width()
-    tau, sigma = d.stresses()
-    x, y, r, vx, vy, m = shear_box.free_state()
-    spins = np.array([O.bodies[i].state.angVel[2] for i in d.free])
-    xc = d.xc  # free_state's x: the material's frame in the weak box, deskewed in the cell
-    phi = shear_box.band_solid_fraction(y, r, height / 4, 3 * height / 4, width)
-    # lost: out of the layer's height, or horizontally beyond the band a disk can hold. In the weak box a
-    # disk may sit across the seam in a void between the images, where a periodic cell would have wrapped
-    # it; only beyond 1.5 periods from the material's centre line is it away from the material.
-    lost = int(np.sum((y < -dmean) | (y > height + dmean) | (np.abs(x - xc) > (1.5 if weak else 1.0) * width)))
-    gamma = d.strain()
-    row = dict(iter=O.iter, time=O.time, strain=gamma, shearStress=tau, normalStress=sigma,
-               stressRatio=tau / sigma if sigma else NAN, height=height, dilatancy=height / d.height0 - 1, width=width,
-               solidFraction=phi, meanSpin=float(spins.mean()), rmsSpin=float(np.sqrt((spins ** 2).mean())),
-               kineticEnergy=float(0.5 * np.sum(m * (vx ** 2 + vy ** 2))), nDisks=len(d.free), nLost=lost,
-               layerWraps=d.wraps)
-    if weak:
-        counts = bi.failureCounts
-        v_left = float(np.mean([O.bodies[i].state.vel[0] for i in bi.left])) if len(bi.left) else NAN
-        v_right = float(np.mean([O.bodies[i].state.vel[0] for i in bi.right])) if len(bi.right) else NAN
-        for side, sid in (('left', bi.left), ('right', bi.right)):  # side velocity by height bin
-            for i in sid:
-                s_ = O.bodies[i].state
-                b_ = int((s_.pos[1] - yb) / height * NBINS)
-                if 0 <= b_ < NBINS:
-                    side_sums[side][b_] += s_.vel[0]
-                    side_counts[side][b_] += 1
-        for b_ in range(NBINS):
-            nl, nr = side_counts['left'][b_], side_counts['right'][b_]
-            side_profile.append(dict(iter=O.iter, strain=gamma, bin=b_, yOverH=(b_ + 0.5) / NBINS,
-                                     vLeftOverV=side_sums['left'][b_] / nl / velocity if nl else NAN,
-                                     vRightOverV=side_sums['right'][b_] / nr / velocity if nr else NAN, nLeft=nl, nRight=nr))
-            side_sums['left'][b_] = side_sums['right'][b_] = 0.0
-            side_counts['left'][b_] = side_counts['right'][b_] = 0
-        row.update(work=wp.work, mismatch=wp.mismatch, mismatchOverV=wp.mismatch / velocity,
-                   sideDifferenceOverV=(v_left - v_right) / velocity, nLeft=wp.nLeft,
-                   nRight=wp.nRight, boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,
-                   nFallback=bi.nFallback, primaryFailures=bi.nIdentify - counts['ok'], keptPrevious=int(bi.keptPrevious),
-                   nSeamContacts=wp.nSeamContacts, nLostContacts=wp.nLostContacts, seamForceX=wp.seamForce[0],
-                   seamForceY=wp.seamForce[1])
-    else:
-        row.update(work=NAN, mismatch=NAN, mismatchOverV=NAN, sideDifferenceOverV=NAN, nLeft=0, nRight=0, boundaryStatus='', usedMethod='',
-                   nIdentify=0, nFallback=0, primaryFailures=0, keptPrevious=0, nSeamContacts=0, nLostContacts=0,
-                   seamForceX=NAN, seamForceY=NAN)
-    # vortices of the fluctuating field on a grid of about 2 mean diameters, inside the layer
-    inside = (y > 0) & (y < height)
-    if not (np.isfinite(x).all() and np.isfinite(vx).all() and 0 < width < 2 * d.width and 0 < height < 2 * d.height0):
-        raise RuntimeError('shear-box: the scene blew up at strain %.4g (non-finite positions or velocities, or the '
-                           'width %g m / height %g m left (0, 2 x initial))' % (gamma, width, height))
-    found, _ = vortices.detect(x[inside], y[inside], vx[inside], vy[inside],
-                               (xc - width / 2, xc + width / 2, 0, height), 2 * dmean)
-    for k, v in enumerate(found):
-        vortex_rows.append(dict(iter=O.iter, strain=gamma, vortex=k, x=v['x'], y=v['y'], diameter=v['diameter'],
-                                diameterOverD=v['diameter'] / dmean, cells=v['cells'], sign=v['sign']))
-    row.update(nVortices=len(found), vortexDiameter=float(np.mean([v['diameter'] for v in found]) / dmean) if found else NAN)
-    series.append(row)
-    if P.fieldFrom >= 0 and gamma >= P.fieldFrom:
-        frame = len(series) - 1
-        for k, i in enumerate(d.free):
-            p_ = O.bodies[i].state.pos
-            field_rows.append(dict(frame=frame, strain=gamma, id=i, x=float(p_[0]), y=float(p_[1]), xm=float(x[k]),
-                                   ym=float(y[k]), vx=float(vx[k]), vy=float(vy[k])))
-    k = np.clip((y / height * NBINS).astype(int), -1, NBINS)
-    for b in range(NBINS):
-        sel = k == b
-        n = int(sel.sum())
-        mean = float(vx[sel].mean()) if n else NAN
-        profile.append(dict(iter=O.iter, strain=gamma, bin=b, yOverH=(b + 0.5) / NBINS, vx=mean, vxOverV=mean / velocity,
-                            count=n))
-    if len(series) % max(1, P.records // 10) == 0:
-        el = time.time() - t_shear
-        frac = (O.iter - iter0) / total_steps
-        print('shear-box [%s]: strain %.3f of %.3f, stress ratio %.3f, sigma %.3g Pa, %.0f s elapsed, about %.0f s left'
-              % (P.setup, gamma, P.strain, row['stressRatio'], sigma, el, el * (1 - frac) / max(frac, 1e-9)), flush=True)
-
-
-globals()['record'] = record
-if P.sideKick:
-    O.step()  # the first identification finds the sides
-    for i in bi.right:
-        O.bodies[i].state.vel += __import__('yade').Vector3(P.sideKick * velocity, 0, 0)
-O.engines = O.engines + [PyRunner(command='record()', iterPeriod=record_every, label='recorder')]
-print('shear-box [%s]: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
-      % (P.setup, velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
-t_shear, iter0, cpu0 = time.time(), O.iter, time.process_time()
-failure = ''
-try:
-    O.run(total_steps, True)
-except RuntimeError as e:  # the set-up broke down: what was recorded up to then is written, then the run fails
-    failure = str(e)
-wall, cpu = time.time() - t_shear, time.process_time() - cpu0
-if not failure and series[-1]['iter'] != O.iter:
-    record()  # the last frame is at the final strain
-strain_done = series[-1]['strain'] if series else 0.0
-
-
 def write_csv(path, rows, header, keys=None):
     with open(path, 'w') as f:
         f.write(header)
@@ -256,26 +85,6 @@ def write_csv(path, rows, header, keys=None):
         for r in rows:
             f.write(','.join(('%.9g' % r[k]) if isinstance(r[k], float) else str(r[k]) for k in keys) + '\n')
 
-
-head = ('# shear %s, N=%d, V=%.6g m/s, thickness t=%.6g m, mean diameter %.6g m, YADE %s\n'
-        % (P.setup, P.nParticles, velocity, comp['thickness'], dmean, yade.config.version))
-write_csv(os.path.join(out, 'series.csv'), series, head)
-write_csv(os.path.join(out, 'profile.csv'), profile, head)
-if weak:
-    write_csv(os.path.join(out, 'sides.csv'), side_profile, head)
-write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head,
-          keys=['iter', 'strain', 'vortex', 'x', 'y', 'diameter', 'diameterOverD', 'cells', 'sign'])
-write_csv(os.path.join(out, 'events.csv'), d.events(), head,
-          keys=['iter', 'strain', 'primaryStatus', 'status', 'usedMethod', 'action', 'keptPrevious'])
-if P.fieldFrom >= 0:
-    write_csv(os.path.join(out, 'fields.csv'), field_rows, head, keys=['frame', 'strain', 'id', 'x', 'y', 'xm', 'ym', 'vx', 'vy'])
-roles = {'drivenTop': list(d.top), 'drivenBottom': list(d.bottom)}  # with the layers' images
-if weak:
-    roles.update(weakLeft=list(bi.left), weakRight=list(bi.right))
-    if P.coupling != 'velocity':
-        roles.update(seamLeft=list(wp.leftLayer), seamRight=list(wp.rightLayer))
-snapshots.write(out, d.free + roles['drivenTop'] + roles['drivenBottom'], {'final': bi} if weak else {},
-                extra_roles={'final': roles})
 
 
 def git_commit():
@@ -286,15 +95,216 @@ def git_commit():
         return ''
 
 
-params = {k: getattr(P, k) for k in sorted(vars(P)) if not k.startswith('_') and isinstance(getattr(P, k), (int, float, str))}
-with open(os.path.join(out, 'params.json'), 'w') as f:
-    json.dump(dict(params, velocity=velocity, effectiveServoGain=d.gain() if d.normalStress else 0.0, effectiveServoPeriod=d.servoPeriod, shearRate=gamma_dot, dt=O.dt, steps=total_steps, meanDiameter=dmean,
-                   thickness=comp['thickness'], height0=d.height0, width0=d.width,
-                   compaction={k: v for k, v in comp.items() if k != 'ids'},
-                   wallSeconds=wall, cpuSeconds=cpu, cpuSecondsPerStrain=cpu / max(strain_done, 1e-12), failure=failure,
-                   strainReached=strain_done, yadeVersion=yade.config.version,
-                   commit=git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
-if failure:
-    print('shear-box [%s]: FAILED at strain %.4g (%s); what was recorded is in %s' % (P.setup, strain_done, failure, out), flush=True)
-    raise RuntimeError(failure)
-print('shear-box [%s]: done in %.0f s (shear %.0f s); results in %s' % (P.setup, time.time() - t_start, wall, out), flush=True)
+
+def main(argv):
+    """One shear run: parameters from argv (OUT_DIR KEY=VALUE ...), see the module docstring."""
+    import __main__
+
+    readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, polydispersity=0.3, young=1e8, density=2600.0, strain=1.0, inertial=1e-2, pressure=1e5,
+                        normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
+                        iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
+                        noTableOk=True)
+    import yade.params.table as P  # noqa: E402
+    cli.apply_overrides(P, argv[2:])
+    if P.setup not in shear_box.SETUPS:
+        raise ValueError("setup must be one of %s, got %r" % (", ".join(shear_box.SETUPS), P.setup))
+    if P.normalControl not in ('servo', 'fixed'):
+        raise ValueError("normalControl must be 'servo' or 'fixed', got %r" % P.normalControl)
+    for _name in ('strain', 'inertial', 'records', 'nParticles', 'pressure', 'young', 'density', 'layerDepthInRadii'):
+        if not getattr(P, _name) > 0:
+            raise ValueError('%s must be > 0, got %r' % (_name, getattr(P, _name)))
+    for _name, _lo, _hi in (('servoGain', 0, 1), ('polydispersity', 0, 0.99), ('friction', 0, 10), ('damping', 0, 0.99),
+                            ('toleranceInRadii', 0, 10), ('stiffness', 0, 0.25), ('positionStiffness', 0, 0.25)):
+        if not _lo <= getattr(P, _name) <= _hi or (_name == 'servoGain' and P.servoGain == 0):
+            raise ValueError('%s must be in %s%g, %g], got %r' % (_name, '(' if _name == 'servoGain' else '[', _lo, _hi, getattr(P, _name)))
+    if P.servoPeriod < 0 or P.iterPeriod < 1:
+        raise ValueError('servoPeriod must be >= 0 (0: automatic) and iterPeriod >= 1, got %r, %r' % (P.servoPeriod, P.iterPeriod))
+    if P.method not in ('mostRight', 'smallestDeviation') or P.fallback not in ('', 'none', 'mostRight', 'smallestDeviation') \
+            or P.fallback == P.method:
+        raise ValueError("method must be mostRight or smallestDeviation and fallback none or the other one, got %r, %r"
+                         % (P.method, P.fallback))
+    if P.coupling not in shear_box.COUPLINGS:
+        raise ValueError('coupling must be one of %s, got %r' % (', '.join(shear_box.COUPLINGS), P.coupling))
+    if P.sideKick and P.setup != 'weakPeriodic':
+        raise ValueError('sideKick needs setup=weakPeriodic')
+    if P.packing:
+        if P.setup == 'periodicCell':
+            raise ValueError('packing=FILE needs setup=weakPeriodic or walls: a packing of its own is not periodic in height')
+        shear_box.read_packing(P.packing)  # a packing that cannot be used fails here, before anything runs
+
+    out = cli.output_folder(argv, 'shear-box', O.tags)
+    t_start = time.time()
+    radius = 1e-3
+    if P.packing:
+        comp = shear_box.load_packing(P.packing, young=P.young, friction=P.friction, density=P.density)
+        print('shear-box [%s]: %d disks from %s, period %.6g m (the images just touch), solid fraction %.4f'
+              % (P.setup, len(comp['ids']), P.packing, comp['width'], comp['solidFraction']), flush=True)
+    else:
+        print('shear-box [%s]: compacting %d disks to %.3g Pa ...' % (P.setup, P.nParticles, P.pressure), flush=True)
+        comp = shear_box.compact_periodic(P.nParticles, radius=radius, rel_fuzz=P.polydispersity, seed=P.seed, young=P.young,
+                                          density=P.density, pressure=P.pressure, friction=P.friction)
+        print('shear-box [%s]: compacted in %.1f s: p = %.4g Pa, solid fraction %.4f, %d steps'
+              % (P.setup, time.time() - t_start, comp['pressure'], comp['solidFraction'], comp['iters']), flush=True)
+    ids = comp['ids']
+    P.nParticles = len(ids)
+    rmean = sum(O.bodies[i].shape.radius for i in ids) / len(ids)
+    dmean = 2 * rmean
+    density = O.materials[0].density
+    gamma_dot = P.inertial / (dmean * math.sqrt(density / P.pressure))
+    O.dt = 0.5 * __import__('yade').utils.PWaveTimeStep()  # before build: the servo's period depends on it
+    d = shear_box.build(P.setup, ids, comp, gamma_dot, layer_depth=P.layerDepthInRadii * rmean,
+                        normal_stress=P.pressure if P.normalControl == 'servo' else None, servo_gain=P.servoGain, servo_period=P.servoPeriod,
+                        tolerance=P.toleranceInRadii * rmean, iter_period=P.iterPeriod, method=P.method,
+                        fallback='' if P.fallback in ('', 'none') else P.fallback, stiffness=P.stiffness,
+                        position_stiffness=P.positionStiffness, damping=P.damping, vertical=bool(P.vertical),
+                        coupling=P.coupling)
+    velocity = d.velocity
+    weak = P.setup == 'weakPeriodic'
+    bi = shear_box.engine('boundary') if weak else None
+    wp = shear_box.engine('weak') if weak else None
+    total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
+    record_every = max(1, total_steps // P.records)
+    series, profile, vortex_rows, side_profile, field_rows = [], [], [], [], []
+    side_sums = {'left': [0.0] * 10, 'right': [0.0] * 10}
+    side_counts = {'left': [0] * 10, 'right': [0] * 10}
+    NBINS = 10
+    NAN = float('nan')
+
+
+    def record():
+        yb, yt = d.layer_lines()
+        height = yt - yb
+        width = d.current_width()
+        tau, sigma = d.stresses()
+        x, y, r, vx, vy, m = shear_box.free_state()
+        spins = np.array([O.bodies[i].state.angVel[2] for i in d.free])
+        xc = d.xc  # free_state's x: the material's frame in the weak box, deskewed in the cell
+        phi = shear_box.band_solid_fraction(y, r, height / 4, 3 * height / 4, width)
+        # lost: out of the layer's height, or horizontally beyond the band a disk can hold. In the weak box a
+        # disk may sit across the seam in a void between the images, where a periodic cell would have wrapped
+        # it; only beyond 1.5 periods from the material's centre line is it away from the material.
+        lost = int(np.sum((y < -dmean) | (y > height + dmean) | (np.abs(x - xc) > (1.5 if weak else 1.0) * width)))
+        gamma = d.strain()
+        row = dict(iter=O.iter, time=O.time, strain=gamma, shearStress=tau, normalStress=sigma,
+                   stressRatio=tau / sigma if sigma else NAN, height=height, dilatancy=height / d.height0 - 1, width=width,
+                   solidFraction=phi, meanSpin=float(spins.mean()), rmsSpin=float(np.sqrt((spins ** 2).mean())),
+                   kineticEnergy=float(0.5 * np.sum(m * (vx ** 2 + vy ** 2))), nDisks=len(d.free), nLost=lost,
+                   layerWraps=d.wraps)
+        if weak:
+            counts = bi.failureCounts
+            v_left = float(np.mean([O.bodies[i].state.vel[0] for i in bi.left])) if len(bi.left) else NAN
+            v_right = float(np.mean([O.bodies[i].state.vel[0] for i in bi.right])) if len(bi.right) else NAN
+            for side, sid in (('left', bi.left), ('right', bi.right)):  # side velocity by height bin
+                for i in sid:
+                    s_ = O.bodies[i].state
+                    b_ = int((s_.pos[1] - yb) / height * NBINS)
+                    if 0 <= b_ < NBINS:
+                        side_sums[side][b_] += s_.vel[0]
+                        side_counts[side][b_] += 1
+            for b_ in range(NBINS):
+                nl, nr = side_counts['left'][b_], side_counts['right'][b_]
+                side_profile.append(dict(iter=O.iter, strain=gamma, bin=b_, yOverH=(b_ + 0.5) / NBINS,
+                                         vLeftOverV=side_sums['left'][b_] / nl / velocity if nl else NAN,
+                                         vRightOverV=side_sums['right'][b_] / nr / velocity if nr else NAN, nLeft=nl, nRight=nr))
+                side_sums['left'][b_] = side_sums['right'][b_] = 0.0
+                side_counts['left'][b_] = side_counts['right'][b_] = 0
+            row.update(work=wp.work, mismatch=wp.mismatch, mismatchOverV=wp.mismatch / velocity,
+                       sideDifferenceOverV=(v_left - v_right) / velocity, nLeft=wp.nLeft,
+                       nRight=wp.nRight, boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,
+                       nFallback=bi.nFallback, primaryFailures=bi.nIdentify - counts['ok'], keptPrevious=int(bi.keptPrevious),
+                       nSeamContacts=wp.nSeamContacts, nLostContacts=wp.nLostContacts, seamForceX=wp.seamForce[0],
+                       seamForceY=wp.seamForce[1])
+        else:
+            row.update(work=NAN, mismatch=NAN, mismatchOverV=NAN, sideDifferenceOverV=NAN, nLeft=0, nRight=0, boundaryStatus='', usedMethod='',
+                       nIdentify=0, nFallback=0, primaryFailures=0, keptPrevious=0, nSeamContacts=0, nLostContacts=0,
+                       seamForceX=NAN, seamForceY=NAN)
+        # vortices of the fluctuating field on a grid of about 2 mean diameters, inside the layer
+        inside = (y > 0) & (y < height)
+        if not (np.isfinite(x).all() and np.isfinite(vx).all() and 0 < width < 2 * d.width and 0 < height < 2 * d.height0):
+            raise RuntimeError('shear-box: the scene blew up at strain %.4g (non-finite positions or velocities, or the '
+                               'width %g m / height %g m left (0, 2 x initial))' % (gamma, width, height))
+        found, _ = vortices.detect(x[inside], y[inside], vx[inside], vy[inside],
+                                   (xc - width / 2, xc + width / 2, 0, height), 2 * dmean)
+        for k, v in enumerate(found):
+            vortex_rows.append(dict(iter=O.iter, strain=gamma, vortex=k, x=v['x'], y=v['y'], diameter=v['diameter'],
+                                    diameterOverD=v['diameter'] / dmean, cells=v['cells'], sign=v['sign']))
+        row.update(nVortices=len(found), vortexDiameter=float(np.mean([v['diameter'] for v in found]) / dmean) if found else NAN)
+        series.append(row)
+        if P.fieldFrom >= 0 and gamma >= P.fieldFrom:
+            frame = len(series) - 1
+            for k, i in enumerate(d.free):
+                p_ = O.bodies[i].state.pos
+                field_rows.append(dict(frame=frame, strain=gamma, id=i, x=float(p_[0]), y=float(p_[1]), xm=float(x[k]),
+                                       ym=float(y[k]), vx=float(vx[k]), vy=float(vy[k])))
+        k = np.clip((y / height * NBINS).astype(int), -1, NBINS)
+        for b in range(NBINS):
+            sel = k == b
+            n = int(sel.sum())
+            mean = float(vx[sel].mean()) if n else NAN
+            profile.append(dict(iter=O.iter, strain=gamma, bin=b, yOverH=(b + 0.5) / NBINS, vx=mean, vxOverV=mean / velocity,
+                                count=n))
+        if len(series) % max(1, P.records // 10) == 0:
+            el = time.time() - t_shear
+            frac = (O.iter - iter0) / total_steps
+            print('shear-box [%s]: strain %.3f of %.3f, stress ratio %.3f, sigma %.3g Pa, %.0f s elapsed, about %.0f s left'
+                  % (P.setup, gamma, P.strain, row['stressRatio'], sigma, el, el * (1 - frac) / max(frac, 1e-9)), flush=True)
+
+
+    __main__._shear_record = record  # the PyRunner's command runs in __main__
+    if P.sideKick:
+        O.step()  # the first identification finds the sides
+        for i in bi.right:
+            O.bodies[i].state.vel += __import__('yade').Vector3(P.sideKick * velocity, 0, 0)
+    O.engines = O.engines + [PyRunner(command='_shear_record()', iterPeriod=record_every, label='recorder')]
+    print('shear-box [%s]: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
+          % (P.setup, velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
+    t_shear, iter0, cpu0 = time.time(), O.iter, time.process_time()
+    failure = ''
+    try:
+        O.run(total_steps, True)
+    except RuntimeError as e:  # the set-up broke down: what was recorded up to then is written, then the run fails
+        failure = str(e)
+    wall, cpu = time.time() - t_shear, time.process_time() - cpu0
+    if not failure and series[-1]['iter'] != O.iter:
+        record()  # the last frame is at the final strain
+    strain_done = series[-1]['strain'] if series else 0.0
+
+
+    head = ('# shear %s, N=%d, V=%.6g m/s, thickness t=%.6g m, mean diameter %.6g m, YADE %s\n'
+            % (P.setup, P.nParticles, velocity, comp['thickness'], dmean, yade.config.version))
+    write_csv(os.path.join(out, 'series.csv'), series, head)
+    write_csv(os.path.join(out, 'profile.csv'), profile, head)
+    if weak:
+        write_csv(os.path.join(out, 'sides.csv'), side_profile, head)
+    write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head,
+              keys=['iter', 'strain', 'vortex', 'x', 'y', 'diameter', 'diameterOverD', 'cells', 'sign'])
+    write_csv(os.path.join(out, 'events.csv'), d.events(), head,
+              keys=['iter', 'strain', 'primaryStatus', 'status', 'usedMethod', 'action', 'keptPrevious'])
+    if P.fieldFrom >= 0:
+        write_csv(os.path.join(out, 'fields.csv'), field_rows, head, keys=['frame', 'strain', 'id', 'x', 'y', 'xm', 'ym', 'vx', 'vy'])
+    roles = {'drivenTop': list(d.top), 'drivenBottom': list(d.bottom)}  # with the layers' images
+    if weak:
+        roles.update(weakLeft=list(bi.left), weakRight=list(bi.right))
+        if P.coupling != 'velocity':
+            roles.update(seamLeft=list(wp.leftLayer), seamRight=list(wp.rightLayer))
+    snapshots.write(out, d.free + roles['drivenTop'] + roles['drivenBottom'], {'final': bi} if weak else {},
+                    extra_roles={'final': roles})
+
+
+    params = {k: getattr(P, k) for k in sorted(vars(P)) if not k.startswith('_') and isinstance(getattr(P, k), (int, float, str))}
+    with open(os.path.join(out, 'params.json'), 'w') as f:
+        json.dump(dict(params, velocity=velocity, effectiveServoGain=d.gain() if d.normalStress else 0.0, effectiveServoPeriod=d.servoPeriod, shearRate=gamma_dot, dt=O.dt, steps=total_steps, meanDiameter=dmean,
+                       thickness=comp['thickness'], height0=d.height0, width0=d.width,
+                       compaction={k: v for k, v in comp.items() if k != 'ids'},
+                       wallSeconds=wall, cpuSeconds=cpu, cpuSecondsPerStrain=cpu / max(strain_done, 1e-12), failure=failure,
+                       strainReached=strain_done, yadeVersion=yade.config.version,
+                       commit=git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
+    if failure:
+        print('shear-box [%s]: FAILED at strain %.4g (%s); what was recorded is in %s' % (P.setup, strain_done, failure, out), flush=True)
+        raise RuntimeError(failure)
+    print('shear-box [%s]: done in %.0f s (shear %.0f s); results in %s' % (P.setup, time.time() - t_start, wall, out), flush=True)
+
+
+
+if __name__ == '__main__':
+    main(sys.argv)

@@ -320,3 +320,13 @@ def test_a_packing_that_cannot_be_used_fails_before_anything_runs(tmp_path):
         assert 'compacting' not in r.stdout and 'disks from' not in r.stdout, name
     with pytest.raises(ValueError, match='cannot be read'):
         shear_box.read_packing(str(tmp_path / 'missing.csv'))
+
+
+def test_the_run_script_imports_without_running_and_checks_its_parameters(tmp_path):
+    import run_shear_box  # importing runs nothing
+    assert callable(run_shear_box.main) and len(O.bodies) == 0
+    with pytest.raises(ValueError, match='setup must be one of'):
+        run_shear_box.main(['run_shear_box.py', str(tmp_path), 'setup=nope'])
+    with pytest.raises(ValueError, match='unknown parameter'):
+        run_shear_box.main(['run_shear_box.py', str(tmp_path), 'colour=red'])
+    assert len(O.bodies) == 0  # refused before anything was built

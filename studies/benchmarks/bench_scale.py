@@ -1,0 +1,76 @@
+"""Benchmark (not a test): the engines' share of a shear-box step at large N, and the weak box against the cell.
+
+Run:  scripts/yade-ext -j THREADS -n -x studies/benchmarks/bench_scale.py [N ...]      (default N = 2000 10000)
+For each N: one compacted packing (seed 1). The weak box (contacts across the seam, identifier every 100 steps)
+gets a BoundaryPressure with pressure 0 on its left and right segments, which costs what a real one costs and
+changes nothing. It is sheared at I = 1e-2 for a warm-up, then timed with YADE's engine timing, giving each
+engine's share of the step. The periodic cell on the same packing is timed the same way. Both run the same steps
+per unit strain (same dt and shear rate), so CPU time per step compares cost per strain. Threads: YADE's -j
+(OpenMP); the table says how many ran. Prints a table, asserts nothing.
+"""
+import math
+import os
+import subprocess
+import sys
+import time
+
+from yade import O, utils
+from yade.wrapper import BoundaryPressure
+import yade.config
+
+import shear_box
+
+OURS = ('boundary', 'weak', 'pressure')
+
+
+def build(n, setup):
+    comp = shear_box.compact_periodic(n, seed=1, verbose=False)
+    gd = 1e-2 / (2e-3 * math.sqrt(2600 / 1e5))
+    O.dt = 0.5 * utils.PWaveTimeStep()
+    shear_box.build(setup, comp['ids'], comp, gd, normal_stress=1e5, coupling='contact')
+    if setup == 'weakPeriodic':
+        bi = shear_box.engine('boundary')
+        bp = BoundaryPressure(identifier=bi, pressure=0.0, thickness=comp['thickness'], segments=['left', 'right'],
+                              label='pressure')
+        k = [e.label for e in O.engines].index('weak')
+        O.engines = O.engines[:k + 1] + [bp] + O.engines[k + 1:]
+
+
+def timed(n, setup, steps):
+    build(n, setup)
+    O.run(max(500, steps // 5), True)  # warm-up: contacts across the seam formed, collider settled
+    O.timingEnabled = True
+    for e in O.engines:
+        e.execTime, e.execCount = 0, 0
+    c0, t0 = time.process_time(), time.time()
+    O.run(steps, True)
+    cpu, wall = time.process_time() - c0, time.time() - t0
+    O.timingEnabled = False
+    total = sum(e.execTime for e in O.engines)
+    shares = {e.label: 100.0 * e.execTime / total for e in O.engines if e.label in OURS}
+    return dict(wall=wall / steps, cpu=cpu / steps, shares=shares, ring=len(shear_box.engine('weak').leftLayer)
+                if setup == 'weakPeriodic' else 0)
+
+
+def main(ns):
+    threads = O.numThreads
+    commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True,
+                            cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
+    cpu = [l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name')]
+    print('# shear box at scale: engine shares of the step and the weak box against the periodic cell; commit %s; %s; '
+          'YADE %s; %d thread(s) (YADE -j); machine %d cores, %s'
+          % (commit, time.strftime('%Y-%m-%d %H:%M'), yade.config.version, threads, len(cpu), cpu[0] if cpu else '?'))
+    print('%7s %14s %14s %12s %12s %12s %12s %12s' % ('N', 'weak us/step', 'cell us/step', 'weak/cell', 'identifier',
+                                                     'weak engine', 'pressure', 'layer disks'))
+    for n in ns:
+        steps = max(300, int(4e6 / n))
+        w = timed(n, 'weakPeriodic', steps)
+        c = timed(n, 'periodicCell', steps)
+        s = w['shares']
+        print('%7d %14.0f %14.0f %11.2fx %11.2f%% %11.2f%% %11.2f%% %12d' % (
+            n, 1e6 * w['wall'], 1e6 * c['wall'], w['wall'] / c['wall'], s.get('boundary', float('nan')),
+            s.get('weak', float('nan')), s.get('pressure', float('nan')), w['ring']), flush=True)
+    print('# shares: YADE engine timing (execTime) over the whole step; us/step: wall time per step in the timed pass')
+
+
+main([int(a) for a in sys.argv[1:]] or [2000, 10000])
