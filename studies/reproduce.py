@@ -50,6 +50,9 @@ STUDIES = {
                        ['speed-accuracy.png', 'speed-accuracy.csv']),
     'biaxial': (_py('biaxial_study.py') + ['--out', 'OUT'], ['--quick'], '13 min',
                 ['biaxial-curves.png', 'biaxial-localisation.png', 'summary.csv', 'runs-summary.csv']),
+    'vortex-study': (_py('vortex_study.py') + ['--out', 'OUT'], ['--quick'], '1.5 h',
+                     ['vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png', 'summary.csv', 'census.csv',
+                      'correlation.csv']),
     'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '2.5 h',
                          ['summary.csv', 'N*-I*/window-*/comparison.txt', 'N*-I*/window-*/compare-series.png',
                           'N*-I*/window-*/compare-profile.png']),
@@ -64,6 +67,7 @@ def docs_tables():
     import biaxial_study
     import comparison_table
     import speed_accuracy
+    import vortex_study
     return [
         ('README.md', 'brief-comparison', lambda: comparison_table.main(['--brief'])),
         (os.path.join('docs', 'shear-box.md'), 'comparison-table', lambda: comparison_table.main([])),
@@ -71,6 +75,8 @@ def docs_tables():
          lambda: speed_accuracy.markdown(os.path.join(RESULTS, 'speed-accuracy', 'speed-accuracy.csv'))),
         (os.path.join('docs', 'boundary-pressure.md'), 'biaxial-table',
          lambda: biaxial_study.markdown(os.path.join(RESULTS, 'biaxial', 'summary.csv'))),
+        (os.path.join('docs', 'vortices.md'), 'vortex-table',
+         lambda: vortex_study.markdown(os.path.join(RESULTS, 'vortex-study', 'summary.csv'))),
     ]
 
 

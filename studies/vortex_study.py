@@ -17,6 +17,7 @@ removed, the rest coarse-grained at 2 mean diameters; positions in the material'
                 understate the uncertainty; one seed per setting)
   fig6b-field.csv, fig6b-vortices.csv   the field and vortices of one increment (weak box, smallest I,
                 dgamma 0.05) for the redrawn Fig. 6b
+`vortex_study.py --table [SUMMARY_CSV]` prints the Markdown table of docs/vortices.md.
 Figures by studies/fig_vortices.py (reads only these files): vortex-sizes.png (size distributions per inertial
 number, both set-ups), vortex-scaling.png (mean size against I with the d I^(-1/2) scaling and the count per
 area; and against dgamma), fig6b-vortices.png. Quick (CI): N = 400, inertial numbers 1e-2 and 3e-3, strain
@@ -114,7 +115,27 @@ def summarise(census, corr, areas, dmean):
     return pd.DataFrame(out)
 
 
+def markdown(summary_csv, dgamma=FIG_DGAMMA):
+    """The docs' table (docs/vortices.md) from a summary.csv, at the strain increment `dgamma`."""
+    t = pd.read_csv(summary_csv, comment='#')
+    t = t[np.isclose(t.dgamma, dgamma)].sort_values(['setup', 'inertial'], ascending=[False, True])
+    lines = ['| set-up | I | increments | correlation size / d | census: vortices per 1000 d² | census: mean diameter / d |',
+             '|---|---|---|---|---|---|']
+    for _, r in t.iterrows():
+        size = '%.1f ± %.1f' % (r.correlationSizeOverD, r.correlationSizeErr) if np.isfinite(r.correlationSizeErr) else (
+            '%.1f' % r.correlationSizeOverD if np.isfinite(r.correlationSizeOverD) else '—')
+        diam = '%.1f' % r.meanDiameterOverD if np.isfinite(r.meanDiameterOverD) else '—'
+        lines.append('| %s | %g | %d | %s | %.2f | %s |' % (r.setup, r.inertial, r.increments, size,
+                                                         1000 * r.perAreaTimesD2, diam))
+    return '\n'.join(lines) + '\n'
+
+
 def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ['--table']:  # the docs' table from a summary.csv (default: the committed one)
+        print(markdown(argv[1] if len(argv) > 1 else os.path.join(sweep.ROOT, 'studies', 'results', 'vortex-study',
+                                                                   'summary.csv')), end='')
+        return 0
     a = sweep.study_arguments(__doc__, os.path.join('out', 'vortex-study'), argv)
     if a.quick:
         n, inertials, strain, field_from, records, seeds = 400, [1e-2, 3e-3], 0.5, 0.2, 50, [1]
