@@ -46,7 +46,7 @@ snapshots.write(out, ids, identifiers, seconds)
 def git_commit():
     try:
         return subprocess.run(['git', 'rev-parse', 'HEAD'], capture_output=True, text=True,
-                              cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
+                              cwd=os.path.dirname(os.path.abspath(scenes.__file__))).stdout.strip()
     except OSError:
         return ''
 

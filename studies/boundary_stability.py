@@ -11,13 +11,15 @@ number 1e-2, strain 1; quick: N = 200, strain 0.4), in two parts:
              table of equal rows is not read as robustness.
   staleness  what a failure costs: a failed identification keeps the previous boundary for one more period.
              mostRight at 0.3 r re-identifying every 100, 400, 1600 and 6400 steps (quick: 100 and 1600)
-             shows how stale a boundary the box tolerates.
+             shows how stale a boundary the box tolerates, with the contact coupling (the default) and with the
+             paper's velocity coupling, whose forces act on the identified sides only.
 Writes into DIR:
   stability.csv   one row per run: part, setting, tolerance, iterPeriod, outcome (completed, aborted at start and
                   why, or failed during the run and why), strain reached, identifications, primary failures per
                   kind, actions taken, disks lost (max), seam contacts lost (cumulative), kinetic energy (mean,
                   max) [J], weak-periodic mismatch / V (mean), stress ratio (mean over the second half), and
-                  identicalTo (the first run whose recorded series is the same to the last digit, or empty)
+                  identicalTo: the first run whose mechanics (shear and normal stress, height, kinetic energy,
+                  spins, seam force, disks lost, at every frame) are the same to the last digit, or empty
   stability.png   kinetic energy, mismatch / V and disks lost against strain, failures marked as ticks
 Full size: about 5 min on 2 cores; quick: about 1 min.
 """
@@ -46,13 +48,14 @@ def label(method, fallback):
 
 def write_table(path, n, strain, periods):
     with open(path, 'w') as f:
-        f.write('description method fallback toleranceInRadii iterPeriod nParticles strain inertial records\n')
+        f.write('description method fallback toleranceInRadii iterPeriod coupling nParticles strain inertial records\n')
         for m, fb in SETTINGS:
             for tol in TOLERANCES:
-                f.write("%s-t%g '%s' '%s' %g 100 %d %g 1e-2 100\n" % (label(m, fb), tol, m, fb, tol, n, strain))
+                f.write("%s-t%g '%s' '%s' %g 100 'contact' %d %g 1e-2 100\n" % (label(m, fb), tol, m, fb, tol, n, strain))
         for p in periods:
             if p != 100:  # mostRight-t0.3 above is the period-100 run
-                f.write("mostRight-t0.3-p%d 'mostRight' 'none' 0.3 %d %d %g 1e-2 100\n" % (p, p, n, strain))
+                f.write("mostRight-t0.3-p%d 'mostRight' 'none' 0.3 %d 'contact' %d %g 1e-2 100\n" % (p, p, n, strain))
+            f.write("velocity-t0.3-p%d 'mostRight' 'none' 0.3 %d 'velocity' %d %g 1e-2 100\n" % (p, p, n, strain))
     return path
 
 
@@ -62,7 +65,8 @@ def collect(out, rows):
         folder = os.path.join(out, name)
         rec = dict(run=name, part='staleness' if '-p' in name else 'settings',
                    setting=label(params['method'], params['fallback']), method=params['method'],
-                   fallback=params['fallback'], toleranceInRadii=params['toleranceInRadii'], iterPeriod=params['iterPeriod'])
+                   fallback=params['fallback'], toleranceInRadii=params['toleranceInRadii'], iterPeriod=params['iterPeriod'],
+                   coupling=params['coupling'])
         if not sweep.is_done(out, name, params):
             log = open(os.path.join(folder, 'log.txt'), errors='replace').read() if os.path.exists(os.path.join(folder, 'log.txt')) else ''
             start = re.findall(r'(the first boundary identification failed \([^)]*\))', log)
@@ -83,9 +87,9 @@ def collect(out, rows):
                    lostSeamContacts=int(series.nLostContacts.max()),
                    meanStressRatio=series.stressRatio[series.strain >= 0.5 * series.strain.iloc[-1]].mean())
         # the recorded physics, without timings: equal to the last digit means the same run
-        skip = ('second', 'time', 'status', 'method', 'fallback', 'fail', 'identify', 'kept')
-        physics = series.select_dtypes('number')
-        physics = physics.drop(columns=[c for c in physics if any(k in c.lower() for k in skip)])
+        mechanics = ['shearStress', 'normalStress', 'height', 'kineticEnergy', 'meanSpin', 'rmsSpin', 'nLost',
+                     'seamForceX', 'seamForceY']
+        physics = series[[c for c in mechanics if c in series]]
         rec['_digest'] = hashlib.sha1(physics.to_csv(index=False).encode()).hexdigest()
         for kind, k in events.primaryStatus.value_counts().items():
             rec['fail_' + kind] = int(k)

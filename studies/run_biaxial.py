@@ -44,7 +44,7 @@ DEFAULTS = dict(setup='membrane', nParticles=1000, seed=1, polydispersity=0.3, p
 def git_commit():
     try:
         return subprocess.run(['git', 'rev-parse', 'HEAD'], capture_output=True, text=True,
-                              cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
+                              cwd=os.path.dirname(os.path.abspath(biaxial.__file__))).stdout.strip()
     except OSError:
         return ''
 

@@ -186,7 +186,7 @@ def test_stability_study_quick(tmp_path):
     import boundary_stability
     assert boundary_stability.main(['--quick', '--out', str(tmp_path)]) == 0
     t = pd.read_csv(os.path.join(str(tmp_path), 'stability.csv')).fillna({'identicalTo': ''}).set_index('run')
-    assert len(t) == 13
+    assert len(t) == 15
     done = t[t.outcome == 'completed']
     assert len(done) >= 4 and (done.maxLost == 0).all()
     sd = t[t.setting == 'smallestDeviation']  # pure smallestDeviation cannot start a box (what the study found)
@@ -197,10 +197,15 @@ def test_stability_study_quick(tmp_path):
     assert pair.primaryFailures == pair.identifications > 0 and pair.action_fallback == pair.primaryFailures
     assert pair.identicalTo == 'mostRight-t0.3' and t.loc['mostRight+smallestDeviation-t0.3'].identicalTo == 'mostRight-t0.3'
     assert t.loc['mostRight-t0.3'].identicalTo == ''
-    # a stale boundary (16 times fewer identifications) is a different run, and it still completes
+    # with contacts the mechanics do not depend on the contour: a boundary 16 times staler gives the same run
+    # to the last digit (the layers hold every touching pair either way) ...
     stale = t.loc['mostRight-t0.3-p1600']
-    assert stale.outcome == 'completed' and stale.identicalTo == ''
+    assert stale.outcome == 'completed' and stale.identicalTo == 'mostRight-t0.3'
     assert stale.identifications < t.loc['mostRight-t0.3'].identifications / 8
+    # ... while the paper's velocity coupling acts on the identified sides, so a stale boundary changes the run
+    assert t.loc['velocity-t0.3-p100'].outcome == 'completed'
+    assert t.loc['velocity-t0.3-p1600'].identicalTo == ''
+    assert t.loc['velocity-t0.3-p100'].identicalTo == ''
     assert os.path.getsize(os.path.join(str(tmp_path), 'stability.png')) > 20000
 
 
