@@ -1,6 +1,7 @@
 """Vortex study: the vortices of the non-affine displacement in a sheared layer, against the inertial number.
 
-Run:  python3.11 studies/vortex_study.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
+Run:  python3.11 studies/vortex_study.py [--quick] [--no-run] [--out DIR] [--jobs 2] [--backend local|dask]
+(--no-run: analyse only the runs already done in DIR; the others are named in summary.csv's first line)
 Shear runs (studies/run_shear_box.py through studies/sweep.py, resumable) of the weak-periodic box (contacts
 across the seam) and YADE's periodic cell, N = 4000 disks, inertial numbers 1e-3, 3e-3 and 1e-2, to shear strain
 1.5, recording every disk's position at each strain step 0.01 from strain 1 on (past the peak). For each run and
@@ -136,6 +137,9 @@ def main(argv=None):
         print(markdown(argv[1] if len(argv) > 1 else os.path.join(sweep.ROOT, 'studies', 'results', 'vortex-study',
                                                                    'summary.csv')), end='')
         return 0
+    no_run = '--no-run' in argv  # analyse the runs already done (others are listed as not run)
+    if no_run:
+        argv.remove('--no-run')
     a = sweep.study_arguments(__doc__, os.path.join('out', 'vortex-study'), argv)
     if a.quick:
         n, inertials, strain, field_from, records, seeds = 400, [1e-2, 3e-3], 0.5, 0.2, 50, [1]
@@ -143,13 +147,21 @@ def main(argv=None):
         n, inertials, strain, field_from, records, seeds = 4000, [1e-2, 3e-3, 1e-3], 1.5, 1.0, 150, [1]
     t0 = time.time()
     table = write_table(os.path.join(a.out, 'runs.table'), n, inertials, strain, field_from, records, seeds)
-    res = sweep.sweep(table, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs, backend=a.backend)
+    if no_run:
+        res = {name: (0 if sweep.is_done(a.out, name, params) else -1, 0) for name, params in sweep.read_table(table)}
+    else:
+        res = sweep.sweep(table, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs,
+                          backend=a.backend)
     failed = sorted(k for k, (rc, _) in res.items() if rc != 0)
-    if failed:
+    if failed and not no_run:
         raise SystemExit('vortex study: failed runs (see %s/runs.csv): %s' % (a.out, ', '.join(failed)))
+    missing = failed
     rows, corr_rows, areas, dmean = [], [], {}, None
     fig_extra = {}
     for name, params in sweep.read_table(table):
+        if name in missing:
+            print('vortex study: %s not run (left out of the analysis)' % name, flush=True)
+            continue
         folder = os.path.join(a.out, name)
         with open(os.path.join(folder, 'params.json')) as f:
             dmean = json.load(f)['meanDiameter']
@@ -167,8 +179,9 @@ def main(argv=None):
     with open(os.path.join(a.out, 'summary.csv'), 'w') as f:
         run_seconds = sum((sweep._marker(os.path.join(a.out, name), 'DONE') or {}).get('seconds', 0) for name in res)
         f.write('# vortex study: N = %d, inertial numbers %s, fields from strain %g to %g, mean diameter %.6g m; the runs '
-                'took %.0f s in all (one thread each); this invocation %.0f s\n'
-                % (n, ','.join('%g' % i for i in inertials), field_from, strain, dmean, run_seconds, time.time() - t0))
+                'took %.0f s in all (one thread each); this invocation %.0f s%s\n'
+                % (n, ','.join('%g' % i for i in inertials), field_from, strain, dmean, run_seconds, time.time() - t0,
+                   '; not run: ' + ', '.join(missing) if missing else ''))
         summary.to_csv(f, index=False)
     if fig_extra:
         fig_extra['field'].to_csv(os.path.join(a.out, 'fig6b-field.csv'), index=False)
