@@ -1,7 +1,9 @@
 """Benchmark (not a test): the engines' share of a shear-box step at large N, and the weak box against the cell.
 
-Run:  scripts/yade-ext -j THREADS -n -x studies/benchmarks/bench_scale.py [N ...]      (default N = 2000 10000)
-For each N: one compacted packing (seed 1). The weak box (contacts across the seam, identifier every 100 steps)
+Run:  scripts/yade-ext -j THREADS -n -x studies/benchmarks/bench_scale.py [K ...]      (default K = 1 2 3 5)
+One packing of 2000 disks is compacted in YADE's periodic cell (seed 1) and tiled K x K times in a cell K times
+as wide and high: N = 2000 K^2 (2000, 8000, 18000 and 50000 disks), a periodic packing again (its structure
+repeats, which does not matter for a cost). The weak box (contacts across the seam, identifier every 100 steps)
 gets a BoundaryPressure with pressure 0 on its left and right segments, which costs what a real one costs and
 changes nothing. It is sheared at I = 1e-2 for a warm-up, then timed with YADE's engine timing, giving each
 engine's share of the step. The periodic cell on the same packing is timed the same way. Both run the same steps
@@ -23,8 +25,31 @@ import shear_box
 OURS = ('boundary', 'weak', 'pressure')
 
 
-def build(n, setup):
-    comp = shear_box.compact_periodic(n, seed=1, verbose=False)
+BASE = 2000
+
+
+def tile(k):
+    """The base packing (compacted once, kept with O.saveTmp) tiled k x k; returns compact_periodic's dict for it."""
+    O.loadTmp('base')
+    base = dict(BASE_COMP)
+    w, h, zsize = O.cell.hSize[0, 0], O.cell.hSize[1, 1], O.cell.hSize[2, 2]
+    if k > 1:
+        disks = [(b.state.pos, b.shape.radius, b.material) for b in O.bodies]
+        O.bodies.clear()
+        O.interactions.clear()
+        O.cell.setBox(k * w, k * h, zsize)
+        for i in range(k):
+            for j in range(k):
+                for p, r, m in disks:
+                    b = utils.sphere((p[0] + i * w, p[1] + j * h, p[2]), r, material=m)
+                    b.state.blockedDOFs = shear_box.FREE_DOFS
+                    O.bodies.append(b)
+    base.update(ids=[b.id for b in O.bodies], width=k * w, height=k * h)
+    return base
+
+
+def build(k, setup):
+    comp = tile(k)
     gd = 1e-2 / (2e-3 * math.sqrt(2600 / 1e5))
     O.dt = 0.5 * utils.PWaveTimeStep()
     shear_box.build(setup, comp['ids'], comp, gd, normal_stress=1e5, coupling='contact')
@@ -36,8 +61,8 @@ def build(n, setup):
         O.engines = O.engines[:k + 1] + [bp] + O.engines[k + 1:]
 
 
-def timed(n, setup, steps):
-    build(n, setup)
+def timed(k, setup, steps):
+    build(k, setup)
     O.run(max(500, steps // 5), True)  # warm-up: contacts across the seam formed, collider settled
     O.timingEnabled = True
     for e in O.engines:
@@ -52,7 +77,10 @@ def timed(n, setup, steps):
                 if setup == 'weakPeriodic' else 0)
 
 
-def main(ns):
+def main(ks):
+    global BASE_COMP
+    BASE_COMP = shear_box.compact_periodic(BASE, seed=1, verbose=False)
+    O.saveTmp('base')
     threads = O.numThreads
     commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True,
                             cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
@@ -62,10 +90,11 @@ def main(ns):
           % (commit, time.strftime('%Y-%m-%d %H:%M'), yade.config.version, threads, len(cpu), cpu[0] if cpu else '?'))
     print('%7s %14s %14s %12s %12s %12s %12s %12s' % ('N', 'weak us/step', 'cell us/step', 'weak/cell', 'identifier',
                                                      'weak engine', 'pressure', 'layer disks'))
-    for n in ns:
+    for k in ks:
+        n = BASE * k * k
         steps = max(300, int(4e6 / n))
-        w = timed(n, 'weakPeriodic', steps)
-        c = timed(n, 'periodicCell', steps)
+        w = timed(k, 'weakPeriodic', steps)
+        c = timed(k, 'periodicCell', steps)
         s = w['shares']
         print('%7d %14.0f %14.0f %11.2fx %11.2f%% %11.2f%% %11.2f%% %12d' % (
             n, 1e6 * w['wall'], 1e6 * c['wall'], w['wall'] / c['wall'], s.get('boundary', float('nan')),
@@ -73,4 +102,4 @@ def main(ns):
     print('# shares: YADE engine timing (execTime) over the whole step; us/step: wall time per step in the timed pass')
 
 
-main([int(a) for a in sys.argv[1:]] or [2000, 10000])
+main([int(a) for a in sys.argv[1:]] or [1, 2, 3, 5])
