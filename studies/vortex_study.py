@@ -6,8 +6,9 @@ Shear runs (studies/run_shear_box.py through studies/sweep.py, resumable) of the
 across the seam) and YADE's periodic cell, N = 4000 disks, inertial numbers 1e-3, 3e-3 and 1e-2, to shear strain
 1.5, recording every disk's position at each strain step 0.01 from strain 1 on (past the peak). For each run and
 strain increment dgamma (0.01, 0.02, 0.05, 0.1 and 0.2), the displacement of every disk over each
-non-overlapping increment goes to the census (studies/vortices.py: the mean linear profile of ux over y is
-removed, the rest coarse-grained at 2 mean diameters; positions in the material's frame). Writes into DIR:
+non-overlapping increment, less the mean displacement of its band of 2 mean diameters in height (the mean flow
+profile, whatever its shape), goes to the census and to the correlation size (studies/vortices.py, coarse-grained
+at 2 mean diameters; positions in the material's frame). Writes into DIR:
   census.csv    one row per vortex: run, setup, inertial, dgamma, pair (the increment's index), x, y [m],
                 diameterOverD, sign, circulation [m^2] (an increment without a vortex: one row with sign 0)
   correlation.csv   one row per increment: the threshold-free vortex size (studies/vortices.correlation_size:
@@ -65,12 +66,19 @@ def increments(fields, dgamma):
     return pairs
 
 
-def displacement(fields, a, b):
-    """Disks present in frames a and b: positions at a in the material's frame and displacement from a to b."""
+def displacement(fields, a, b, band):
+    """Disks present in frames a and b: positions at a in the material's frame and the non-affine displacement from
+    a to b: the displacement minus the mean displacement of the disks' horizontal band (`band` [m] high), which
+    removes the mean flow profile whatever its shape (a linear fit would leave a localised profile's curvature
+    in the field: a pattern at the scale of the layer, not a vortex)."""
     fa = fields[fields.frame == a].set_index('id')
     fb = fields[fields.frame == b].set_index('id')
     j = fa.join(fb[['x', 'y']], rsuffix='1', how='inner')
-    return j.xm.values, j.ym.values, (j.x1 - j.x).values, (j.y1 - j.y).values
+    ux, uy, ym = (j.x1 - j.x).values, (j.y1 - j.y).values, j.ym.values
+    k = np.floor((ym - ym.min()) / band).astype(int)
+    for arr in (ux, uy):
+        arr -= (np.bincount(k, weights=arr) / np.maximum(np.bincount(k), 1))[k]
+    return j.xm.values, ym, ux, uy
 
 
 def analyse_run(folder, name, params, dmean):
@@ -79,7 +87,7 @@ def analyse_run(folder, name, params, dmean):
     extra = {}
     for dg in DGAMMAS:
         for k, (a, b) in enumerate(increments(fields, dg)):
-            x, y, ux, uy = displacement(fields, a, b)
+            x, y, ux, uy = displacement(fields, a, b, 2 * dmean)
             found, _ = vortices.census(x, y, ux, uy, diameter=dmean, cell=2 * dmean)
             size, _, corr = vortices.correlation_size(x, y, ux, uy, diameter=dmean, cell=2 * dmean)
             sizes.append(dict(run=name, setup=params['variant'], inertial=params['inertial'], dgamma=dg, pair=k,
