@@ -50,7 +50,7 @@ STUDIES = {
                        ['speed-accuracy.png', 'speed-accuracy.csv']),
     'biaxial': (_py('biaxial_study.py') + ['--out', 'OUT'], ['--quick'], '13 min',
                 ['biaxial-curves.png', 'biaxial-localisation.png', 'summary.csv', 'runs-summary.csv']),
-    'vortex-study': (_py('vortex_study.py') + ['--out', 'OUT'], ['--quick'], '1.5 h',
+    'vortex-study': (_py('vortex_study.py') + ['--out', 'OUT'], ['--quick'], '50 min',
                      ['vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png', 'summary.csv', 'census.csv',
                       'correlation.csv']),
     'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '2.5 h',

@@ -129,3 +129,15 @@ def test_vortex_study_quick(tmp_path):
     assert len(corr) == s.increments.sum()
     for f in ('vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png'):
         assert os.path.getsize(os.path.join(out, f)) > 20000, f
+
+
+def test_the_docs_vortex_table_is_generated_from_the_committed_results():
+    import re
+    import vortex_study
+    doc = open(os.path.join(ROOT, 'docs', 'vortices.md')).read()
+    block = doc.split('<!-- vortex-table -->\n')[1].split('<!-- /vortex-table -->')[0]
+    summary = os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'summary.csv')
+    assert block == vortex_study.markdown(summary)
+    seconds = doc.split('<!-- vortex-seconds -->')[1].split('<!-- /vortex-seconds -->')[0]
+    assert 'the runs took %s s in all' % seconds in open(summary).readline()
+    assert re.search(r'not run', open(summary).readline()) is None
