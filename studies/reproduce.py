@@ -134,7 +134,7 @@ def run_study(name, out, quick):
                             stdin=subprocess.DEVNULL).returncode
     seconds = time.time() - t0
     with open(os.path.join(out, 'provenance.json'), 'w') as f:
-        json.dump(dict(study=name, command=' '.join(cmd), quick=quick, returncode=rc,
+        json.dump(dict(study=name, command=' '.join(cmd).replace(ROOT + os.sep, ''), quick=quick, returncode=rc,
                        commit=git('rev-parse', 'HEAD'), uncommittedChanges=bool(git('status', '--porcelain', '--untracked-files=no')),
                        date=time.strftime('%Y-%m-%d %H:%M:%S %Z'), machine=machine(), wallSeconds=round(seconds, 1)),
                   f, indent=1)
