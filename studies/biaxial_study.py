@@ -1,7 +1,7 @@
 """Biaxial study: a flexible membrane (BoundaryPressure on the identified sides) against rigid side walls.
 
 Run:  python3.11 studies/biaxial_study.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
-Both set-ups on the same packings (studies/run_biaxial.py through studies/sweep.py, resumable), then per run
+Both set-ups on the same packings (studies/run_biaxial.py through studies/dem/sweep.py, resumable), then per run
 the peak and residual strength, the volumetric strain and a localisation index, and their means over seeds
 with standard errors across seeds (std of the run values / sqrt(seeds), the runs being independent):
   summary.csv   one row per set-up: nRuns, peakFriction (max of (s1-s3)/(s1+s3)), strainAtPeak, residualFriction
@@ -26,7 +26,7 @@ import time
 import numpy as np
 import pandas as pd
 
-import sweep
+from dem import sweep
 
 SETUPS = ('membrane', 'walls')
 

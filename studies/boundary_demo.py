@@ -3,7 +3,7 @@ with both methods, write tidy CSV for the figure script (studies/fig_boundary.py
 
 Run:  scripts/yade-ext -n -x studies/boundary_demo.py [OUT_DIR]      (default OUT_DIR: out/boundary-demo)
 Under yade-batch the parameters below come from the table (readParamsFromTable).
-Files: particles.csv, boundary.csv, summary.csv (see studies/snapshots.py), params.json (parameters,
+Files: particles.csv, boundary.csv, summary.csv (see studies/dem/snapshots.py), params.json (parameters,
 YADE version, git commit).
 """
 import json
@@ -16,8 +16,8 @@ from yade import O
 from yade.utils import readParamsFromTable
 import yade.config
 
-import scenes
-import snapshots
+from dem import scenes
+from dem import snapshots
 
 readParamsFromTable(nParticles=400, seed=1, polydispersity=0.2, toleranceInRadii=0.1, noTableOk=True)
 from yade.params.table import nParticles, seed, polydispersity, toleranceInRadii  # noqa: E402

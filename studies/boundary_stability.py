@@ -1,7 +1,7 @@
 """Stability of the shear box where the boundary methods fail: every method setting, driven to large strain.
 
 Run:  python3.11 studies/boundary_stability.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
-A sweep (studies/sweep.py, resumable) of studies/run_shear_box.py: the weak-periodic box (N = 400, inertial
+A sweep (studies/dem/sweep.py, resumable) of studies/run_shear_box.py: the weak-periodic box (N = 400, inertial
 number 1e-2, strain 1; quick: N = 200, strain 0.4), in two parts:
   settings   each method setting - mostRight and smallestDeviation alone and each as primary with the other as
              fallback - at neighbour tolerances 0.3, 1.0 and 1.5 mean radii, re-identifying every 100 steps.
@@ -21,6 +21,7 @@ Writes into DIR:
                   identicalTo: the first run whose mechanics (shear and normal stress, height, kinetic energy,
                   spins, seam force, disks lost, at every frame) are the same to the last digit, or empty
   stability.png   kinetic energy, mismatch / V and disks lost against strain, failures marked as ticks
+                  (drawn by studies/fig_stability.py from these CSV files)
 Full size: about 5 min on 2 cores; quick: about 1 min.
 """
 import hashlib
@@ -28,12 +29,10 @@ import os
 import re
 import sys
 
-import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-import sweep  # noqa: E402
+from dem import sweep
+import fig_stability
 
 SETTINGS = [('mostRight', 'none'), ('smallestDeviation', 'none'), ('mostRight', 'smallestDeviation'),
             ('smallestDeviation', 'mostRight')]
@@ -107,45 +106,6 @@ def collect(out, rows):
     return table
 
 
-def chart(out, table):
-    done = table[table.outcome == 'completed']
-    fig, axs = plt.subplots(4, 1, figsize=(9, 10), sharex=True, gridspec_kw=dict(height_ratios=[2, 2, 1.4, 2]))
-    colours = {}
-    for k, (_, r) in enumerate(done.iterrows()):
-        folder = os.path.join(out, r.run)
-        s = pd.read_csv(os.path.join(folder, 'series.csv'), comment='#')
-        e = pd.read_csv(os.path.join(folder, 'events.csv'), comment='#')
-        c = colours.setdefault(r.run, 'C%d' % (k % 10))
-        ls = '-' if r.toleranceInRadii < 1 else '--'
-        axs[0].plot(s.strain, s.kineticEnergy, ls, color=c, lw=1, label=r.run)
-        axs[1].plot(s.strain, s.mismatchOverV, ls, color=c, lw=1)
-        axs[2].plot(s.strain, s.nLost, ls, color=c, lw=1)
-        for act, marker in (('fallback', '|'), ('keptPrevious', 'x'), ('keptSides', 'x')):
-            sel = e[e.action == act]
-            axs[3].plot(sel.strain, [k] * len(sel), marker, color=c, ms=7 if marker == '|' else 5)
-    axs[3].set_yticks(range(len(done)))
-    axs[3].set_yticklabels(list(done.run), fontsize=7)
-    axs[0].set_ylabel('kinetic energy [J]')
-    axs[0].set_yscale('log')
-    axs[1].set_ylabel('mismatch / V [-]')
-    axs[2].set_ylabel('disks lost [-]')
-    axs[3].set_ylabel('primary failures\n(| fallback, x kept)')
-    axs[3].set_xlabel('shear strain [-]')
-    for ax in axs:
-        ax.grid(alpha=0.3)
-    axs[0].legend(fontsize=7, ncol=2)
-    aborted = table[table.outcome.str.startswith('aborted at start')]
-    failed = table[table.outcome.str.startswith('failed')]
-    fig.suptitle('Shear box with each boundary setting (dashed: tolerance >= 1 r)%s%s'
-                 % ('\naborted at start: ' + ', '.join(aborted.run) if len(aborted) else '',
-                    '\nfailed during the run: ' + ', '.join(failed.run) if len(failed) else ''), fontsize=9)
-    fig.tight_layout()
-    path = os.path.join(out, 'stability.png')
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return path
-
-
 def main(argv=None):
     a = sweep.study_arguments(__doc__, os.path.join('out', 'boundary-stability'), argv)
     n, strain = (200, 0.4) if a.quick else (400, 1.0)
@@ -157,7 +117,7 @@ def main(argv=None):
                         'identicalTo'] if c in table]
     with pd.option_context('display.width', 220, 'display.max_colwidth', 90):
         print(table[cols].to_string(index=False, float_format=lambda v: '%.3g' % v))
-    print('wrote', chart(a.out, table))
+    print('wrote', fig_stability.main([a.out]))
     print('wrote', os.path.join(a.out, 'stability.csv'))
     return 0
 

@@ -1,17 +1,17 @@
 """One scene of the boundary-method sweep: every tolerance x every method setting, scored by the referee.
 
 Run alone:       scripts/yade-ext -n -x studies/boundary_sweep.py OUT_DIR [KEY=VALUE ...]
-In a sweep:      python3.11 studies/sweep.py TABLE studies/boundary_sweep.py --out DIR, or
+In a sweep:      python3.11 studies/dem/sweep.py TABLE studies/boundary_sweep.py --out DIR, or
                  scripts/yade-ext-batch TABLE studies/boundary_sweep.py (outputs in out/boundary-sweep/<description>)
 Parameters (readParamsFromTable defaults below): scene (dense, loose, eroded, dangling, sheared; see
-studies/boundary_scenes.py), disorder (the scene's disorder: polydispersity, solid fraction, erosion
+studies/dem/boundary_scenes.py), disorder (the scene's disorder: polydispersity, solid fraction, erosion
 fraction, number of chains; ignored for sheared), source (sheared: a run_shear_box.py output folder),
 nParticles, seed, tolerances (neighbourTolerance / mean radius, comma-separated).
 Method settings: mostRight and smallestDeviation alone, and each as primary with the other as fallback.
 
 Writes into OUT_DIR:
   results.csv    one row per tolerance and setting: status (ok or the failure kind), primaryStatus, usedMethod,
-                 contour/excluded/detached sizes, accuracy against studies/referee.py (found, missed, wrong,
+                 contour/excluded/detached sizes, accuracy against studies/dem/referee.py (found, missed, wrong,
                  trueSize, order = longest common subsequence / true size, exact = ok with no disk missed or
                  wrong), identify() time [s] and the referee's time [s]
   particles.csv  id, x, y, r [m];  contours.csv: tolerance, setting, role (contour, failedContour, referee), position, id
@@ -25,9 +25,9 @@ from yade import O, utils
 from yade.utils import readParamsFromTable
 from yade.wrapper import BoundaryIdentifier
 
-import boundary_scenes
-import cli
-import referee
+from dem import boundary_scenes
+from dem import cli
+from dem import referee
 
 readParamsFromTable(scene='dense', disorder=0.3, source='', nParticles=400, seed=1,
                     tolerances='0.05,0.1,0.2,0.3,0.5,0.75,1.0,1.5', noTableOk=True)

@@ -10,6 +10,7 @@ Writes into DIR (default: the first RUN_DIR's parent):
                    vx / V, mean and standard error across runs
   comparison.txt   the same as a printed table, with the window and N
   compare-series.png, compare-profile.png   stress ratio and dilatancy against strain; mean velocity profiles
+                (drawn by studies/fig_compare_shear.py from the runs' CSV files)
 Each run's value is its mean over the frames with strainFrom <= strain <= strainTo. A group's mean is the
 mean of its runs' values and its standard error is taken across the runs (independent seeds):
 std(run values)/sqrt(runs), NaN for a single run. (Block means within one run understate it, since the
@@ -32,9 +33,6 @@ import os
 import sys
 import warnings
 
-import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
@@ -165,45 +163,6 @@ def text_table(table, info, lo, hi):
     return '\n'.join(lines) + '\n'
 
 
-def figures(runs, out, lo, hi):
-    fig, axs = plt.subplots(1, 2, figsize=(11, 4))
-    fig2, ax2 = plt.subplots(figsize=(5, 5))
-    seen = []
-    for run in runs:
-        params, series, profile = load(run)
-        setup = group_of(params)
-        label = LABEL.get(setup, setup) if setup not in seen else None
-        if setup not in seen:
-            seen.append(setup)
-        color = 'C%d' % seen.index(setup)
-        axs[0].plot(series.strain, series.stressRatio.rolling(5, min_periods=1, center=True).mean(), color=color, label=label, lw=1)
-        axs[1].plot(series.strain, series.dilatancy, color=color, label=label, lw=1)
-        late = profile[(profile.strain >= lo) & (profile.strain <= hi)]
-        m = late.groupby('yOverH').vxOverV.agg(['mean', 'sem']).reset_index()
-        ax2.plot(m['mean'], m.yOverH, 'o-', color=color, label=label, ms=3, lw=1, alpha=0.8)
-    for ax in axs:
-        ax.axvspan(lo, hi, color='0.9', zorder=0)
-        ax.set_xlabel('shear strain [-]')
-        ax.grid(alpha=0.3)
-        ax.legend()
-    axs[0].set_ylabel('stress ratio tau/sigma [-] (5-frame running mean)')
-    axs[1].set_ylabel('dilatancy h/h0 - 1 [-]')
-    fig.suptitle('Shear set-ups compared (grey: averaging window)')
-    fig.tight_layout()
-    paths = [os.path.join(out, 'compare-series.png'), os.path.join(out, 'compare-profile.png')]
-    fig.savefig(paths[0], dpi=130)
-    ax2.plot([-1, 1], [0, 1], 'k--', lw=0.8, label='homogeneous shear')
-    ax2.set_xlabel('vx / V [-]')
-    ax2.set_ylabel('y / H [-]')
-    ax2.set_title('Mean velocity profile, strain %g-%g' % (lo, hi))
-    ax2.legend(fontsize=8)
-    fig2.tight_layout()
-    fig2.savefig(paths[1], dpi=130)
-    plt.close(fig)
-    plt.close(fig2)
-    return paths
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('runs', nargs='+')
@@ -225,7 +184,8 @@ def main(argv=None):
     text = text_table(table, info, a.lo, a.hi)
     open(os.path.join(out, 'comparison.txt'), 'w').write(text)
     sys.stdout.write(text)
-    for p in figures(a.runs, out, a.lo, a.hi) + [os.path.join(out, 'comparison.csv'), os.path.join(out, 'comparison.txt')]:
+    import fig_compare_shear  # here: it imports this module's readers
+    for p in fig_compare_shear.figures(a.runs, out, a.lo, a.hi) + [os.path.join(out, 'comparison.csv'), os.path.join(out, 'comparison.txt')]:
         print('wrote', p)
     return table
 

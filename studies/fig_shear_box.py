@@ -5,7 +5,7 @@ Writes into OUT_DIR:
   fig6a.png   the model with its boundary layer: driven top (+V) and bottom (-V) layers and the weakly
               periodic left and right sides coloured (paper Fig. 6a)
   fig6b.png   fluctuating velocity (velocity minus the linear mean profile) as arrows over its
-              coarse-grained vorticity, the vortices found by studies/vortices.py outlined (paper Fig. 6b)
+              coarse-grained vorticity, the vortices found by studies/dem/vortices.py outlined (paper Fig. 6b)
   vortices.png number and mean size of the vortices per frame (vortices.csv)
   series.png  stress ratio, normal stress, width and left/right mismatch against shear strain
   profile.png horizontal velocity profile averaged over the second half of the run
@@ -21,13 +21,13 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import fig_boundary  # noqa: E402
-import vortices  # noqa: E402
+from dem import vortices  # noqa: E402
 
 ROLE_AS_SEGMENT = {'weakLeft': 'left', 'drivenBottom': 'bottom', 'weakRight': 'right', 'drivenTop': 'top'}
 
 
 def fluctuation_field(p, dmean):
-    """Vortex census of the snapshot's free disks (studies/vortices.py): grid of about 2 mean diameters."""
+    """Vortex census of the snapshot's free disks (studies/dem/vortices.py): grid of about 2 mean diameters."""
     window = (p.x.min(), p.x.max(), p.y.min(), p.y.max())
     return vortices.detect(p.x.values, p.y.values, p.vx.values, p.vy.values, window, 2 * dmean)
 

@@ -6,7 +6,7 @@ Run:  scripts/reproduce [--quick] [--out ROOT] [--jobs 2] [--list] [--docs-only]
   --out ROOT    results into ROOT/<study>/ (default: studies/results, or out/reproduce-quick with --quick)
   --list        name each study with its command, run time, figures and tables, and exit
   --docs-only   only rewrite the docs' generated tables from the committed results
-Each study runs its table through studies/sweep.py, which skips runs already done with the same parameters: a
+Each study runs its table through studies/dem/sweep.py, which skips runs already done with the same parameters: a
 rerun after an interruption repeats only what had not finished. Each study folder gets provenance.json (commit and
 whether the tree had uncommitted changes, command, date, machine, run time). At full size, with the committed
 results' folder as ROOT, the tables between <!-- name --> markers in README.md and docs/*.md are rewritten from

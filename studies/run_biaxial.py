@@ -1,4 +1,4 @@
-"""One 2D biaxial test (studies/biaxial.py): membrane or rigid side walls.
+"""One 2D biaxial test (studies/dem/biaxial.py): membrane or rigid side walls.
 
 Run:  scripts/yade-ext -n -x studies/run_biaxial.py [OUT_DIR [KEY=VALUE ...]]     (default OUT_DIR out/biaxial)
 Parameters (KEY=VALUE, defaults in DEFAULTS):
@@ -32,9 +32,9 @@ import pandas as pd
 from yade import O
 import yade.config
 
-import biaxial
-import cli
-import shear_box
+from dem import biaxial
+from dem import cli
+from dem import shear_box
 
 DEFAULTS = dict(setup='membrane', nParticles=1000, seed=1, polydispersity=0.3, pressure=1e5, young=1e8, density=2600.0,
                 strain=0.2, inertial=1e-3, friction=0.5, damping=0.2, iterPeriod=20, toleranceInRadii=0.3,

@@ -73,10 +73,10 @@ from yade.utils import readParamsFromTable
 from yade.wrapper import PyRunner
 import yade.config
 
-import cli
-import shear_box
-import snapshots
-import vortices
+from dem import cli
+from dem import shear_box
+from dem import snapshots
+from dem import vortices
 def write_csv(path, rows, header, keys=None):
     with open(path, 'w') as f:
         f.write(header)

@@ -2,7 +2,7 @@
 rigid walls.
 
 Run:  python3.11 studies/shear_comparison.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
-One sweep per (N, inertial number) through studies/sweep.py (resumable: a rerun skips finished runs),
+One sweep per (N, inertial number) through studies/dem/sweep.py (resumable: a rerun skips finished runs),
 then studies/compare_shear.py over two windows of the same runs, strain 0.2-0.6 (the transient) and
 2-5 (the steady state, which needs about 5 units of strain to know a mean to a few per cent at N = 400).
 Groups (the `variant` label of each run):
@@ -28,7 +28,7 @@ import time
 import pandas as pd
 
 import compare_shear
-import sweep
+from dem import sweep
 
 GROUPS = [('periodicCell', "'periodicCell'", "'velocity'"), ('walls', "'walls'", "'velocity'"),
           ('weakVelocity', "'weakPeriodic'", "'velocity'"), ('weakContact', "'weakPeriodic'", "'contact'")]

@@ -18,14 +18,12 @@ import json
 import os
 import sys
 
-import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import numpy as np
+import pandas as pd
 
-import compare_shear  # noqa: E402
-import sweep  # noqa: E402
+import compare_shear
+from dem import sweep
+import fig_speed_accuracy
 
 DEFAULT = dict(setup='weakPeriodic', coupling='contact', vertical=1, iterPeriod=100, stiffness=0.05, nParticles=400)
 
@@ -106,31 +104,6 @@ def analyse(out, sets, rows):
     return res
 
 
-def chart(out, res):
-    fig, ax = plt.subplots(figsize=(8, 5.5))
-    marker = {'default': 'o', 'iterPeriod': 's', 'stiffness': '^', 'N': 'D', 'setup': 'P'}
-    for _, r in res[res.outcome == 'completed'].iterrows():
-        colour = 'C3' if r.setting.startswith('weakVelocity') else 'C0' if r.setting.startswith('weak') else 'C1' if r.setting.startswith('cell') else 'C2'
-        ax.errorbar(r.cpuSecondsPerStrain, r.errorPercent, xerr=r.cpuSpread, fmt=marker[r.knob], color=colour, ms=7,
-                    mfc=colour if r.pareto else 'white')
-        ax.annotate(r.setting, (r.cpuSecondsPerStrain, r.errorPercent), textcoords='offset points', xytext=(5, 4), fontsize=7)
-    front = res[res.pareto].sort_values('cpuSecondsPerStrain')
-    ax.step(front.cpuSecondsPerStrain, front.errorPercent, where='post', color='k', lw=1, alpha=0.6, label='Pareto front (filled)')
-    ax.set_xscale('log')
-    ax.set_xlabel('CPU seconds per unit shear strain (one thread)')
-    ax.set_ylabel('error against %s [%%] (RMS of stress ratio and dilatancy)' % res.reference.iloc[0])
-    ax.grid(alpha=0.3, which='both')
-    ax.legend(fontsize=8)
-    bad = res[res.outcome != 'completed']
-    ax.set_title('Speed against accuracy (blue: weak box, contacts; red: weak box, velocity; orange: periodic cell; green: walls)%s'
-                 % ('\nunstable, not shown: ' + ', '.join(bad.setting) if len(bad) else ''), fontsize=9)
-    fig.tight_layout()
-    path = os.path.join(out, 'speed-accuracy.png')
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return path
-
-
 def label(setting):
     """A setting's name in words."""
     fixed = {'weak-default': 'weak box, contacts, N = 400, iterPeriod 100 (default)', 'cell-N800': 'periodic cell, N = 800 (reference)'}
@@ -170,7 +143,7 @@ def main(argv=None):
         print('speed-accuracy: some runs failed (reported as unstable), see %s/runs.csv' % a.out)
     out = analyse(a.out, sets, sweep.read_table(table_path))
     print(out.drop(columns=['reference']).to_string(index=False, float_format=lambda v: '%.3g' % v))
-    print('wrote', chart(a.out, out))
+    print('wrote', fig_speed_accuracy.main([a.out]))
     print('wrote', os.path.join(a.out, 'speed-accuracy.csv'))
     return 0
 

@@ -2,12 +2,12 @@
 
 Run:  python3.11 studies/vortex_study.py [--quick] [--no-run] [--out DIR] [--jobs 2] [--backend local|dask]
 (--no-run: analyse only the runs already done in DIR; the others are named in summary.csv's first line)
-Shear runs (studies/run_shear_box.py through studies/sweep.py, resumable) of the weak-periodic box (contacts
+Shear runs (studies/run_shear_box.py through studies/dem/sweep.py, resumable) of the weak-periodic box (contacts
 across the seam) and YADE's periodic cell, N = 4000 disks, inertial numbers 1e-3, 3e-3 and 1e-2, to shear strain
 1.5, recording every disk's position at each strain step 0.01 from strain 1 on (past the peak). For each run and
 strain increment dgamma (0.01, 0.02, 0.05, 0.1 and 0.2), the displacement of every disk over each
 non-overlapping increment, less the mean displacement of its band of 2 mean diameters in height (the mean flow
-profile, whatever its shape), goes to the census and to the correlation size (studies/vortices.py, coarse-grained
+profile, whatever its shape), goes to the census and to the correlation size (studies/dem/vortices.py, coarse-grained
 at 2 mean diameters; positions in the material's frame). Writes into DIR:
   census.csv    one row per vortex: run, setup, inertial, dgamma, pair (the increment's index), x, y [m],
                 diameterOverD, sign, circulation [m^2] (an increment without a vortex: one row with sign 0)
@@ -33,8 +33,8 @@ import time
 import numpy as np
 import pandas as pd
 
-import sweep
-import vortices
+from dem import sweep
+from dem import vortices
 
 SETUPS = [('weakContact', "'weakPeriodic'", "'contact'"), ('periodicCell', "'periodicCell'", "'velocity'")]
 DGAMMAS = [0.01, 0.02, 0.05, 0.1, 0.2]

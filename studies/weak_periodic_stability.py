@@ -16,7 +16,7 @@ from yade import O, utils
 from yade.wrapper import ForceResetter, NewtonIntegrator, PyRunner, WeakPeriodicEngine
 import yade.config
 
-from scenes import two_columns
+from dem.scenes import two_columns
 
 STEPS = 100000
 out = sys.argv[1] if len(sys.argv) > 1 else os.path.join('out', 'weak-periodic-stability', 'weak-periodic-stability.csv')

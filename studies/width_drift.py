@@ -14,7 +14,7 @@ import subprocess
 import sys
 import time
 
-import cli  # noqa: E402  (studies/ is on the path; under YADE __file__ names YADE's launcher, not this script)
+from dem import cli  # noqa: E402  (studies/ is on the path; under YADE __file__ names YADE's launcher, not this script)
 root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(cli.__file__)), '..'))
 out_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join('out', 'width-drift')
 strain = float(sys.argv[2]) if len(sys.argv) > 2 else 0.6

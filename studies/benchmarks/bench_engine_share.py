@@ -9,7 +9,7 @@ import time
 
 from yade import O
 import yade.config
-import scenes
+from dem import scenes
 
 n = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
 steps = 5000

@@ -20,7 +20,7 @@ from yade import O, utils
 from yade.wrapper import BoundaryPressure
 import yade.config
 
-import shear_box
+from dem import shear_box
 
 OURS = ('boundary', 'weak', 'pressure')
 

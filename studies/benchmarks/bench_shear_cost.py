@@ -15,7 +15,7 @@ import time
 from yade import O, utils
 import yade.config
 
-import shear_box
+from dem import shear_box
 
 SETUPS = [('periodicCell', 'velocity'), ('weakPeriodic', 'contact'), ('weakPeriodic', 'velocity'), ('walls', 'velocity')]
 

@@ -3,7 +3,7 @@
 Run:  scripts/yade-ext -n -x studies/benchmarks/bench_weak_periodic.py
 1. per-step cost against boundary size (contact-free columns, n disks per side);
 2. ratio against the same forces computed in Python by a PyRunner (numpy, same rule, checked equal);
-3. the engine's share of a step of the default shear box (studies/shear_box.py: 400 disks, identifier at
+3. the engine's share of a step of the default shear box (studies/dem/shear_box.py: 400 disks, identifier at
    iterPeriod=100, driven layers, weak periodic sides with the position term on).
 All measured in this one run with YADE's engine timing; prints a table, asserts nothing.
 """
@@ -13,7 +13,7 @@ import numpy as np
 from yade import O
 from yade.wrapper import ForceResetter, NewtonIntegrator, PyRunner, WeakPeriodicEngine, BoundaryIdentifier
 import yade.config
-import scenes
+from dem import scenes
 
 
 def python_forces(left, right, K):
@@ -81,7 +81,7 @@ for n in (10, 30, 100, 300, 1000):
     print('%8d %12.2f %14.1f %10.1f %15.0fx' % (n, t_engine, 1e3 * t_engine / (2 * n), t_py, t_py / t_engine))
 
 print('# 3: share of a step of the default shear box (400 disks, identifier at iterPeriod=100, weak periodic every step, servo)')
-import shear_box  # noqa: E402
+from dem import shear_box  # noqa: E402
 O.reset()
 comp = shear_box.compact_periodic(400, seed=1, verbose=False)
 from yade import utils  # noqa: E402

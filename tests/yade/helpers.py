@@ -1,4 +1,4 @@
-"""Small scenes built from Python for the engine tests (shared scene builders are in studies/scenes.py)."""
+"""Small scenes built from Python for the engine tests (shared scene builders are in studies/dem/scenes.py)."""
 import math
 
 from yade import O, utils

@@ -7,7 +7,7 @@ import time
 from yade.utils import readParamsFromTable
 readParamsFromTable(value=0, sleep=0.0, fail=0, noTableOk=True)
 import yade.params.table as P
-import cli
+from dem import cli
 cli.apply_overrides(P, sys.argv[2:])
 out = sys.argv[1]
 with open(os.path.join(os.path.dirname(out), 'starts.log'), 'a') as f:

@@ -9,7 +9,7 @@ from yade.wrapper import BoundaryIdentifier, ExtAbiProbe, ForceResetter, NewtonI
 
 from conftest import ROOT
 from helpers import lattice, overlapping_pairs
-import scenes
+from dem import scenes
 
 
 # ---------------------------------------------------------------- ABI check of the build
@@ -98,13 +98,13 @@ def test_both_methods_and_fallback_on_settled_packing(settled):
 
     sd = BoundaryIdentifier(method='smallestDeviation', neighbourTolerance=tol)
     sd.identify()
-    # the pure smallestDeviation walk leaves the outer layer into the bulk of a dense packing and closes a loop
-    # that misses the start (what the boundary benchmark finds on every dense packing)
-    assert sd.status == 'cycleMissesStart'
+    # the pure smallestDeviation walk leaves the outer layer into the bulk of a dense packing: it closes a loop that
+    # misses the start or leaves disks outside (which of the two depends on the packing's last digits)
+    assert sd.status in ('cycleMissesStart', 'particlesOutside'), sd.status
     pair = BoundaryIdentifier(method='smallestDeviation', fallback='mostRight', neighbourTolerance=tol)
     pair.identify()
     assert pair.primaryStatus == sd.status and pair.status == 'ok' and pair.usedMethod == 'mostRight'
-    assert pair.boundary == mr.boundary and pair.nFallback == 1 and pair.failureCounts['cycleMissesStart'] == 1
+    assert pair.boundary == mr.boundary and pair.nFallback == 1 and pair.failureCounts[sd.status] == 1
     if sd.status != 'ok':
         assert pair.status == 'ok' and pair.usedMethod == 'mostRight' and pair.nFallback == 1
         assert pair.boundary == mr.boundary

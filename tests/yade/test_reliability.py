@@ -134,7 +134,7 @@ def test_save_and_resume_equals_an_uninterrupted_run(tmp_path):
 
 
 def _contact_free_scene():
-    from scenes import two_columns
+    from dem.scenes import two_columns
     left, right = two_columns(12, seed=9)
     ids = left + right + lattice(5, 4)
     bi = BoundaryIdentifier(neighbourTolerance=0.1, iterPeriod=10, initRun=True)

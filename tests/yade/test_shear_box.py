@@ -9,8 +9,8 @@ from yade import O, utils
 from yade.wrapper import WeakPeriodicEngine, ForceResetter, NewtonIntegrator, PyRunner
 
 from conftest import ROOT
-from scenes import two_columns
-import shear_box
+from dem.scenes import two_columns
+from dem import shear_box
 
 
 def read_csv(path):

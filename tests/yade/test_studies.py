@@ -10,8 +10,8 @@ import pandas as pd
 import pytest
 
 from conftest import ROOT
-import referee
-import sweep
+from dem import referee
+from dem import sweep
 
 JOB = os.path.join(ROOT, 'tests', 'yade', 'sweep_job.py')
 

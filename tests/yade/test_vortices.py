@@ -1,4 +1,4 @@
-"""The vortex census (studies/vortices.py, scripts/vortices) on planted Lamb-Oseen vortices of known core radius."""
+"""The vortex census (studies/dem/vortices.py, scripts/vortices) on planted Lamb-Oseen vortices of known core radius."""
 import io
 import os
 import subprocess
@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from conftest import ROOT
-import vortices
+from dem import vortices
 
 D = 1e-3  # particle diameter [m]
 L, H, N = 100 * D, 60 * D, 6000

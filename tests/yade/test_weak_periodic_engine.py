@@ -5,7 +5,7 @@ from yade import O, utils
 from yade.wrapper import (BoundaryIdentifier, ForceResetter, NewtonIntegrator, WeakPeriodicEngine)
 
 from helpers import lattice
-from scenes import two_columns
+from dem.scenes import two_columns
 
 
 def contact_free_loop(engine):

@@ -2,7 +2,7 @@
 # Contact-free, so that the whole result is the engines' (YADE's contact loop sums in thread order).
 import json
 from yade import utils
-from scenes import two_columns
+from dem.scenes import two_columns
 left, right = two_columns(15, seed=7)
 for j in range(5):
     for i in range(7):

@@ -17,13 +17,13 @@ import os
 
 import numpy as np
 
-import referee
+from dem import referee
 
 RADIUS = 1e-3
 
 
 def dense(n=400, poly=0.3, seed=1):
-    import shear_box
+    from dem import shear_box
     from yade import O
     comp = shear_box.compact_periodic(n, radius=RADIUS, rel_fuzz=poly, seed=seed, verbose=False)
     pos = [O.cell.wrap(O.bodies[i].state.pos) for i in comp['ids']]

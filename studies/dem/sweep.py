@@ -1,6 +1,6 @@
 """Run a yade-batch parameter table as independent, resumable runs; locally, on Dask, or as a SLURM array.
 
-    python3.11 studies/sweep.py TABLE SCRIPT --out DIR [--jobs 2] [--backend local|dask|slurm]
+    python3.11 studies/dem/sweep.py TABLE SCRIPT --out DIR [--jobs 2] [--backend local|dask|slurm]
                                [--scheduler ADDRESS] [--timeout SECONDS] [--only INDEX]
 
 TABLE is a yade-batch table (the same file runs under scripts/yade-ext-batch): a header line of parameter
@@ -34,7 +34,7 @@ import sys
 import tempfile
 import time
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..'))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 YADE = os.path.join(ROOT, 'scripts', 'yade-ext')
 
 

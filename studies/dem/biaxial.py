@@ -38,7 +38,7 @@ from yade.wrapper import (Bo1_Sphere_Aabb, Bo1_Wall_Aabb, BoundaryIdentifier, Bo
                           InteractionLoop, Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack,
                           NewtonIntegrator, PyRunner)
 
-import shear_box
+from dem import shear_box
 
 SETUPS = ('membrane', 'walls')
 

@@ -1,0 +1,13 @@
+"""The studies' reusable library, importable with studies/ on the path (scripts/yade-ext and the tests put it there).
+
+By concern:
+  scenes, boundary_scenes   small scenes for the engines and the boundary studies (packings, lattices, chains)
+  shear_box                 the shear box: compaction in YADE's periodic cell, driven layers, the three set-ups,
+                            the drive and its normal-stress servo, and the measurements in the layer's frame
+  biaxial                   the 2D biaxial test with a membrane (BoundaryPressure) or rigid walls
+  referee, vortices         analysis without YADE: the true boundary of a disk set; the vortex census
+  sweep, cli, snapshots     running tables of runs (resumable), command-line overrides, snapshot files
+The scripts beside this package (studies/*.py) are thin: one-run YADE scripts (run_*.py, boundary_*.py),
+study drivers (*_study.py, shear_comparison.py, ...), tables (comparison_table.py, compare_shear.py) and figure
+scripts (fig_*.py, which read only CSV).
+"""
