@@ -35,6 +35,7 @@ import yade.config
 from dem import biaxial
 from dem import cli
 from dem import shear_box
+from dem import packing
 
 DEFAULTS = dict(setup='membrane', nParticles=1000, seed=1, polydispersity=0.3, pressure=1e5, young=1e8, density=2600.0,
                 strain=0.2, inertial=1e-3, friction=0.5, damping=0.2, iterPeriod=20, toleranceInRadii=0.3,
@@ -59,7 +60,7 @@ def main(argv):
     if not 0 < P.strain < 0.5:
         raise ValueError('strain must be in (0, 0.5), got %r' % P.strain)
     t0, c0 = time.time(), time.process_time()
-    comp = shear_box.compact_periodic(n=P.nParticles, seed=P.seed, rel_fuzz=P.polydispersity, young=P.young,
+    comp = packing.compact_periodic(n=P.nParticles, seed=P.seed, rel_fuzz=P.polydispersity, young=P.young,
                                       density=P.density, friction=P.friction, pressure=P.pressure)
     test = biaxial.build(P.setup, comp, inertial=P.inertial, friction=P.friction, damping=P.damping,
                          iter_period=P.iterPeriod, tolerance_in_radii=P.toleranceInRadii)

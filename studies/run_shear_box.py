@@ -45,7 +45,7 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
                 the left side minus that of the right side, over V), boundary status/method/fallback/failure counts (NaN/empty where a set-up has none),
                 nVortices and vortexDiameter (mean, in mean diameters), nSeamContacts, nLostContacts (cumulative) and
                 seamForceX/Y [N] (the seam contacts' total force on the left layer; 0/NaN without contacts).
-                Positions x are in the material's frame in the weak box (shear_box.material_frame: each height band
+                Positions x are in the material's frame in the weak box (measure.material_frame: each height band
                 shifted back to the centre) and deskewed in the cell, so windows and nLost refer to a rectangle
   profile.csv   one row per frame and height bin: mean horizontal velocity [m/s] and over V
   vortices.csv  one row per vortex per frame: centre [m], diameter [m] and over the mean diameter, sign
@@ -75,6 +75,8 @@ import yade.config
 
 from dem import cli
 from dem import shear_box
+from dem import packing
+from dem import measure
 from dem import snapshots
 from dem import vortices
 def write_csv(path, rows, header, keys=None):
@@ -130,18 +132,18 @@ def main(argv):
     if P.packing:
         if P.setup == 'periodicCell':
             raise ValueError('packing=FILE needs setup=weakPeriodic or walls: a packing of its own is not periodic in height')
-        shear_box.read_packing(P.packing)  # a packing that cannot be used fails here, before anything runs
+        packing.read_packing(P.packing)  # a packing that cannot be used fails here, before anything runs
 
     out = cli.output_folder(argv, 'shear-box', O.tags)
     t_start = time.time()
     radius = 1e-3
     if P.packing:
-        comp = shear_box.load_packing(P.packing, young=P.young, friction=P.friction, density=P.density)
+        comp = packing.load_packing(P.packing, young=P.young, friction=P.friction, density=P.density)
         print('shear-box [%s]: %d disks from %s, period %.6g m (the images just touch), solid fraction %.4f'
               % (P.setup, len(comp['ids']), P.packing, comp['width'], comp['solidFraction']), flush=True)
     else:
         print('shear-box [%s]: compacting %d disks to %.3g Pa ...' % (P.setup, P.nParticles, P.pressure), flush=True)
-        comp = shear_box.compact_periodic(P.nParticles, radius=radius, rel_fuzz=P.polydispersity, seed=P.seed, young=P.young,
+        comp = packing.compact_periodic(P.nParticles, radius=radius, rel_fuzz=P.polydispersity, seed=P.seed, young=P.young,
                                           density=P.density, pressure=P.pressure, friction=P.friction)
         print('shear-box [%s]: compacted in %.1f s: p = %.4g Pa, solid fraction %.4f, %d steps'
               % (P.setup, time.time() - t_start, comp['pressure'], comp['solidFraction'], comp['iters']), flush=True)
@@ -179,7 +181,7 @@ def main(argv):
         x, y, r, vx, vy, m = shear_box.free_state()
         spins = np.array([O.bodies[i].state.angVel[2] for i in d.free])
         xc = d.xc  # free_state's x: the material's frame in the weak box, deskewed in the cell
-        phi = shear_box.band_solid_fraction(y, r, height / 4, 3 * height / 4, width)
+        phi = measure.band_solid_fraction(y, r, height / 4, 3 * height / 4, width)
         # lost: out of the layer's height, or horizontally beyond the band a disk can hold. In the weak box a
         # disk may sit across the seam in a void between the images, where a periodic cell would have wrapped
         # it; only beyond 1.5 periods from the material's centre line is it away from the material.

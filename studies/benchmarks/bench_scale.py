@@ -22,6 +22,8 @@ import yade.config
 
 from dem import shear_box
 
+from dem import packing
+
 OURS = ('boundary', 'weak', 'pressure')
 
 
@@ -79,7 +81,7 @@ def timed(k, setup, steps):
 
 def main(ks):
     global BASE_COMP
-    BASE_COMP = shear_box.compact_periodic(BASE, seed=1, verbose=False)
+    BASE_COMP = packing.compact_periodic(BASE, seed=1, verbose=False)
     O.saveTmp('base')
     threads = O.numThreads
     commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True,

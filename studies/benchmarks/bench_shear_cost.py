@@ -17,11 +17,13 @@ import yade.config
 
 from dem import shear_box
 
+from dem import packing
+
 SETUPS = [('periodicCell', 'velocity'), ('weakPeriodic', 'contact'), ('weakPeriodic', 'velocity'), ('walls', 'velocity')]
 
 
 def build(n, setup, coupling):
-    comp = shear_box.compact_periodic(n, seed=1, verbose=False)
+    comp = packing.compact_periodic(n, seed=1, verbose=False)
     gd = 1e-2 / (2e-3 * math.sqrt(2600 / 1e5))
     O.dt = 0.5 * utils.PWaveTimeStep()
     shear_box.build(setup, comp['ids'], comp, gd, normal_stress=1e5, coupling=coupling, vertical=coupling == 'velocity')

@@ -82,8 +82,9 @@ for n in (10, 30, 100, 300, 1000):
 
 print('# 3: share of a step of the default shear box (400 disks, identifier at iterPeriod=100, weak periodic every step, servo)')
 from dem import shear_box  # noqa: E402
+from dem import packing
 O.reset()
-comp = shear_box.compact_periodic(400, seed=1, verbose=False)
+comp = packing.compact_periodic(400, seed=1, verbose=False)
 from yade import utils  # noqa: E402
 O.dt = 0.5 * utils.PWaveTimeStep()
 drive = shear_box.build('weakPeriodic', comp['ids'], comp, 31.0, normal_stress=1e5, vertical=True)  # I = 1e-2

@@ -2,8 +2,11 @@
 
 By concern:
   scenes, boundary_scenes   small scenes for the engines and the boundary studies (packings, lattices, chains)
-  shear_box                 the shear box: compaction in YADE's periodic cell, driven layers, the three set-ups,
-                            the drive and its normal-stress servo, and the measurements in the layer's frame
+  packing                   packings: isotropic compaction in YADE's periodic cell, a packing of one's own from CSV,
+                            and the run control the drivers share
+  shear_box                 the shear box: driven layers, the three set-ups, the drive and its normal-stress servo,
+                            and the disks' state in the layer's frame
+  measure                   measurements without YADE: the material's frame, a band's solid fraction
   biaxial                   the 2D biaxial test with a membrane (BoundaryPressure) or rigid walls
   referee, vortices         analysis without YADE: the true boundary of a disk set; the vortex census
   sweep, cli, snapshots     running tables of runs (resumable), command-line overrides, snapshot files

@@ -40,6 +40,8 @@ from yade.wrapper import (Bo1_Sphere_Aabb, Bo1_Wall_Aabb, BoundaryIdentifier, Bo
 
 from dem import shear_box
 
+from dem import packing
+
 SETUPS = ('membrane', 'walls')
 
 
@@ -162,7 +164,7 @@ class Test:
 
 
 def build(setup, comp, inertial=1e-3, friction=0.5, damping=0.2, iter_period=20, tolerance_in_radii=0.3):
-    """The biaxial test on the packing of shear_box.compact_periodic (`comp`), left in the periodic cell.
+    """The biaxial test on the packing of packing.compact_periodic (`comp`), left in the periodic cell.
 
     setup: 'membrane' or 'walls'; inertial: I of the axial compression [-]; friction: disks' friction
     coefficient [-] (platens and side walls are frictionless); damping: NewtonIntegrator's local damping [-];

@@ -24,8 +24,9 @@ RADIUS = 1e-3
 
 def dense(n=400, poly=0.3, seed=1):
     from dem import shear_box
+    from dem import packing
     from yade import O
-    comp = shear_box.compact_periodic(n, radius=RADIUS, rel_fuzz=poly, seed=seed, verbose=False)
+    comp = packing.compact_periodic(n, radius=RADIUS, rel_fuzz=poly, seed=seed, verbose=False)
     pos = [O.cell.wrap(O.bodies[i].state.pos) for i in comp['ids']]
     r = np.array([O.bodies[i].shape.radius for i in comp['ids']])
     O.reset()

@@ -118,7 +118,8 @@ def test_the_layers_are_deep_enough_that_no_disk_slips_through():
     (shifted by the period) is in a seam contact: no pair across the seam is missed."""
     import numpy as np
     from dem import shear_box
-    comp = shear_box.compact_periodic(150, seed=4, verbose=False)
+    from dem import packing
+    comp = packing.compact_periodic(150, seed=4, verbose=False)
     O.dt = 0.5 * utils.PWaveTimeStep()
     d = shear_box.build('weakPeriodic', comp['ids'], comp, 200.0, normal_stress=1e5, coupling='contact')
     wp = shear_box.engine('weak')

@@ -11,6 +11,7 @@ from yade.wrapper import WeakPeriodicEngine, ForceResetter, NewtonIntegrator, Py
 from conftest import ROOT
 from dem.scenes import two_columns
 from dem import shear_box
+from dem import packing
 
 
 def read_csv(path):
@@ -91,7 +92,7 @@ def test_driven_layers_move_at_plus_minus_V_with_the_material(small_run):
 
 
 def test_layers_rewrap_modulo_twice_the_width_and_only_they_do():
-    comp = shear_box.compact_periodic(100, seed=2, verbose=False)
+    comp = packing.compact_periodic(100, seed=2, verbose=False)
     d = shear_box.build('walls', comp['ids'], comp, 10.0, normal_stress=None)
     w, xc = d.width, d.xc
     top, bottom = d.top[0], d.bottom[0]
@@ -200,7 +201,7 @@ def test_bad_parameters_raise_clear_errors(tmp_path):
 
 def test_identifier_splits_the_box_contour_by_the_driven_layers():
     """segmentMode='drivenLayers': the sides are the contour runs between the contacts with the two layers."""
-    comp = shear_box.compact_periodic(100, seed=2, verbose=False)
+    comp = packing.compact_periodic(100, seed=2, verbose=False)
     d = shear_box.build('weakPeriodic', comp['ids'], comp, 10.0, normal_stress=None)
     O.step()
     bi, wp = shear_box.engine('boundary'), shear_box.engine('weak')
@@ -289,12 +290,12 @@ def _write_packing(path, rows, header='x,y,r'):
 def test_a_box_runs_from_a_packing_of_ones_own(tmp_path):
     """packing=FILE.csv: the box starts from the file's disks; the period is the one at which its sides' images touch."""
     import numpy as np
-    comp = shear_box.compact_periodic(150, seed=6, verbose=False)
+    comp = packing.compact_periodic(150, seed=6, verbose=False)
     rows = [(O.cell.wrap(O.bodies[i].state.pos)[0] + 0.3, O.cell.wrap(O.bodies[i].state.pos)[1] - 0.2, O.bodies[i].shape.radius)
             for i in comp['ids']]
     pack = _write_packing(tmp_path / 'pack.csv', rows)
     x, y, r = (np.array(c) for c in zip(*rows))
-    period = shear_box.touching_period(x, y, r)
+    period = packing.touching_period(x, y, r)
     assert comp['width'] * 0.98 < period < comp['width'] * 1.05  # close to the cell it was cut from
     out = run_box(str(tmp_path / 'run'), 'packing=%s' % pack, 'strain=0.1', 'nParticles=400')
     params = json.load(open(os.path.join(out, 'params.json')))
@@ -319,7 +320,7 @@ def test_a_packing_that_cannot_be_used_fails_before_anything_runs(tmp_path):
         assert r.returncode != 0 and message in r.stdout + r.stderr, (name, r.stdout[-1500:] + r.stderr[-1500:])
         assert 'compacting' not in r.stdout and 'disks from' not in r.stdout, name
     with pytest.raises(ValueError, match='cannot be read'):
-        shear_box.read_packing(str(tmp_path / 'missing.csv'))
+        packing.read_packing(str(tmp_path / 'missing.csv'))
 
 
 def test_the_run_script_imports_without_running_and_checks_its_parameters(tmp_path):
