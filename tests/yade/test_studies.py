@@ -105,7 +105,7 @@ def test_a_run_done_with_other_parameters_is_run_again(tmp_path):
 def test_killed_sweep_resumes_without_repeats_or_lost_rows(tmp_path):
     table = write_table(str(tmp_path / 'jobs.table'), [('a', 1, 0, 0), ('b', 2, 4, 0), ('c', 3, 0, 0), ('d', 4, 0, 1)])
     out = str(tmp_path / 'out')
-    cmd = ['/usr/bin/python3.11', os.path.join(ROOT, 'studies', 'sweep.py'), table, JOB, '--out', out, '--jobs', '1']
+    cmd = ['/usr/bin/python3.11', os.path.join(ROOT, 'studies', 'dem', 'sweep.py'), table, JOB, '--out', out, '--jobs', '1']
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
     deadline = time.time() + 120
     while not os.path.exists(os.path.join(out, 'a', 'DONE')) and time.time() < deadline:
