@@ -5,6 +5,7 @@ Run under YADE (scripts/yade-ext). Units SI: lengths [m], stresses [Pa]. Stresse
 mean diameter (2 radius).
 """
 import math
+import os
 
 import numpy as np
 from yade import O, utils, pack
