@@ -137,9 +137,7 @@ def markdown(summary_csv):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:1] == ['--table']:  # the docs' table from a summary.csv (default: the committed one)
-        print(markdown(argv[1] if len(argv) > 1 else os.path.join(sweep.ROOT, 'studies', 'results', 'biaxial',
-                                                                   'summary.csv')), end='')
+    if sweep.table_option(argv, 'biaxial', markdown):  # the docs' table from a summary.csv
         return
     a = sweep.study_arguments(__doc__, os.path.join('out', 'biaxial'), argv)
     if a.quick:
@@ -164,7 +162,7 @@ def main(argv=None):
     runs.to_csv(os.path.join(a.out, 'runs-summary.csv'), index=False)
     summary = summarise(runs)
     with open(os.path.join(a.out, 'summary.csv'), 'w') as f:
-        run_seconds = sum((sweep._marker(os.path.join(a.out, name), 'DONE') or {}).get('seconds', 0) for name in res)
+        run_seconds = sweep.run_seconds(a.out, res)
         f.write('# biaxial study: N = %d, seeds %s, axial strain %g; the runs took %.0f s in all (sum over runs, one '
                 'thread each); this invocation %.0f s\n' % (n, ','.join(map(str, seeds)), strain, run_seconds, time.time() - t0))
         summary.to_csv(f, index=False)

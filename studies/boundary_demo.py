@@ -8,7 +8,6 @@ YADE version, git commit).
 """
 import json
 import os
-import subprocess
 import sys
 import time
 
@@ -16,6 +15,7 @@ from yade import O
 from yade.utils import readParamsFromTable
 import yade.config
 
+from dem import cli
 from dem import scenes
 from dem import snapshots
 
@@ -43,15 +43,8 @@ for method in ('mostRight', 'smallestDeviation'):
 snapshots.write(out, ids, identifiers, seconds)
 
 
-def git_commit():
-    try:
-        return subprocess.run(['git', 'rev-parse', 'HEAD'], capture_output=True, text=True,
-                              cwd=os.path.dirname(os.path.abspath(scenes.__file__))).stdout.strip()
-    except OSError:
-        return ''
-
 
 with open(os.path.join(out, 'params.json'), 'w') as f:
     json.dump(dict(nParticles=nParticles, seed=seed, polydispersity=polydispersity,
                    toleranceInRadii=toleranceInRadii, neighbourTolerance_m=tol,
-                   yadeVersion=yade.config.version, commit=git_commit()), f, indent=1)
+                   yadeVersion=yade.config.version, commit=cli.git_commit()), f, indent=1)

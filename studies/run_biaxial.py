@@ -23,7 +23,6 @@ Writes (tidy CSV, pandas reads them):
 """
 import json
 import os
-import subprocess
 import sys
 import time
 import types
@@ -41,13 +40,6 @@ DEFAULTS = dict(setup='membrane', nParticles=1000, seed=1, polydispersity=0.3, p
                 strain=0.2, inertial=1e-3, friction=0.5, damping=0.2, iterPeriod=20, toleranceInRadii=0.3,
                 records=100, snapshots='0.05,0.1,0.2')
 
-
-def git_commit():
-    try:
-        return subprocess.run(['git', 'rev-parse', 'HEAD'], capture_output=True, text=True,
-                              cwd=os.path.dirname(os.path.abspath(biaxial.__file__))).stdout.strip()
-    except OSError:
-        return ''
 
 
 def main(argv):
@@ -95,7 +87,7 @@ def main(argv):
                        compaction={k: v for k, v in comp.items() if k != 'ids'},
                        wallSeconds=time.time() - t0, cpuSeconds=time.process_time() - c0,
                        membraneEntries=test.membrane.nLoaded if test.membrane else 0,
-                       yadeVersion=yade.config.version, commit=git_commit()), f, indent=1)
+                       yadeVersion=yade.config.version, commit=cli.git_commit()), f, indent=1)
     print('biaxial [%s]: done in %.0f s; results in %s' % (P.setup, time.time() - t0, out), flush=True)
 
 

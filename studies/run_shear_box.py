@@ -63,7 +63,6 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -88,13 +87,6 @@ def write_csv(path, rows, header, keys=None):
             f.write(','.join(('%.9g' % r[k]) if isinstance(r[k], float) else str(r[k]) for k in keys) + '\n')
 
 
-
-def git_commit():
-    try:
-        return subprocess.run(['git', 'rev-parse', 'HEAD'], capture_output=True, text=True,
-                              cwd=os.path.dirname(os.path.abspath(shear_box.__file__))).stdout.strip()
-    except OSError:
-        return ''
 
 
 
@@ -300,7 +292,7 @@ def main(argv):
                        compaction={k: v for k, v in comp.items() if k != 'ids'},
                        wallSeconds=wall, cpuSeconds=cpu, cpuSecondsPerStrain=cpu / max(strain_done, 1e-12), failure=failure,
                        strainReached=strain_done, yadeVersion=yade.config.version,
-                       commit=git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
+                       commit=cli.git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
     if failure:
         print('shear-box [%s]: FAILED at strain %.4g (%s); what was recorded is in %s' % (P.setup, strain_done, failure, out), flush=True)
         raise RuntimeError(failure)

@@ -141,9 +141,7 @@ def markdown(summary_csv, dgamma=FIG_DGAMMA):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:1] == ['--table']:  # the docs' table from a summary.csv (default: the committed one)
-        print(markdown(argv[1] if len(argv) > 1 else os.path.join(sweep.ROOT, 'studies', 'results', 'vortex-study',
-                                                                   'summary.csv')), end='')
+    if sweep.table_option(argv, 'vortex-study', markdown):  # the docs' table from a summary.csv
         return 0
     no_run = '--no-run' in argv  # analyse the runs already done (others are listed as not run)
     if no_run:
@@ -185,7 +183,7 @@ def main(argv=None):
     corr.to_csv(os.path.join(a.out, 'correlation.csv'), index=False)
     summary = summarise(census, corr, areas, dmean)
     with open(os.path.join(a.out, 'summary.csv'), 'w') as f:
-        run_seconds = sum((sweep._marker(os.path.join(a.out, name), 'DONE') or {}).get('seconds', 0) for name in res)
+        run_seconds = sweep.run_seconds(a.out, res)
         f.write('# vortex study: N = %d, inertial numbers %s, fields from strain %g to %g, mean diameter %.6g m; the runs '
                 'took %.0f s in all (one thread each); this invocation %.0f s%s\n'
                 % (n, ','.join('%g' % i for i in inertials), field_from, strain, dmean, run_seconds, time.time() - t0,

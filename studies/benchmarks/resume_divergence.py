@@ -51,28 +51,28 @@ def positions():
     return [tuple(b.state.pos) for b in O.bodies]
 
 
+def blocks():
+    """Positions after each block of BLOCKS steps from now."""
+    out, done = [], 0
+    for n in BLOCKS:
+        O.run(n - done, True)
+        done = n
+        out.append(positions())
+    return out
+
+
 def trajectory(with_engines, path):
     """Positions after each block of the uninterrupted run; the scene saved at step 2000 goes to `path`."""
     scene(with_engines)
     O.run(2000, True)
     O.save(path)
-    out, done = [], 0
-    for n in BLOCKS:
-        O.run(n - done, True)
-        done = n
-        out.append(positions())
-    return out
+    return blocks()
 
 
 def resumed(path):
     O.reset()
     O.load(path)
-    out, done = [], 0
-    for n in BLOCKS:
-        O.run(n - done, True)
-        done = n
-        out.append(positions())
-    return out
+    return blocks()
 
 
 def main():

@@ -1,5 +1,7 @@
 """Command-line overrides for the study scripts: `script.py OUT_DIR KEY=VALUE ...` after readParamsFromTable."""
 import ast
+import os
+import subprocess
 
 
 def apply_overrides(table, args):
@@ -42,3 +44,13 @@ def output_folder(argv, default, tags):
         out = os.path.join('out', default)
     os.makedirs(out, exist_ok=True)
     return out
+
+
+def git_commit():
+    """The repository's HEAD commit ('' outside a git checkout). Located from this file: under YADE a script's
+    __file__ names YADE's launcher, not the script."""
+    try:
+        return subprocess.run(['git', 'rev-parse', 'HEAD'], capture_output=True, text=True,
+                              cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
+    except OSError:
+        return ''

@@ -246,6 +246,20 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
     return results
 
 
+def run_seconds(out, names):
+    """Wall time of the finished runs `names` in DIR `out`, summed from their DONE markers [s] (one thread each)."""
+    return sum((_marker(os.path.join(out, name), 'DONE') or {}).get('seconds', 0) for name in names)
+
+
+def table_option(argv, study, markdown):
+    """A study's `--table [SUMMARY_CSV]`: print markdown(SUMMARY_CSV), by default of the committed
+    studies/results/<study>/summary.csv, and return True; False when argv does not ask for it."""
+    if argv[:1] != ['--table']:
+        return False
+    print(markdown(argv[1] if len(argv) > 1 else os.path.join(ROOT, 'studies', 'results', study, 'summary.csv')), end='')
+    return True
+
+
 def study_arguments(doc, default_out, argv=None):
     """The command line every study driver shares: --quick, --out, --jobs, --backend (local or dask)."""
     ap = argparse.ArgumentParser(description=doc.split('\n')[0])

@@ -53,13 +53,9 @@ bool BoundaryIdentifier::isActivated()
 	return PeriodicEngine::isActivated();
 }
 
-double BoundaryIdentifier::effectiveTolerance() const
+double BoundaryIdentifier::effectiveTolerance(double meanRadius) const
 {
-	if (std::isnan(relativeTolerance)) return double(neighbourTolerance);
-	double sum = 0;
-	for (double r : disks.r)
-		sum += r;
-	return disks.size() ? double(relativeTolerance) * sum / double(disks.size()) : 0.;
+	return std::isnan(relativeTolerance) ? double(neighbourTolerance) : double(relativeTolerance) * meanRadius;
 }
 
 void BoundaryIdentifier::clearGeometry()
@@ -143,12 +139,12 @@ void BoundaryIdentifier::identify()
 	opt.method             = bnd::parseMethod(method);
 	opt.useFallback        = !fallback.empty();
 	opt.fallback           = opt.useFallback ? bnd::parseMethod(fallback) : opt.method;
-	opt.neighbourTolerance = effectiveTolerance();
-	opt.maxNeighbourPairs  = size_t(maxPairsPerSphere) * std::max<size_t>(disks.size(), 1);
 	double meanR = 0;
 	for (double r : disks.r)
 		meanR += r;
-	meanR = disks.size() ? meanR / double(disks.size()) : 0.;
+	meanR                  = disks.size() ? meanR / double(disks.size()) : 0.;
+	opt.neighbourTolerance = effectiveTolerance(meanR);
+	opt.maxNeighbourPairs  = size_t(maxPairsPerSphere) * std::max<size_t>(disks.size(), 1);
 	// a tolerance in radii given as metres passes every check of the walk and returns the convex hull as ok
 	if (std::isfinite(meanR) && meanR > 0 && opt.neighbourTolerance > 10 * meanR)
 		throw std::invalid_argument(

@@ -15,7 +15,7 @@ class BoundaryIdentifier : public PeriodicEngine {
 	void                      gather();
 	void                      updateGeometry(const std::vector<std::int32_t>& contour, const std::vector<std::int8_t>& code);
 	void                      clearGeometry();
-	double                    effectiveTolerance() const; // [m], from neighbourTolerance or relativeTolerance
+	double                    effectiveTolerance(double meanRadius) const; // [m], from neighbourTolerance or relativeTolerance
 
 public:
 	void                action() override { identify(); }

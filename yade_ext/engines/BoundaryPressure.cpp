@@ -45,7 +45,7 @@ void BoundaryPressure::action()
 		checkSettings();
 		parseSegments();
 	}
-	requireBeforeNewton(scene, this, "BoundaryPressure");
+	engineOrder.require(scene, this, "BoundaryPressure");
 	const std::vector<int>& ids  = identifier->boundary;
 	const std::vector<int>& code = identifier->segmentOf;
 	totalForce                   = Vector3r::Zero();

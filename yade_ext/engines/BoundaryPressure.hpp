@@ -5,6 +5,7 @@
 #include <core/Scene.hpp>
 
 #include "BoundaryIdentifier.hpp"
+#include "EngineOrder.hpp"
 
 namespace yade {
 
@@ -13,6 +14,7 @@ class BoundaryPressure : public GlobalEngine {
 	std::vector<char>   loaded;       // per segment code + 1 (none, left, bottom, right, top): loaded?
 	std::vector<std::string> checkedSegments; // the segments value `loaded` was built from
 	std::vector<int>    liveIds, liveCodes;   // contour entries whose bodies exist (buffer)
+	EngineOrderCheck    engineOrder;
 	void                parseSegments();
 
 public:

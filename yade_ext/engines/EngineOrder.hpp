@@ -6,26 +6,45 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace yade {
 
 // Throws std::runtime_error when `self` is in scene->engines after a NewtonIntegrator: the forces it adds
 // would be reset at the start of the next step before any integrator used them. An engine run outside
-// O.engines (called by hand) is not checked.
-inline void requireBeforeNewton(const Scene* scene, const Engine* self, const std::string& name)
-{
-	if (!scene) return;
-	bool newtonSeen = false;
-	for (const auto& e : scene->engines) {
-		if (e.get() == self) {
-			if (newtonSeen)
-				throw std::runtime_error(
-				        name + " is after NewtonIntegrator in O.engines: the forces it adds would be reset before they move anything. "
-				               "Place it after InteractionLoop and before NewtonIntegrator");
-			return;
-		}
-		if (e && e->getClassName() == "NewtonIntegrator") newtonSeen = true;
+// O.engines (called by hand) is not checked. The engines' class names are compared only when the engine
+// list has changed since the last check (another engine at some place), so that a step costs a few pointer
+// comparisons and no string work or allocation.
+class EngineOrderCheck {
+	std::vector<const Engine*> seen;
+
+	bool unchanged(const Scene* scene) const
+	{
+		if (scene->engines.size() != seen.size()) return false;
+		for (size_t k = 0; k < seen.size(); ++k)
+			if (scene->engines[k].get() != seen[k]) return false;
+		return true;
 	}
-}
+
+public:
+	void require(const Scene* scene, const Engine* self, const char* name)
+	{
+		if (!scene || unchanged(scene)) return;
+		bool newtonSeen = false;
+		for (const auto& e : scene->engines) {
+			if (e.get() == self) {
+				if (newtonSeen)
+					throw std::runtime_error(
+					        std::string(name) + " is after NewtonIntegrator in O.engines: the forces it adds would be reset before "
+					        "they move anything. Place it after InteractionLoop and before NewtonIntegrator");
+				break;
+			}
+			if (e && e->getClassName() == "NewtonIntegrator") newtonSeen = true;
+		}
+		seen.clear();
+		for (const auto& e : scene->engines)
+			seen.push_back(e.get());
+	}
+};
 
 } // namespace yade

@@ -303,7 +303,7 @@ namespace {
 void WeakPeriodicEngine::action()
 {
 	checkSettings();
-	requireBeforeNewton(scene, this, "WeakPeriodicEngine");
+	engineOrder.require(scene, this, "WeakPeriodicEngine");
 	// With an identifier, a re-identification may leave a side with fewer than 2 particles for a while
 	// (a deforming assembly): the sides of the last step are kept then, and counted in nKeptSides.
 	bool keep = false;

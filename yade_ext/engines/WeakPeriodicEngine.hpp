@@ -7,6 +7,7 @@
 #include "../core/seam_contact.hpp"
 #include "../core/weak_periodic.hpp"
 #include "BoundaryIdentifier.hpp"
+#include "EngineOrder.hpp"
 
 namespace yade {
 
@@ -19,6 +20,7 @@ class WeakPeriodicEngine : public GlobalEngine {
 	std::vector<double> xL, xR; // x positions gathered with the rest
 	void                fillX(const std::vector<double>& xs, wpbc::Side& side, double offset);
 	bool                warnedUnstable = false;
+	EngineOrderCheck    engineOrder;
 	void gatherSide(const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, std::vector<double>& xs, bool checkShapes);
 	// contact coupling across the seam
 	wpbc::SeamContacts          seam;
