@@ -78,6 +78,7 @@ from dem import packing
 from dem import measure
 from dem import snapshots
 from dem import vortices
+from dem import health
 def write_csv(path, rows, header, keys=None):
     with open(path, 'w') as f:
         f.write(header)
@@ -97,6 +98,7 @@ def main(argv):
     readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, polydispersity=0.3, young=1e8, density=2600.0, strain=1.0, inertial=1e-2, pressure=1e5,
                         normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
                         iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
+                        recutOverhang=0.25,
                         noTableOk=True)
     import yade.params.table as P  # noqa: E402
     cli.apply_overrides(P, argv[2:])
@@ -107,6 +109,8 @@ def main(argv):
     for _name in ('strain', 'inertial', 'records', 'nParticles', 'pressure', 'young', 'density', 'layerDepthInRadii'):
         if not getattr(P, _name) > 0:
             raise ValueError('%s must be > 0, got %r' % (_name, getattr(P, _name)))
+    if not (P.recutOverhang == 0 or 0 < P.recutOverhang <= 0.4):
+        raise ValueError('recutOverhang must be 0 (never re-cut) or in (0, 0.4] periods, got %r' % P.recutOverhang)
     for _name, _lo, _hi in (('servoGain', 0, 1), ('polydispersity', 0, 0.99), ('friction', 0, 10), ('damping', 0, 0.99),
                             ('toleranceInRadii', 0, 10), ('stiffness', 0, 0.25), ('positionStiffness', 0, 0.25)):
         if not _lo <= getattr(P, _name) <= _hi or (_name == 'servoGain' and P.servoGain == 0):
@@ -151,7 +155,12 @@ def main(argv):
                         tolerance=P.toleranceInRadii * rmean, iter_period=P.iterPeriod, method=P.method,
                         fallback='' if P.fallback in ('', 'none') else P.fallback, stiffness=P.stiffness,
                         position_stiffness=P.positionStiffness, damping=P.damping, vertical=bool(P.vertical),
-                        coupling=P.coupling)
+                        coupling=P.coupling, recut_overhang=P.recutOverhang or None)
+    # consolidation: the same normal stress with no shear first, at the rate scale of I = 1e-2 at the least
+    t_cons = time.time()
+    cons = shear_box.consolidate(P.pressure, max(gamma_dot, 1e-2 / (dmean * math.sqrt(density / P.pressure))))
+    print('shear-box [%s]: consolidated at %.4g Pa in %d steps (%.0f s): solid fraction %.4f, height %.4g m'
+          % (P.setup, cons['normalStress'], cons['steps'], time.time() - t_cons, cons['solidFraction'], cons['height']), flush=True)
     velocity = d.velocity
     weak = P.setup == 'weakPeriodic'
     bi = shear_box.engine('boundary') if weak else None
@@ -163,6 +172,8 @@ def main(argv):
     side_counts = {'left': [0] * 10, 'right': [0] * 10}
     NBINS = 10
     NAN = float('nan')
+    monitor = health.RunHealth(len(d.free), pressure=P.pressure if P.normalControl == 'servo' else None)
+    seen_failures = [0]
 
 
     def record():
@@ -183,8 +194,14 @@ def main(argv):
                    stressRatio=tau / sigma if sigma else NAN, height=height, dilatancy=height / d.height0 - 1, width=width,
                    solidFraction=phi, meanSpin=float(spins.mean()), rmsSpin=float(np.sqrt((spins ** 2).mean())),
                    kineticEnergy=float(0.5 * np.sum(m * (vx ** 2 + vy ** 2))), nDisks=len(d.free), nLost=lost,
-                   layerWraps=d.wraps)
+                   layerWraps=d.wraps, nRecuts=len(d.recuts))
         if weak:
+            log = bi.failureLog
+            for e in log[seen_failures[0]:]:  # identifications whose primary failed, in order
+                monitor.identification(e['iter'], e['status'], P.iterPeriod)
+            if log and log[-1]['iter'] < O.iter - P.iterPeriod:
+                monitor.identification(O.iter, 'ok', P.iterPeriod)  # identifications since then were clean
+            seen_failures[0] = len(log)
             counts = bi.failureCounts
             v_left = float(np.mean([O.bodies[i].state.vel[0] for i in bi.left])) if len(bi.left) else NAN
             v_right = float(np.mean([O.bodies[i].state.vel[0] for i in bi.right])) if len(bi.right) else NAN
@@ -217,18 +234,22 @@ def main(argv):
         if not (np.isfinite(x).all() and np.isfinite(vx).all() and 0 < width < 2 * d.width and 0 < height < 2 * d.height0):
             raise RuntimeError('shear-box: the scene blew up at strain %.4g (non-finite positions or velocities, or the '
                                'width %g m / height %g m left (0, 2 x initial))' % (gamma, width, height))
-        found, _ = vortices.detect(x[inside], y[inside], vx[inside], vy[inside],
-                                   (xc - width / 2, xc + width / 2, 0, height), 2 * dmean)
+        try:  # too few disks inside means no vortex: the count never stops a run
+            found, _ = vortices.detect(x[inside], y[inside], vx[inside], vy[inside],
+                                       (xc - width / 2, xc + width / 2, 0, height), 2 * dmean)
+        except ValueError:
+            found = []
         for k, v in enumerate(found):
             vortex_rows.append(dict(iter=O.iter, strain=gamma, vortex=k, x=v['x'], y=v['y'], diameter=v['diameter'],
                                     diameterOverD=v['diameter'] / dmean, cells=v['cells'], sign=v['sign']))
         row.update(nVortices=len(found), vortexDiameter=float(np.mean([v['diameter'] for v in found]) / dmean) if found else NAN)
         series.append(row)
+        monitor.check(row)
         if P.fieldFrom >= 0 and gamma >= P.fieldFrom:
             frame = len(series) - 1
             for k, i in enumerate(d.free):
                 p_ = O.bodies[i].state.pos
-                field_rows.append(dict(frame=frame, strain=gamma, id=i, x=float(p_[0]), y=float(p_[1]), xm=float(x[k]),
+                field_rows.append(dict(frame=frame, strain=gamma, id=i, x=float(p_[0]) - d.shifted.get(i, 0.0), y=float(p_[1]), xm=float(x[k]),
                                        ym=float(y[k]), vx=float(vx[k]), vy=float(vy[k])))
         k = np.clip((y / height * NBINS).astype(int), -1, NBINS)
         for b in range(NBINS):
@@ -257,7 +278,8 @@ def main(argv):
     try:
         O.run(total_steps, True)
     except RuntimeError as e:  # the set-up broke down: what was recorded up to then is written, then the run fails
-        failure = str(e)
+        failure = str(e).strip().splitlines()[-1] if str(e).strip() else type(e).__name__
+        monitor.status = 'failed'
     wall, cpu = time.time() - t_shear, time.process_time() - cpu0
     if not failure and series[-1]['iter'] != O.iter:
         record()  # the last frame is at the final strain
@@ -273,7 +295,7 @@ def main(argv):
     write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head,
               keys=['iter', 'strain', 'vortex', 'x', 'y', 'diameter', 'diameterOverD', 'cells', 'sign'])
     write_csv(os.path.join(out, 'events.csv'), d.events(), head,
-              keys=['iter', 'strain', 'primaryStatus', 'status', 'usedMethod', 'action', 'keptPrevious'])
+              keys=['iter', 'strain', 'event', 'primaryStatus', 'status', 'usedMethod', 'action', 'keptPrevious', 'nMoved', 'movedIds'])
     if P.fieldFrom >= 0:
         write_csv(os.path.join(out, 'fields.csv'), field_rows, head, keys=['frame', 'strain', 'id', 'x', 'y', 'xm', 'ym', 'vx', 'vy'])
     roles = {'drivenTop': list(d.top), 'drivenBottom': list(d.bottom)}  # with the layers' images
@@ -291,14 +313,30 @@ def main(argv):
                        thickness=comp['thickness'], height0=d.height0, width0=d.width,
                        compaction={k: v for k, v in comp.items() if k != 'ids'},
                        wallSeconds=wall, cpuSeconds=cpu, cpuSecondsPerStrain=cpu / max(strain_done, 1e-12), failure=failure,
-                       strainReached=strain_done, yadeVersion=yade.config.version,
+                       strainReached=strain_done, yadeVersion=yade.config.version, consolidation=cons,
+                       nRecuts=len(d.recuts), **monitor.summary(),
                        commit=cli.git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
     if failure:
-        print('shear-box [%s]: FAILED at strain %.4g (%s); what was recorded is in %s' % (P.setup, strain_done, failure, out), flush=True)
-        raise RuntimeError(failure)
-    print('shear-box [%s]: done in %.0f s (shear %.0f s); results in %s' % (P.setup, time.time() - t_start, wall, out), flush=True)
+        print('shear-box [%s]: FAILED at strain %.4g: %s; what was recorded is in %s' % (P.setup, strain_done, failure, out), flush=True)
+        return 1
+    print('shear-box [%s]: %s in %.0f s (shear %.0f s); results in %s' % (P.setup, 'done' if monitor.status == 'ok' else
+          'DEGRADED (%s)' % monitor.summary()['statusReason'], time.time() - t_start, wall, out), flush=True)
+    return 0
+
+
+def run(argv):
+    """main(argv) as a command: a user's mistake (ValueError: a bad parameter or packing) is one line on stderr and
+    exit code 2; a run that stopped or broke down exits 1; else 0."""
+    try:
+        return main(argv)
+    except ValueError as e:
+        print('shear-box: error: %s' % str(e).strip().splitlines()[0], file=sys.stderr, flush=True)
+        return 2
 
 
 
 if __name__ == '__main__':
-    main(sys.argv)
+    code = run(sys.argv)
+    if code:
+        sys.stdout.flush(), sys.stderr.flush()
+        os._exit(code)  # under YADE a SystemExit is caught by the launcher

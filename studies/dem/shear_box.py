@@ -38,6 +38,7 @@ from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
 
 from dem.measure import band_solid_fraction, material_frame  # noqa: F401  (the box's measurements)
 from dem.packing import FREE_DOFS, run_to_stop, stop_after_this_step  # noqa: F401  (run control)
+from dem import recut
 
 DRIVEN_DOFS = 'xyzXYZ'  # driven disks: velocity imposed, no rotation (a rough, rigid boundary layer)
 SETUPS = ('weakPeriodic', 'periodicCell', 'walls')
@@ -88,6 +89,29 @@ class Drive:
         self.__dict__.update(kw)
         self.wraps = 0
         self.vy = 0.0
+        self.shearing = True  # False while consolidating: the layers move only vertically
+        self.shifted = {}     # free disk id -> its total re-cut displacement along x [m]
+        self.recuts = []      # one dict per re-cut (iter, strain, the disks moved)
+        self.partner = {}     # driven-layer disk id -> the layer disk one period away
+
+    def recut(self):
+        """A PyRunner's command, before ForceResetter (label 'recut'): when the left or right side has a disk
+        more than recutOverhang [m] beyond the vertical lines xc +- period/2, re-cut the box (dem.recut)."""
+        bi, wp = engine('boundary'), self.weakEngine
+        P = wp.period
+        if not P > 0 or not len(bi.left) or not len(bi.right):
+            return
+        lo = min(O.bodies[i].state.pos[0] for i in bi.left)
+        hi = max(O.bodies[i].state.pos[0] for i in bi.right)
+        if hi - self.xc <= 0.5 * P + self.recutOverhang and self.xc - lo <= 0.5 * P + self.recutOverhang:
+            return
+        x = np.array([O.bodies[i].state.pos[0] for i in self.free])
+        s = recut.shifts(x, self.xc, P, self.recutOverhang)
+        if not s.any():  # the side lines overhang, no disk does (cannot happen: sides are free disks)
+            return
+        done = recut.apply(self, wp, bi, s, collider=engine('collider'))
+        done.update(iter=O.iter, strain=self.strain())
+        self.recuts.append(done)
 
     def strain(self):
         return self.shearRate * (O.time - self.time0)
@@ -101,10 +125,15 @@ class Drive:
         out = []
         for e in engine('boundary').failureLog:
             action = 'fallback' if e['status'] == 'ok' else 'keptPrevious' if e['keptPrevious'] else 'keptSides'
-            out.append(dict(iter=e['iter'], strain=self.shearRate * O.dt * (e['iter'] - self.iter0),
+            out.append(dict(iter=e['iter'], strain=self.shearRate * O.dt * (e['iter'] - self.iter0), event='identification',
                             primaryStatus=e['primaryStatus'], status=e['status'], usedMethod=e['usedMethod'],
-                            action=action, keptPrevious=e['keptPrevious']))
-        return out
+                            action=action, keptPrevious=e['keptPrevious'], nMoved=0, movedIds=''))
+        for r in self.recuts:
+            out.append(dict(iter=r['iter'], strain=r['strain'], event='recut', primaryStatus='', status='ok', usedMethod='',
+                            action='recut: %d to the left; %d to the right; %d seam pairs to direct contacts; %d direct contacts to seam pairs'
+                                   % (r['toLeft'], r['toRight'], r['seamToDirect'], r['directToSeam']),
+                            keptPrevious=0, nMoved=len(r['moved']), movedIds=' '.join(map(str, r['moved']))))
+        return sorted(out, key=lambda e: e['iter'])
 
     def layer_lines(self):
         """Mean y of the top and bottom driven layers [m] (cell: 0 and the cell height)."""
@@ -169,12 +198,13 @@ class Drive:
             rate = self.gain() * self.shearRate * (sigma / self.normalStress - 1)
             rate = max(-0.5 * self.shearRate, min(0.5 * self.shearRate, rate))  # |dh/dt| <= shearRate * h / 2
             self.vy = rate * h
+        vx = self.velocity if self.shearing else 0.0
         if self.setup == 'periodicCell':
-            O.cell.velGrad = utils.Matrix3(0, self.shearRate, 0, 0, self.vy / O.cell.hSize[1, 1], 0, 0, 0, 0)
+            O.cell.velGrad = utils.Matrix3(0, self.shearRate if self.shearing else 0, 0, 0, self.vy / O.cell.hSize[1, 1], 0, 0, 0, 0)
             return
         top = self.topEngine
-        top.translationAxis = utils.Vector3(self.velocity, self.vy, 0)  # normalised by the engine
-        top.velocity = math.hypot(self.velocity, self.vy)
+        top.translationAxis = utils.Vector3(vx, self.vy, 0) if vx or self.vy else utils.Vector3(1, 0, 0)  # normalised by the engine
+        top.velocity = math.hypot(vx, self.vy)
 
     def wrap(self):
         """Every 50 steps: re-wrap the layers' disks that left [xc - width, xc + width) by 2 * width. The
@@ -199,9 +229,10 @@ def engine(label):
     raise KeyError(label)
 
 
-def _make_layer(ids, width, vx, mask):
+def _make_layer(ids, width, vx, mask, partner):
     """Driven layer from the disks `ids` (x in [0, width)) plus an image of each, shifted by +-width so
-    that the layer covers [-width/2, 3 width/2), all with groupMask `mask`. Returns all ids."""
+    that the layer covers [-width/2, 3 width/2), all with groupMask `mask`. Returns all ids; `partner`
+    (a dict) gets each disk's image and each image's disk."""
     out = []
     for i in ids:
         b = O.bodies[i]
@@ -213,12 +244,13 @@ def _make_layer(ids, width, vx, mask):
             body.state.vel = (vx, 0, 0)
             body.state.angVel = (0, 0, 0)
         out += [i, O.bodies.append(image)]
+        partner[i], partner[out[-1]] = out[-1], i
     return out
 
 
 def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, servo_gain=0.5, servo_period=0,
           tolerance=None, iter_period=100, method='mostRight', fallback='smallestDeviation', stiffness=0.05,
-          position_stiffness=0.001, damping=0.0, vertical=False, coupling='velocity'):
+          position_stiffness=0.001, damping=0.0, vertical=False, coupling='velocity', recut_overhang=0.25):
     """Engines and driven layers of one set-up on the compacted packing `ids` (compact_periodic's result
     `comp`; the scene must still be periodic). shear_rate [1/s] > 0; layer_depth [m] (default 1.5 mean
     diameters) of the driven layers (boxes only); normal_stress [Pa] or None (vertical motion fixed);
@@ -227,7 +259,11 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     [steps] between servo updates, 0: the longest (at most 20) that still allows a gain of about 2 (O.dt must
     be set); tolerance [m]: BoundaryIdentifier.neighbourTolerance (weakPeriodic);
     stiffness, position_stiffness, vertical, coupling: WeakPeriodicEngine's (with coupling 'contact' the period
-    is the cell width and the position term is off); damping: NewtonIntegrator's. Returns the Drive."""
+    is the cell width and the position term is off); damping: NewtonIntegrator's;
+    recut_overhang [periods] (weakPeriodic with contacts): the box is re-cut (dem.recut) when a side overhangs
+    the vertical lines xc +- period/2 by more than this fraction of the period (checked every 1 % of shear
+    strain), and its driven layers are re-wrapped around xc like the walls' box; None: never re-cut (the
+    pure box, whose seam tilts with the layer). Returns the Drive."""
     global drive
     if setup not in SETUPS:
         raise ValueError('setup must be one of %s, got %r' % (', '.join(SETUPS), setup))
@@ -235,6 +271,11 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
         raise ValueError('shear_rate must be > 0, got %r' % shear_rate)
     if coupling not in COUPLINGS:
         raise ValueError('coupling must be one of %s, got %r' % (', '.join(COUPLINGS), coupling))
+    if recut_overhang is not None and not (0 < recut_overhang <= 0.4):
+        raise ValueError('recut_overhang is a fraction of the period in (0, 0.4] (the driven layers reach half a period '
+                         'beyond the seam) or None, got %r' % recut_overhang)
+    if recut_overhang is not None and (setup != 'weakPeriodic' or coupling == 'velocity'):
+        recut_overhang = None  # only the contact coupling's box is one period of a periodic material
     if normal_stress is not None and not normal_stress > 0:
         raise ValueError('normal_stress must be > 0 or None, got %r' % normal_stress)
     if not O.periodic:
@@ -278,9 +319,12 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     yt = sum(O.bodies[i].state.pos[1] for i in top) / len(top)
     yb = sum(O.bodies[i].state.pos[1] for i in bottom) / len(bottom)
     velocity = 0.5 * shear_rate * (yt - yb)
-    top, bottom = _make_layer(top, width, velocity, TOP_MASK), _make_layer(bottom, width, -velocity, BOTTOM_MASK)
-    drive = Drive(free=free, top=top, bottom=bottom, velocity=velocity, height0=yt - yb, **common)
-    engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()]), loop]
+    partner = {}
+    top, bottom = _make_layer(top, width, velocity, TOP_MASK, partner), _make_layer(bottom, width, -velocity, BOTTOM_MASK, partner)
+    drive = Drive(free=free, top=top, bottom=bottom, velocity=velocity, height0=yt - yb,
+                  recutOverhang=None if recut_overhang is None else recut_overhang * width, **common)
+    drive.partner = partner
+    engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], label='collider'), loop]
     if setup == 'walls':
         xl = min(O.bodies[i].state.pos[0] - O.bodies[i].shape.radius for i in free)
         xr = max(O.bodies[i].state.pos[0] + O.bodies[i].shape.radius for i in free)
@@ -301,9 +345,12 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
         engines += [bi, wp]
     layers = [TranslationEngine(ids=top, velocity=velocity, translationAxis=(1, 0, 0), label='topLayer'),
               TranslationEngine(ids=bottom, velocity=velocity, translationAxis=(-1, 0, 0), label='bottomLayer')]
-    if setup == 'walls':
+    if setup == 'walls' or drive.recutOverhang is not None:
         layers.append(PyRunner(command='shear_box.drive.wrap()', iterPeriod=50, label='wrap'))
-    O.engines = engines + [runner] + layers + [newton]
+    first = []
+    if drive.recutOverhang is not None:  # between steps: moved disks and handed-over contacts enter the next step whole
+        first = [PyRunner(command='shear_box.drive.recut()', iterPeriod=max(1, int(0.01 / (shear_rate * O.dt))), label='recut')]
+    O.engines = first + engines + [runner] + layers + [newton]
     drive.topEngine = layers[0]
     drive.weakEngine = wp if setup == 'weakPeriodic' else None
     drive.time0, drive.iter0 = O.time, O.iter
@@ -339,3 +386,67 @@ def free_state():
     if d.setup == 'weakPeriodic':
         x = material_frame(x, y, 2 * r.mean(), d.xc)
     return x, y, r, vx, vy, m
+
+
+def free_kinetic_energy():
+    """Kinetic energy of the free disks [J] (translation, box frame; in the cell, of the velocity YADE holds)."""
+    return sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in drive.free)
+
+
+def solid_fraction():
+    """Solid fraction of the central half of the height, over the layer's current width [-] (as series.csv)."""
+    x, y, r, vx, vy, m = free_state()
+    yb, yt = drive.layer_lines()
+    h = yt - yb
+    return band_solid_fraction(y, r, h / 4, 3 * h / 4, drive.current_width())
+
+
+def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, max_strain=2.0, checks=5, chunk=200,
+                verbose=True):
+    """Brings the built set-up (the module's `drive`) to the normal stress `pressure` [Pa] with no shear: the
+    layers move only vertically, the top servoed (Drive.step) with the rate scale `rate` [1/s] (the servo's
+    speed is capped at rate * height / 2), NewtonIntegrator's damping set to `damping` meanwhile. Settled when,
+    at `checks` checks in a row `chunk` steps apart, the normal stress is within `tolerance` of `pressure` and
+    the free disks' kinetic energy is below `energy_ratio` * pressure * area * thickness (area: width x height).
+    Then the shear starts from here: Drive.time0, iter0 and height0 are reset. RuntimeError, saying so, if that
+    is not reached within max_strain / (rate * dt) steps (the servo could change the height by max_strain / 2).
+    Returns dict(steps, normalStress, kineticEnergyRatio, solidFraction, height)."""
+    d = drive
+    if not (pressure > 0 and rate > 0 and 0 < tolerance < 1 and energy_ratio > 0):
+        raise ValueError('consolidate: pressure, rate, energy_ratio > 0 and 0 < tolerance < 1 needed')
+    newton = engine('newton')
+    saved = dict(normalStress=d.normalStress, shearRate=d.shearRate, damping=newton.damping)
+    bottom = None if d.setup == 'periodicCell' else engine('bottomLayer')
+    if bottom is not None:
+        saved['bottomVelocity'] = bottom.velocity
+        bottom.velocity = 0.0
+    d.normalStress, d.shearRate, d.shearing, newton.damping = pressure, rate, False, damping
+    max_steps = int(math.ceil(max_strain / (rate * O.dt)))
+    start, ok, sigma, ratio = O.iter, 0, float('nan'), float('nan')
+    try:
+        d.step()
+        while O.iter - start < max_steps:
+            run_to_stop(chunk)
+            yb, yt = d.layer_lines()
+            sigma = d.normal_stress()
+            ratio = free_kinetic_energy() / (pressure * d.current_width() * (yt - yb) * d.thickness)
+            ok = ok + 1 if abs(sigma / pressure - 1) < tolerance and ratio < energy_ratio else 0
+            if verbose and (O.iter - start) % (50 * chunk) == 0:
+                print('consolidation: %d steps, normal stress %.4g Pa (target %.4g), kinetic/elastic scale %.2g'
+                      % (O.iter - start, sigma, pressure, ratio), flush=True)
+            if ok >= checks:
+                break
+    finally:
+        d.normalStress, d.shearRate, d.shearing, newton.damping = saved['normalStress'], saved['shearRate'], True, saved['damping']
+        if bottom is not None:
+            bottom.velocity = saved['bottomVelocity']
+        d.vy = 0.0
+        d.step()
+    if ok < checks:
+        raise RuntimeError('consolidation did not settle at %.4g Pa within %d steps: normal stress %.4g Pa, kinetic energy %.2g '
+                           'of p x area x thickness (needed: within %g %% and below %g); the packing may be too loose or '
+                           'in pieces' % (pressure, max_steps, sigma, ratio, 100 * tolerance, energy_ratio))
+    yb, yt = d.layer_lines()
+    d.height0 = yt - yb
+    d.time0, d.iter0 = O.time, O.iter
+    return dict(steps=O.iter - start, normalStress=sigma, kineticEnergyRatio=ratio, solidFraction=solid_fraction(), height=yt - yb)

@@ -108,6 +108,44 @@ boost::python::list WeakPeriodicEngine::seamContactsPy() const
 	return out;
 }
 
+boost::python::list WeakPeriodicEngine::seamStatePy() const
+{
+	boost::python::list out;
+	for (const wpbc::SeamPairState& p : seam.state())
+		out.append(boost::python::make_tuple(int(p.left), int(p.right), p.nx, p.ny, p.fsx, p.fsy, p.kn, p.ks, p.tanPhi, p.un));
+	return out;
+}
+
+void WeakPeriodicEngine::setSeamStatePy(const boost::python::list& pairs)
+{
+	namespace py = boost::python;
+	std::vector<wpbc::SeamPairState> st;
+	const long                       n = py::len(pairs);
+	for (long k = 0; k < n; ++k) {
+		const py::object t = pairs[k];
+		if (py::len(t) != 10)
+			throw std::invalid_argument("WeakPeriodicEngine.setSeamState: pair " + std::to_string(k) + " has " + std::to_string(py::len(t))
+			                            + " values, 10 expected (left, right, nx, ny, fsx, fsy, kn, ks, tanPhi, overlap)");
+		wpbc::SeamPairState p;
+		p.left  = py::extract<long>(t[0]);
+		p.right = py::extract<long>(t[1]);
+		double v[8];
+		for (int j = 0; j < 8; ++j) {
+			v[j] = py::extract<double>(t[j + 2]);
+			if (!std::isfinite(v[j])) throw std::invalid_argument("WeakPeriodicEngine.setSeamState: pair " + std::to_string(k) + " has a non-finite value");
+		}
+		for (std::int64_t id : { p.left, p.right })
+			if (id < 0 || !scene->bodies->exists(Body::id_t(id)))
+				throw std::invalid_argument("WeakPeriodicEngine.setSeamState: pair " + std::to_string(k) + ": body " + std::to_string(id) + " does not exist");
+		if (p.left == p.right) throw std::invalid_argument("WeakPeriodicEngine.setSeamState: pair " + std::to_string(k) + " joins body " + std::to_string(p.left) + " with itself");
+		if (!(v[4] > 0 && v[5] > 0)) throw std::invalid_argument("WeakPeriodicEngine.setSeamState: pair " + std::to_string(k) + ": kn and ks must be > 0");
+		p.nx = v[0], p.ny = v[1], p.fsx = v[2], p.fsy = v[3], p.kn = v[4], p.ks = v[5], p.tanPhi = v[6], p.un = v[7];
+		st.push_back(p);
+	}
+	seam.restore(st);
+	layersIdentify = -2; // the layers are rebuilt at the next step, around the new pairs' disks
+}
+
 void WeakPeriodicEngine::layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out) const
 {
 	out.clear();

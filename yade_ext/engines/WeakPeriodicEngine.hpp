@@ -33,6 +33,8 @@ class WeakPeriodicEngine : public GlobalEngine {
 	bool                        velocityTerm() const { return coupling != "contact"; }
 	bool                        contactTerm() const { return coupling != "velocity"; }
 	boost::python::list         seamContactsPy() const;
+	boost::python::list         seamStatePy() const;
+	void                        setSeamStatePy(const boost::python::list& pairs);
 
 public:
 	void action() override;
@@ -110,6 +112,8 @@ public:
 		((Real, lastWidth, NaN, Attr::hidden, "Width of the previous step [m]."))
 		, /*ctor*/
 		, /*py*/
+		.def("seamState", &WeakPeriodicEngine::seamStatePy, "The seam contacts' whole state after the last step, a list of tuples (left id, right id, normal x, normal y, tangential force x [N], y [N], kn [N/m], ks [N/m], tan(friction angle) [-], overlap [m]) sorted by ids: the normal points from the left disk to the right disk's image, the tangential force is the one on that image (YADE's FrictPhys.shearForce convention for an interaction with id1 = left, id2 = right). With :yref:`setSeamState` a script can move pairs between the seam and direct contacts without losing their history (the shear box's re-cut).")
+		.def("setSeamState", &WeakPeriodicEngine::setSeamStatePy, (boost::python::arg("pairs")), "Replace the seam contacts by ``pairs`` (tuples as :yref:`seamState` gives). Each pair keeps its history only if its disks overlap across the seam at the next step; the layers are rebuilt at the next step and hold the pairs' disks. ValueError for a tuple of the wrong length, a body id that does not exist, a pair of a disk with itself, a non-finite value, or kn, ks <= 0.")
 		.def("seamContacts", &WeakPeriodicEngine::seamContactsPy, "The seam contacts after the last step, a list of tuples (left id, right id, overlap [m], normal force [N], tangential force x [N], y [N]) sorted by ids; the tangential force is the one on the right disk's image (YADE's FrictPhys.shearForce convention).")
 	);
 	// clang-format on
