@@ -24,7 +24,8 @@ fluctuations included), sideDifferenceOverV (mean vx of all left minus all right
 sideMismatchOverV: the time-averaged left minus right velocity in each of 10 height bins (sides.csv),
 RMS over the bins; its stderr is the RMS of the bins' standard errors (the noise floor);
 nLost is the mean number of free disks outside the layer (0 unless the set-up breaks down), maxLost the
-largest number at any frame of the whole run, cpuSecondsPerStrain the run's CPU time per unit strain.
+largest number at any frame of the whole run, cpuSecondsPerStrain the run's CPU time per unit strain,
+degraded the fraction of runs whose status (params.json, dem.health) is not 'ok'.
 The reference group is the one named periodicCell (cell runs with an empty variant label).
 """
 import argparse
@@ -36,9 +37,10 @@ import warnings
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-ORDER = ['weakContact', 'weakVelocity', 'weakPeriodic', 'periodicCell', 'walls']
+ORDER = ['weakContact', 'weakContactNoRecut', 'weakVelocity', 'weakPeriodic', 'periodicCell', 'walls']
 LABEL = {'weakPeriodic': 'weak periodic box', 'periodicCell': 'periodic cell', 'walls': 'rigid walls',
          'weakVelocity': 'weak box, velocity coupling (paper, vx)', 'weakContact': 'weak box, contact coupling',
+         'weakContactNoRecut': 'weak box, contact coupling, never re-cut',
          'weakPeriodicVertical': 'weak box, velocity coupling (vx and vy)'}
 SERIES_Q = ['stressRatio', 'normalStress', 'dilatancy', 'solidFraction', 'nLost', 'mismatchOverV', 'sideDifferenceOverV']
 
@@ -73,6 +75,7 @@ def run_values(params, series, profile, lo, hi):
     out['shearRateRatio'] = profile_slope(profile[in_window(profile.strain, lo, hi)])
     out['maxLost'] = float(series.nLost.max())
     out['cpuSecondsPerStrain'] = float(params.get('cpuSecondsPerStrain', np.nan))
+    out['degraded'] = float(params.get('status', 'ok') != 'ok')  # its mean: the fraction of runs not 'ok'
     return out
 
 

@@ -30,19 +30,22 @@ import pandas as pd
 import compare_shear
 from dem import sweep
 
-GROUPS = [('periodicCell', "'periodicCell'", "'velocity'"), ('walls', "'walls'", "'velocity'"),
-          ('weakVelocity', "'weakPeriodic'", "'velocity'"), ('weakContact', "'weakPeriodic'", "'contact'")]
+# (group, setup, coupling, recutOverhang); weakContactNoRecut, the pure box whose seam tilts, only at N = 400
+GROUPS = [('periodicCell', "'periodicCell'", "'velocity'", 0.25), ('walls', "'walls'", "'velocity'", 0.25),
+          ('weakVelocity', "'weakPeriodic'", "'velocity'", 0.25), ('weakContact', "'weakPeriodic'", "'contact'", 0.25),
+          ('weakContactNoRecut', "'weakPeriodic'", "'contact'", 0)]
+NO_RECUT_AT = (400,)
 
 
 def write_table(path, n, inertial, seeds, strain, groups=None):
     with open(path, 'w') as f:
-        f.write('description setup variant coupling vertical seed nParticles strain inertial records\n')
-        for name, setup, coupling in GROUPS:
-            if groups and name not in groups:
+        f.write('description setup variant coupling vertical seed nParticles strain inertial records recutOverhang\n')
+        for name, setup, coupling, overhang in GROUPS:
+            if groups and name not in groups or (not overhang and n not in NO_RECUT_AT):
                 continue
             for seed in seeds:
-                f.write("%s-s%d %s '%s' %s 0 %d %d %g %g %d\n"
-                        % (name, seed, setup, name, coupling, seed, n, strain, inertial, int(100 * strain)))
+                f.write("%s-s%d %s '%s' %s 0 %d %d %g %g %d %g\n"
+                        % (name, seed, setup, name, coupling, seed, n, strain, inertial, int(100 * strain), overhang))
     return path
 
 
@@ -58,14 +61,15 @@ def main(argv=None):
     a = sweep.study_arguments(__doc__, os.path.join('out', 'shear-comparison'), argv)
     script = os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py')
     if a.quick:
-        plan, seeds, strain, windows = [(200, 1e-2)], [1, 2], 1.2, [(0.2, 0.6), (0.6, 1.2)]
+        plan, strain, windows = [(200, 1e-2, [1, 2])], 1.2, [(0.2, 0.6), (0.6, 1.2)]
     else:  # the cheap combinations first, so that a partial run already holds complete comparisons
-        plan, seeds, strain, windows = [(400, 1e-2), (1600, 1e-2), (400, 1e-3), (1600, 1e-3)], [1, 2, 3], 5.0, [(0.2, 0.6), (2.0, 5.0)]
+        plan = [(400, 1e-2, [1, 2, 3]), (1600, 1e-2, [1, 2, 3]), (400, 1e-3, [1, 2, 3]), (1600, 1e-3, [1, 2])]
+        strain, windows = 10.0, [(0.2, 0.6), (2.0, 10.0)]
     t0 = time.time()
     summary = []
     if combos:
-        plan = [(n, i) for n, i in plan if 'N%d-I%g' % (n, i) in combos]
-    for n, inertial in plan:
+        plan = [(n, i, s) for n, i, s in plan if 'N%d-I%g' % (n, i) in combos]
+    for n, inertial, seeds in plan:
         folder = os.path.join(a.out, 'N%d-I%g' % (n, inertial))
         os.makedirs(folder, exist_ok=True)
         table = write_table(os.path.join(folder, 'runs.table'), n, inertial, seeds, strain, groups)
@@ -86,7 +90,8 @@ def main(argv=None):
     path = os.path.join(a.out, 'summary.csv')
     with open(path, 'w') as f:
         f.write('# shear comparison, seeds %s, strain %g; wall time %.0f s on %d jobs (this invocation; finished runs are '
-                'not rerun)\n' % (','.join(map(str, seeds)), strain, time.time() - t0, a.jobs))
+                'not rerun)\n' % ('; '.join('N%d-I%g: %s' % (n, i, ','.join(map(str, s))) for n, i, s in plan), strain,
+                                  time.time() - t0, a.jobs))
         table.to_csv(f, index=False)
     print('shear-comparison: done; %s' % path, flush=True)
     return 0
