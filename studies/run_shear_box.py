@@ -31,6 +31,11 @@ Parameters (defaults in readParamsFromTable below):
                     (columns x, y, r in metres; at least 50 disks, 2D, finite): the driven layers are cut from its
                     top and bottom, its sides are coupled with the period at which its side images just touch
                     (setup weakPeriodic or walls; nParticles, seed, polydispersity are then unused)
+  recutOverhang     weak box with contacts: re-cut (dem.recut) when a side overhangs the straight seam by this
+                    fraction of the period, in (0, 0.4]; 0: never (the pure box, whose seam tilts with the layer)
+Every run is first consolidated at `pressure` with no shear (shear_box.consolidate); strain and dilatancy count
+from there. A mistake in the parameters or the packing: one line on stderr, exit code 2. A run that stops (more
+than 1 % of its disks lost, dem.health) or breaks down: what was recorded is written, exit code 1.
 
 Writes tidy CSV (pandas reads them; comment lines start with '#'):
   series.csv    one row per frame: strain, stresses [Pa] (thickness t = nominal mean diameter), stressRatio,
@@ -38,7 +43,7 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
                 width [m] (weakPeriodic: the images' period with contacts, else WeakPeriodicEngine.width; walls: wall
                 gap; cell: cell width),
                 solidFraction (covered fraction of the central half of the height, over the layer's width),
-                meanSpin, rmsSpin [rad/s] (free disks), kineticEnergy [J] (free disks, box frame), nDisks (free
+                meanSpin, rmsSpin [rad/s] (free disks), kineticEnergy [J] (free disks, box frame), nRecuts (re-cuts so far), nDisks (free
                 disks present), nLost (free disks outside the layer: above or below it, or more than a width from the centre
                 line, 1.5 periods in the weak box, where a disk may sit across the seam in a void of the images), weak-periodic work [W], mismatch [m/s] and
                 mismatch/V (RMS over the coupled disks, WeakPeriodicEngine.mismatch), sideDifferenceOverV (mean vx of
@@ -51,14 +56,16 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
   vortices.csv  one row per vortex per frame: centre [m], diameter [m] and over the mean diameter, sign
   sides.csv     weakPeriodic only: one row per frame and height bin: mean vx / V of the left and of the right
                 side's coupled disks in that bin (the left/right mismatch of the mean flow)
-  events.csv    one row per boundary identification whose primary method failed: failure kind, final status,
-                method used, action taken (fallback, keptPrevious, keptSides)
+  events.csv    one row per boundary identification whose primary method failed (event 'identification': failure
+                kind, final status, method used, action taken: fallback, keptPrevious, keptSides) and per re-cut
+                (event 'recut': the disks moved each way, the contacts handed over, nMoved and movedIds)
   particles.csv, boundary.csv   final snapshot (positions, radii, velocities, spins; contour and segments)
   fields.csv    with fieldFrom >= 0: one row per free disk per frame from that strain on: frame, strain, id, x, y
                 (positions as YADE holds them, never wrapped: displacements between frames are differences),
                 xm (x in the material frame, as in series.csv), ym, vx, vy [m, m/s]
-  params.json   parameters, compaction result, YADE version, git commit; failure and strainReached (a run that
-                breaks down still writes what it recorded, then exits with an error)
+  params.json   parameters, compaction and consolidation results, YADE version, git commit; failure and
+                strainReached (a run that breaks down still writes what it recorded, then exits with an error);
+                status ('ok', 'degraded' or 'failed') and statusReason (dem.health); nRecuts
 """
 import json
 import math

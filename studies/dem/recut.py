@@ -130,6 +130,7 @@ def apply(drive, wp, bi, s, collider=None):
     if collider is not None:
         collider.doSort = True  # the moved disks' bounds jumped by a period
     bi.identify()
+    bi.iterLast = O.iter  # its period restarts from this identification
     return dict(moved=sorted(shift), toLeft=sum(1 for k in shift.values() if k < 0), toRight=sum(1 for k in shift.values() if k > 0),
                 seamToDirect=n_seam_to_direct, directToSeam=n_direct_to_seam, layerContacts=len(layer) - layer_lost,
                 layerLost=layer_lost)

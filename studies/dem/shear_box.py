@@ -423,10 +423,24 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
     d.normalStress, d.shearRate, d.shearing, newton.damping = pressure, rate, False, damping
     max_steps = int(math.ceil(max_strain / (rate * O.dt)))
     start, ok, sigma, ratio = O.iter, 0, float('nan'), float('nan')
+    wp = d.weakEngine
+
+    def sides_found():
+        bi = engine('boundary')
+        bi.identify()
+        bi.iterLast = O.iter  # its period restarts here: the coupling's first step sees these sides
+        return len(bi.left) >= 2 and len(bi.right) >= 2
     try:
         d.step()
+        if wp is not None and not sides_found():
+            # a packing at rest that touches no driven layer has no sides yet (nor any pair across the seam):
+            # the coupling waits until the servo has brought the layers into contact and they carry 5 % of the
+            # target (a few first contacts come and go)
+            wp.dead = True
         while O.iter - start < max_steps:
             run_to_stop(chunk)
+            if wp is not None and wp.dead and d.normal_stress() > 0.05 * pressure and sides_found():
+                wp.dead = False
             yb, yt = d.layer_lines()
             sigma = d.normal_stress()
             ratio = free_kinetic_energy() / (pressure * d.current_width() * (yt - yb) * d.thickness)
@@ -438,6 +452,9 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
                 break
     finally:
         d.normalStress, d.shearRate, d.shearing, newton.damping = saved['normalStress'], saved['shearRate'], True, saved['damping']
+        if wp is not None and wp.dead:
+            wp.dead = False
+            ok = 0  # the sides were never found: not consolidated
         if bottom is not None:
             bottom.velocity = saved['bottomVelocity']
         d.vy = 0.0
