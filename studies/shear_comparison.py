@@ -4,22 +4,26 @@ rigid walls.
 Run:  python3.11 studies/shear_comparison.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
 One sweep per (N, inertial number) through studies/dem/sweep.py (resumable: a rerun skips finished runs),
 then studies/compare_shear.py over two windows of the same runs, strain 0.2-0.6 (the transient) and
-2-5 (the steady state, which needs about 5 units of strain to know a mean to a few per cent at N = 400).
+2-10 (the steady state: about 5 units of strain give a mean to a few per cent at N = 400).
 Groups (the `variant` label of each run):
   periodicCell   YADE's periodic cell, the ground truth for periodicity
   walls          rigid side walls
   weakVelocity   the weak box with the paper's velocity coupling (eq. 7, vx only) and the mean-width spring
-  weakContact    the weak box with contacts across the seam (WeakPeriodicEngine coupling='contact')
-Full size: N = 400 and 1600, inertial numbers 1e-2 and 1e-3, seeds 1-3, each run to strain 5: 48 runs,
-folders N<N>-I<I>/ each with window-0.2-0.6/ and window-2-5/ (comparison.csv/.txt and figures), and
+  weakContact    the weak box with contacts across the seam (WeakPeriodicEngine coupling='contact'), re-cut
+  weakContactNoRecut   the same never re-cut (recutOverhang=0), at N = 400 only: the pure box's strain limit
+Full size: N = 400 and 1600, inertial numbers 1e-2 and 1e-3, seeds 1-3 (N = 1600 at I = 1e-3: seeds 1-2), each
+run to strain 10, folders N<N>-I<I>/ each with window-0.2-0.6/ and window-2-10/ (comparison.csv/.txt and figures), and
 summary.csv over all folders and windows. The standard error of a mean is taken across the seeds
 (independent runs): std(run means)/sqrt(seeds). A run that breaks down counts in the windows it reached
 (the tables list it otherwise). --combos N400-I0.01,N1600-I0.001 runs only those folders, --groups
 periodicCell,weakContact only those groups. Quick (CI): N = 200, I = 1e-2, seeds 1-2, strain 1.2,
-windows 0.2-0.6 and 0.6-1.2.
-Run time on 2 cores (2026-12-15): the folders N400-I0.01, N1600-I0.01 and N400-I0.001 took 1415 s together
-(the first line of summary.csv); N1600-I0.001 takes about ten times as long as N1600-I0.01 (ten times the
-steps), about 2 h, and is not in the committed results.
+windows 0.2-0.6 and 0.6-1.2. `--combos packings` (part of the full size): the packings in
+studies/results/shear-comparison/packings/ (studies/make_packings.py: settled under gravity, not compacted),
+sheared by the weak box with contacts and between walls at I = 1e-2 to the same strain, each compared with
+the compacted N = 400 cell's runs (summary.csv rows with `packing` set).
+Cost: a weak box of N = 400 at I = 1e-2 takes about 90 CPU s to strain 10, one of N = 1600 about four times
+that; at I = 1e-3 ten times as many steps. The run times are in each folder's runs.csv, the invocation's wall
+time in the first line of summary.csv.
 """
 import os
 import sys
@@ -35,6 +39,44 @@ GROUPS = [('periodicCell', "'periodicCell'", "'velocity'", 0.25), ('walls', "'wa
           ('weakVelocity', "'weakPeriodic'", "'velocity'", 0.25), ('weakContact', "'weakPeriodic'", "'contact'", 0.25),
           ('weakContactNoRecut', "'weakPeriodic'", "'contact'", 0)]
 NO_RECUT_AT = (400,)
+# packings of the study's own making, not from the compaction (studies/make_packings.py): sheared from packing=
+PACKINGS = os.path.join(sweep.ROOT, 'studies', 'results', 'shear-comparison', 'packings')
+PACKING_GROUPS = [('weakContact', "'weakPeriodic'", "'contact'"), ('walls', "'walls'", "'velocity'")]
+
+
+def write_packing_table(path, packings, strain, inertial):
+    with open(path, 'w') as f:
+        f.write('description setup variant coupling vertical strain inertial records packing\n')
+        for name, csv in packings:
+            for group, setup, coupling in PACKING_GROUPS:
+                f.write("%s-%s %s '%s' %s 0 %g %g %d '%s'\n" % (name, group, setup, group, coupling, strain, inertial,
+                                                             int(100 * strain), csv))
+    return path
+
+
+def packing_part(a, strain, windows, script, reference):
+    """The packings' runs (weak box with contacts and walls, I = 1e-2), each compared with the compacted
+    N = 400 periodic cell's runs in `reference` (a folder of this study). Returns summary rows."""
+    packings = sorted((f[:-4], os.path.join(PACKINGS, f)) for f in os.listdir(PACKINGS) if f.endswith('.csv'))
+    folder = os.path.join(a.out, 'packings')
+    os.makedirs(folder, exist_ok=True)
+    table = write_packing_table(os.path.join(folder, 'runs.table'), packings, strain, 1e-2)
+    print('shear-comparison: packings %s: %d runs into %s' % (', '.join(n for n, _ in packings), len(sweep.read_table(table)), folder), flush=True)
+    sweep.sweep(table, script, folder, jobs=a.jobs, backend=a.backend)
+    cells = [os.path.join(reference, d) for d in sorted(os.listdir(reference)) if d.startswith('periodicCell-s')
+             and os.path.exists(os.path.join(reference, d, 'series.csv'))] if os.path.isdir(reference) else []
+    rows = []
+    for name, _ in packings:
+        runs = [os.path.join(folder, r) for r, _ in sweep.read_table(table) if r.startswith(name + '-')
+                and os.path.exists(os.path.join(folder, r, 'series.csv'))]
+        for lo, hi in windows:
+            t = compare_shear.main(['--from', str(lo), '--to', str(hi), '--out', os.path.join(folder, name, 'window-%g-%g' % (lo, hi)),
+                                    '--skip-short'] + runs + cells)
+            t.insert(0, 'packing', name)
+            t.insert(0, 'inertial', 1e-2)
+            t.insert(0, 'nParticles', 400)
+            rows.append(t)
+    return rows
 
 
 def write_table(path, n, inertial, seeds, strain, groups=None):
@@ -67,6 +109,7 @@ def main(argv=None):
         strain, windows = 10.0, [(0.2, 0.6), (2.0, 10.0)]
     t0 = time.time()
     summary = []
+    packings = not a.quick and (not combos or 'packings' in combos)
     if combos:
         plan = [(n, i, s) for n, i, s in plan if 'N%d-I%g' % (n, i) in combos]
     for n, inertial, seeds in plan:
@@ -83,9 +126,12 @@ def main(argv=None):
         for lo, hi in windows:
             out = os.path.join(folder, 'window-%g-%g' % (lo, hi))
             t = compare_shear.main(['--from', str(lo), '--to', str(hi), '--out', out, '--skip-short'] + runs)
+            t.insert(0, 'packing', '')
             t.insert(0, 'inertial', inertial)
             t.insert(0, 'nParticles', n)
             summary.append(t)
+    if packings:
+        summary += packing_part(a, strain, windows, script, os.path.join(a.out, 'N400-I0.01'))
     table = pd.concat(summary, ignore_index=True)
     path = os.path.join(a.out, 'summary.csv')
     with open(path, 'w') as f:

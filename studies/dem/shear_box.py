@@ -423,7 +423,7 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
     d.normalStress, d.shearRate, d.shearing, newton.damping = pressure, rate, False, damping
     max_steps = int(math.ceil(max_strain / (rate * O.dt)))
     start, ok, sigma, ratio = O.iter, 0, float('nan'), float('nan')
-    wp = d.weakEngine
+    wp = getattr(d, 'weakEngine', None)
 
     def sides_found():
         bi = engine('boundary')
