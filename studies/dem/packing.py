@@ -128,16 +128,21 @@ def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, fricti
     return dict(ids=ids, pressure=mean_pressure(), solidFraction=solid, width=w, height=h, iters=iters, thickness=thickness)
 
 
-def read_packing(path, min_disks=50):
+def read_packing(path, min_disks=50, tolerance_in_radii=0.3, layer_depth_in_radii=3.0):
     """A user's 2D packing from a CSV file with columns x, y, r [m] (more columns are ignored; a z column,
-    if present, must be constant). Returns numpy arrays x, y, r. ValueError, naming the problem, for a
-    missing file or column, fewer than min_disks disks, non-finite values, radii <= 0 or a 3D packing."""
+    if present, must be constant; lines starting with # are comments). Returns numpy arrays x, y, r.
+    ValueError, naming the problem, for a missing file or column, fewer than min_disks disks, non-finite
+    values, radii <= 0 or a 3D packing; then check_packing (with the box's neighbour tolerance and layer
+    depth, in mean radii) refuses a packing the box cannot use. Rows in the messages are the file's line
+    numbers (the header is row 1; without comment lines disk k is row k + 2)."""
     import csv
     try:
         with open(path, newline='') as f:
-            rows = list(csv.DictReader(line for line in f if not line.lstrip().startswith('#')))
+            kept = [(n, line) for n, line in enumerate(f, 1) if not line.lstrip().startswith('#') and line.strip()]
     except OSError as e:
         raise ValueError('packing %s: cannot be read (%s)' % (path, e.strerror))
+    rows = list(csv.DictReader(line for _, line in kept))
+    lines = np.array([n for n, _ in kept[1:]], dtype=int)  # the file's line number of each disk
     if not rows or not {'x', 'y', 'r'} <= set(rows[0]):
         raise ValueError('packing %s: needs the columns x, y, r (metres), got %s'
                          % (path, ', '.join(rows[0]) if rows else 'no rows'))
@@ -150,12 +155,149 @@ def read_packing(path, min_disks=50):
                          % (path, len(rows), min_disks))
     bad = ~np.isfinite(np.column_stack(list(cols.values()))).all(axis=1)
     if bad.any():
-        raise ValueError('packing %s: row %d (and %d more) has a NaN or infinite value' % (path, int(np.argmax(bad)) + 2, int(bad.sum()) - 1))
+        raise ValueError('packing %s: row %d (and %d more) has a NaN or infinite value' % (path, lines[np.argmax(bad)], int(bad.sum()) - 1))
     if (cols['r'] <= 0).any():
-        raise ValueError('packing %s: row %d has a radius <= 0' % (path, int(np.argmax(cols['r'] <= 0)) + 2))
+        raise ValueError('packing %s: row %d has a radius <= 0' % (path, lines[np.argmax(cols['r'] <= 0)]))
     if 'z' in cols and np.ptp(cols['z']) > 0.5 * cols['r'].min():
         raise ValueError('packing %s: not 2D: z ranges over %g m, more than half the smallest radius' % (path, np.ptp(cols['z'])))
+    check_packing(cols['x'], cols['y'], cols['r'], tolerance_in_radii=tolerance_in_radii,
+                  layer_depth_in_radii=layer_depth_in_radii, source='packing %s' % path, rows=lines)
     return cols['x'], cols['y'], cols['r']
+
+
+DUPLICATE_FRACTION = 0.01   # centres closer than this fraction of the smaller radius: one disk listed twice
+OVERLAP_FRACTION = 0.10     # the largest overlap allowed, as a fraction of the smaller radius
+LONE_FRACTION = 0.01        # lone disks (pieces of one) allowed, as a fraction of N
+LAYER_GAP_IN_RADII = 2.0    # the widest gap in a driven layer's material, in smallest radii (the smallest diameter)
+MEAN_RADIUS_RANGE = (1e-6, 1.0)  # [m]: a mean radius outside it is probably in other units (warning)
+
+
+def _list_rows(rows, first=5):
+    """'rows 3, 7, 9' or 'rows 3, 7, 9, 10, 12 and 27 more' for an array of row numbers."""
+    rows = [int(k) for k in rows]
+    text = ', '.join('%d' % k for k in rows[:first])
+    return ('row ' if len(rows) == 1 else 'rows ') + text + (' and %d more' % (len(rows) - first) if len(rows) > first else '')
+
+
+def _list_pairs(rows_i, rows_j, first=5):
+    text = ', '.join('%d and %d' % (int(a), int(b)) for a, b in zip(rows_i[:first], rows_j[:first]))
+    return 'rows ' + text + (' and %d more pairs' % (len(rows_i) - first) if len(rows_i) > first else '')
+
+
+def _largest_gap(lo, hi, x0, period):
+    """The largest stretch of the period [x0, x0 + period) that the intervals [lo, hi] (repeating with the
+    period) leave uncovered: (length, start, end) [m] (end may lie past x0 + period: a gap across the seam)."""
+    if not len(lo):
+        return float(period), float(x0), float(x0 + period)
+    shift = np.floor((lo - x0) / period) * period
+    lo, hi = lo - shift, hi - shift  # lo in [x0, x0 + period)
+    over = hi > x0 + period          # the part past the period's end covers its start
+    lo, hi = np.concatenate([lo, np.full(over.sum(), x0)]), np.concatenate([hi, hi[over] - period])
+    order = np.argsort(lo)
+    lo, hi = lo[order], hi[order]
+    reach = np.maximum.accumulate(hi)  # covered up to, after each interval
+    gaps = np.concatenate([lo[1:] - reach[:-1], [lo[0] - x0 + x0 + period - reach[-1]]])  # the last: across the seam
+    starts, ends = np.concatenate([reach[:-1], reach[-1:]]), np.concatenate([lo[1:], lo[:1] + period])
+    k = int(np.argmax(gaps))
+    return max(0.0, float(gaps[k])), float(starts[k]), float(ends[k])
+
+
+def check_packing(x, y, r, tolerance_in_radii=0.3, layer_depth_in_radii=3.0, source='packing', rows=None):
+    """Refuses (ValueError) a 2D packing (centres x, y and radii r [m], numpy arrays) that the shear box
+    cannot use, before anything runs; pure numpy and scipy, O(N log N). The message starts with `source`
+    and names the cause and the rows (`rows`: each disk's row in the file, default k + 2: the header is
+    row 1). Refused, in this order:
+      - a disk listed twice: two centres closer than 1 % of the smaller radius;
+      - overlaps larger than 10 % of the smaller radius (with a hint that the radii may be diameters when
+        most neighbouring pairs overlap so, or the solid fraction exceeds 1);
+      - more than one connected piece at the neighbour tolerance (neighbours: centre distance below
+        r_i + r_j + tolerance_in_radii mean radii, as the box's identifier walks them): a second piece
+        of 2 or more disks, or lone disks more than 1 % of N;
+      - a shape the box cannot use (it needs a layer spanning its width, with a flat top and bottom): the
+        top and the bottom driven layers (centres within layer_depth_in_radii mean radii of the packing's
+        top-most and bottom-most extent y.max() + r.max() and y.min() - r.max(), as shear_box.cut_layers cuts
+        them from load_packing's cell) must each be filled across the packing's period (touching_period):
+        the union of the layer disks' [x - r, x + r] and of the chords inside the layer of the disks that
+        cross its inner edge, wrapped by the period, leaves no gap wider than the smallest diameter. (The
+        layer disks alone do not do: in packings compacted in the periodic cell and cut flat, they leave
+        gaps of up to 3.8 smallest radii, pockets that free disks fill; the material leaves at most 1.)
+    A mean radius outside 1 um - 1 m gives a UserWarning (the columns are in metres), not an error.
+    Returns dict(period, solidFraction (over the bounding box), pieces (sizes, largest first), lone (rows))."""
+    import warnings
+    from scipy.spatial import cKDTree
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    x, y, r = (np.asarray(a, dtype=float) for a in (x, y, r))
+    n = len(r)
+    rows = np.arange(n) + 2 if rows is None else np.asarray(rows)
+    rmean, rmin, rmax = float(r.mean()), float(r.min()), float(r.max())
+    if not MEAN_RADIUS_RANGE[0] <= rmean <= MEAN_RADIUS_RANGE[1]:
+        warnings.warn('%s: the mean radius is %g m, outside %g m - %g m: the columns x, y, r are in metres '
+                      '(millimetres or micrometres given as metres?)' % ((source, rmean) + MEAN_RADIUS_RANGE), UserWarning)
+    tolerance = tolerance_in_radii * rmean
+    pairs = cKDTree(np.column_stack([x, y])).query_pairs(2 * rmax + tolerance, output_type='ndarray')
+    i, j = (pairs[:, 0], pairs[:, 1]) if len(pairs) else (np.zeros(0, int), np.zeros(0, int))
+    order = np.lexsort((j, i))  # pairs in file order, for the messages
+    i, j = i[order], j[order]
+    d = np.hypot(x[i] - x[j], y[i] - y[j])
+    rsmall = np.minimum(r[i], r[j])
+    same = d < DUPLICATE_FRACTION * rsmall
+    if same.any():
+        raise ValueError('%s: disks listed twice or at one place (centres closer than %g %% of the smaller radius), %d %s: %s'
+                         % (source, 100 * DUPLICATE_FRACTION, int(same.sum()), 'pair' if same.sum() == 1 else 'pairs',
+                            _list_pairs(rows[i[same]], rows[j[same]])))
+    overlap = (r[i] + r[j] - d) / rsmall
+    big = overlap > OVERLAP_FRACTION
+    neighbours = d < r[i] + r[j] + tolerance
+    area = (np.ptp(x) + 2 * rmax) * (np.ptp(y) + 2 * rmax)
+    solid = float(np.sum(np.pi * r ** 2) / area)
+    if big.any():
+        hint = ''
+        if big.sum() > 0.5 * neighbours.sum() or solid > 1:
+            hint = ('; are these diameters? the r column is the radius in metres (%d of %d neighbouring pairs overlap so, '
+                    'solid fraction %.2f)' % (int(big.sum()), int(neighbours.sum()), solid))
+        k = int(np.argmax(overlap))
+        raise ValueError('%s: %d pairs of disks overlap by more than %g %% of the smaller radius (the most, %.0f %%, rows '
+                         '%d and %d): %s%s' % (source, int(big.sum()), 100 * OVERLAP_FRACTION, 100 * overlap[k], rows[i[k]],
+                                               rows[j[k]], _list_pairs(rows[i[big]], rows[j[big]]), hint))
+    graph = coo_matrix((np.ones(int(neighbours.sum())), (i[neighbours], j[neighbours])), shape=(n, n))
+    count, label = connected_components(graph, directed=False)
+    sizes = np.bincount(label, minlength=count)
+    by_size = np.argsort(-sizes, kind='stable')
+    lone = np.flatnonzero(sizes[label] == 1)
+    if count > 1 and (sizes[by_size[1]] >= 2 or len(lone) > LONE_FRACTION * n):
+        pieces = [p for p in by_size[1:] if sizes[p] >= 2]
+        parts = ['piece %d (%d disks): %s' % (k + 2, sizes[p], _list_rows(rows[label == p])) for k, p in enumerate(pieces[:3])]
+        if len(pieces) > 3:
+            parts.append('%d more pieces' % (len(pieces) - 3))
+        if len(lone):
+            parts.append('%d lone disks (at most %g %% of N allowed): %s' % (len(lone), 100 * LONE_FRACTION, _list_rows(rows[lone])))
+        listed = ', '.join('%d' % s for s in sizes[by_size[:6]]) + (', ...' if count > 6 else '')
+        raise ValueError('%s: not one connected piece: at the neighbour tolerance (gaps below %g mean radii) its %d disks '
+                         'form %d pieces of %s disks; the box needs one; %s'
+                         % (source, tolerance_in_radii, n, count, listed, '; '.join(parts)))
+    period = touching_period(x, y, r)
+    depth = layer_depth_in_radii * rmean
+    x0 = float(x.min())
+    for name, sign in (('top', 1.0), ('bottom', -1.0)):
+        h = sign * y  # height measured into the packing from this side: the top, or the bottom turned up
+        cut = h.max() + rmax - depth  # the driven layer: centres above the cut (shear_box.cut_layers)
+        layer = h >= cut
+        if not layer.any():
+            raise ValueError('%s: the %s driven layer (centres within %g mean radii of the %s-most extent) holds no '
+                             'disk: the layer depth is less than the largest radius (%g m)' % (source, name, layer_depth_in_radii, name, rmax))
+        # the material above the cut: the layer's disks, and the chords above it of the disks that cross it
+        reach = h + r > cut
+        half = np.sqrt(np.clip(r[reach] ** 2 - np.clip(cut - h[reach], 0, None) ** 2, 0, None))
+        gap, g0, g1 = _largest_gap(x[reach] - half, x[reach] + half, x0, period)
+        if gap > LAYER_GAP_IN_RADII * rmin:
+            raise ValueError('%s: a shape the box cannot use: it needs a layer spanning its width, with a flat top and bottom; '
+                             'here the %s driven layer (%g mean radii deep from the %s-most extent: %d disks, %s) leaves a gap '
+                             'of %.3g m (%.1f smallest radii) at x = %.6g to %.6g m, where no disk reaches into it, in the '
+                             "packing's period of %.6g m (gaps up to %g smallest radii are allowed)"
+                             % (source, name, layer_depth_in_radii, name, int(layer.sum()), _list_rows(rows[layer]),
+                                gap, gap / rmin, g0, g1, period, LAYER_GAP_IN_RADII))
+    return dict(period=period, solidFraction=solid, pieces=[int(s) for s in sizes[by_size]], lone=[int(k) for k in rows[lone]])
 
 
 def touching_period(x, y, r):
