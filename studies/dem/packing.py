@@ -313,14 +313,15 @@ def touching_period(x, y, r):
     return float(np.max(np.where(level, xb - xa + np.sqrt(np.where(level, s2 - dy2, 0)), -np.inf)))
 
 
-def load_packing(path, young=1e8, friction=0.5, density=2600.0):
+def load_packing(path, young=1e8, friction=0.5, density=2600.0, tolerance_in_radii=0.3, layer_depth_in_radii=3.0):
     """Starts the box from a user's packing (read_packing) instead of compact_periodic: the disks are put
     into a periodic cell whose width is the packing's own period (touching_period) and whose height spans
     the packing, so that build() cuts the driven layers and the sides from the packing itself; the
     weak-periodic and walls set-ups can then run on it (not periodicCell: the packing is not periodic in
     height). Materials as in compact_periodic. Returns the dict compact_periodic returns (pressure NaN:
-    the packing's own stress is unknown, iters 0)."""
-    x, y, r = read_packing(path)
+    the packing's own stress is unknown, iters 0). tolerance_in_radii, layer_depth_in_radii: the box's, for
+    read_packing's checks."""
+    x, y, r = read_packing(path, tolerance_in_radii=tolerance_in_radii, layer_depth_in_radii=layer_depth_in_radii)
     period = touching_period(x, y, r)
     x0, y0 = x.min(), y.min() - r.max()
     if (x - x0).max() >= period:
