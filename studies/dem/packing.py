@@ -168,7 +168,7 @@ def read_packing(path, min_disks=50, tolerance_in_radii=0.3, layer_depth_in_radi
 DUPLICATE_FRACTION = 0.01   # centres closer than this fraction of the smaller radius: one disk listed twice
 OVERLAP_FRACTION = 0.10     # the largest overlap allowed, as a fraction of the smaller radius
 LONE_FRACTION = 0.01        # lone disks (pieces of one) allowed, as a fraction of N
-LAYER_GAP_IN_RADII = 2.0    # the widest gap in a driven layer's material, in smallest radii (the smallest diameter)
+LAYER_GAP_IN_RADII = 2.0    # the widest gap in a driven layer's material, in mean radii (one mean diameter)
 MEAN_RADIUS_RANGE = (1e-6, 1.0)  # [m]: a mean radius outside it is probably in other units (warning)
 
 
@@ -218,9 +218,13 @@ def check_packing(x, y, r, tolerance_in_radii=0.3, layer_depth_in_radii=3.0, sou
         top-most and bottom-most extent y.max() + r.max() and y.min() - r.max(), as shear_box.cut_layers cuts
         them from load_packing's cell) must each be filled across the packing's period (touching_period):
         the union of the layer disks' [x - r, x + r] and of the chords inside the layer of the disks that
-        cross its inner edge, wrapped by the period, leaves no gap wider than the smallest diameter. (The
-        layer disks alone do not do: in packings compacted in the periodic cell and cut flat, they leave
-        gaps of up to 3.8 smallest radii, pockets that free disks fill; the material leaves at most 1.)
+        cross its inner edge, wrapped by the period, leaves no gap wider than one mean diameter. (The layer
+        disks alone do not do: in 16 packings compacted in the periodic cell (200 and 400 disks, radii
+        1 mm +- 30 %), cut flat, they leave gaps of up to 2.6 mean radii, pockets that free disks fill; the
+        material leaves at most 0.67 mean radii there, and in studies/make_packings.py's gravity-settled
+        packings up to 1.3 on their floor of disks and 1.65 at the bidisperse one's top, cut flat where
+        disks of 1.4 mm were taken off; a round blob or a terrace half the width wide leaves 9 and 15.
+        Gaps narrower than the smallest diameter, which no disk could pass, would refuse that last one.)
     A mean radius outside 1 um - 1 m gives a UserWarning (the columns are in metres), not an error.
     Returns dict(period, solidFraction (over the bounding box), pieces (sizes, largest first), lone (rows))."""
     import warnings
@@ -290,13 +294,13 @@ def check_packing(x, y, r, tolerance_in_radii=0.3, layer_depth_in_radii=3.0, sou
         reach = h + r > cut
         half = np.sqrt(np.clip(r[reach] ** 2 - np.clip(cut - h[reach], 0, None) ** 2, 0, None))
         gap, g0, g1 = _largest_gap(x[reach] - half, x[reach] + half, x0, period)
-        if gap > LAYER_GAP_IN_RADII * rmin:
+        if gap > LAYER_GAP_IN_RADII * rmean:
             raise ValueError('%s: a shape the box cannot use: it needs a layer spanning its width, with a flat top and bottom; '
                              'here the %s driven layer (%g mean radii deep from the %s-most extent: %d disks, %s) leaves a gap '
-                             'of %.3g m (%.1f smallest radii) at x = %.6g to %.6g m, where no disk reaches into it, in the '
-                             "packing's period of %.6g m (gaps up to %g smallest radii are allowed)"
+                             'of %.3g m (%.1f mean radii) at x = %.6g to %.6g m, where no disk reaches into it, in the '
+                             "packing's period of %.6g m (gaps up to %g mean radii are allowed)"
                              % (source, name, layer_depth_in_radii, name, int(layer.sum()), _list_rows(rows[layer]),
-                                gap, gap / rmin, g0, g1, period, LAYER_GAP_IN_RADII))
+                                gap, gap / rmean, g0, g1, period, LAYER_GAP_IN_RADII))
     return dict(period=period, solidFraction=solid, pieces=[int(s) for s in sizes[by_size]], lone=[int(k) for k in rows[lone]])
 
 
