@@ -155,3 +155,45 @@ def test_the_run_script_refuses_before_anything_runs(good, tmp_path):
     out = p.stdout + p.stderr
     assert p.returncode != 0 and 'are these diameters?' in out, out[-2000:]
     assert 'compacting' not in p.stdout and 'disks from' not in p.stdout
+
+
+PACKINGS = os.path.join(ROOT, 'studies', 'results', 'packings')
+
+
+@pytest.mark.parametrize('name', ['gravity-settled', 'bidisperse'])
+def test_the_studys_own_settled_packings_pass_the_checks(name):
+    """studies/make_packings.py's packings (committed): 400 disks each, gravity-settled in a periodic-x cell."""
+    path = os.path.join(PACKINGS, name + '.csv')
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        x, y, r = packing.read_packing(path)
+    header = [line for line in open(path) if line.startswith('#')]
+    assert len(r) == 400 and any('make_packings.py' in line for line in header)
+    assert any('settled under gravity 9.81' in line for line in header)
+    if name == 'bidisperse':
+        sizes, counts = np.unique(r, return_counts=True)
+        assert np.allclose(sizes, [0.7e-3, 1.4e-3]) and abs(counts[0] - 200) < 25
+    else:
+        assert 0.7e-3 <= r.min() and r.max() <= 1.3e-3 and abs(r.mean() - 1e-3) < 0.05e-3
+    assert y.min() > 0  # above the floor's top
+    width = float(next(line for line in header if 'of width' in line).split('of width ')[1].split(' m')[0])
+    assert packing.touching_period(x, y, r) == pytest.approx(width, rel=1e-3)  # the cell's period, no side walls
+    assert 18 < width / (2 * r.mean()) < 22
+
+
+def test_make_packings_quick_writes_packings_that_pass(tmp_path):
+    out = tmp_path / 'packings'
+    p = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'make_packings.py'),
+                        str(out), '--quick'], capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
+    assert p.returncode == 0 and 'Traceback' not in p.stdout + p.stderr, p.stdout[-2000:] + p.stderr[-2000:]
+    for name in ('gravity-settled', 'bidisperse'):
+        x, y, r = packing.read_packing(str(out / (name + '.csv')))
+        assert len(r) == 60
+        assert '%s: 60 disks, solid fraction ' % name in p.stdout
+
+
+def test_make_packings_imports_without_running():
+    import make_packings
+    assert callable(make_packings.main) and len(O.bodies) == 0
+    with pytest.raises(SystemExit, match='usage'):
+        make_packings.main(['make_packings.py'])
