@@ -74,8 +74,8 @@ def settle(r, width_in_diameters=20.0, young=1e8, density=2600.0, friction=0.5, 
     rotation, utils.kineticEnergy) is below ENERGY_RATIO of the potential energy scale, the disks' weight
     times their mean centre height above the floor's top (after the pour has started moving, three
     checks 200 steps apart in a row). Materials FrictMat (young [Pa], Poisson 0.3, density [kg/m3], friction
-    coefficient). Returns dict(x, y, r (free disks, wrapped into the cell, y from the floor's top), width,
-    steps, time, kinetic, potential, floorRadius)."""
+    coefficient). Returns dict(x, y, r (the poured disks, wrapped into the cell, y from the floor's top) [m],
+    width [m], steps, dt, time [s], mass [kg], kinetic, potential [J], floorRadius [m], nFloor, cloudFraction)."""
     rng = np.random.default_rng(seed)
     r = np.asarray(r, dtype=float)
     rmean, rmin, rmax = r.mean(), r.min(), r.max()
@@ -88,7 +88,8 @@ def settle(r, width_in_diameters=20.0, young=1e8, density=2600.0, friction=0.5, 
     mat = O.materials.append(FrictMat(young=young, poisson=0.3, density=density, frictionAngle=math.atan(friction), label='grains'))
     O.periodic = True
     O.cell.setBox(width, top + 6 * rmax, 10 * rmax)
-    floor = [O.bodies.append(utils.sphere((rf * (2 * k + 1), rf, 0), rf, material=mat, fixed=True)) for k in range(n_floor)]
+    for k in range(n_floor):  # the floor: fixed, touching, spanning the period exactly
+        O.bodies.append(utils.sphere((rf * (2 * k + 1), rf, 0), rf, material=mat, fixed=True))
     ids = []
     for xi, yi, ri in zip(x, y, r):
         b = utils.sphere((xi, yi, 0), ri, material=mat)
@@ -124,7 +125,6 @@ def settle(r, width_in_diameters=20.0, young=1e8, density=2600.0, friction=0.5, 
         raise RuntimeError('the disks did not settle in %d steps (kinetic/potential energy %.2e)'
                            % (max_steps, ctl['kinetic'] / ctl['potential']))
     pos = np.array([tuple(O.cell.wrap(O.bodies[i].state.pos)) for i in ids])
-    del floor
     return dict(x=pos[:, 0], y=pos[:, 1] - floor_top, r=r, width=width, steps=O.iter, time=O.time, mass=mass,
                 kinetic=ctl['kinetic'], potential=ctl['potential'], floorRadius=rf, nFloor=n_floor, dt=O.dt,
                 cloudFraction=cloud_fraction)
@@ -158,9 +158,10 @@ def make(out_dir, quick=False, seed=1, verbose=True):
         t0 = time.process_time()
         s = settle(radii(poured, np.random.default_rng(seed)), width_in_diameters=width_d, seed=seed, verbose=verbose)
         seconds = time.process_time() - t0
-        keep = np.sort(np.argsort(s['y'], kind='stable')[:n])  # the n lowest, in the order they were poured
+        low = np.argsort(s['y'], kind='stable')
+        keep = np.sort(low[:n])  # the n lowest, in the order they were poured
         x, y, r = s['x'][keep], s['y'][keep], s['r'][keep]
-        cut = 0.5 * (s['y'][np.argsort(s['y'])[n - 1]] + s['y'][np.argsort(s['y'])[n]])
+        cut = 0.5 * (s['y'][low[n - 1]] + s['y'][low[n]])
         sizes = ', '.join('%d of radius %.2g mm' % (c, 1e3 * v) for v, c in zip(*np.unique(r, return_counts=True))) \
             if len(np.unique(r)) <= 3 else 'radii %.3g to %.3g mm, mean %.4g mm' % (1e3 * r.min(), 1e3 * r.max(), 1e3 * r.mean())
         path = os.path.join(out_dir, name + '.csv')
