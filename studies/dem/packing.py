@@ -196,7 +196,7 @@ def _largest_gap(lo, hi, x0, period):
     order = np.argsort(lo)
     lo, hi = lo[order], hi[order]
     reach = np.maximum.accumulate(hi)  # covered up to, after each interval
-    gaps = np.concatenate([lo[1:] - reach[:-1], [lo[0] - x0 + x0 + period - reach[-1]]])  # the last: across the seam
+    gaps = np.concatenate([lo[1:] - reach[:-1], [lo[0] + period - reach[-1]]])  # the last: across the seam
     starts, ends = np.concatenate([reach[:-1], reach[-1:]]), np.concatenate([lo[1:], lo[:1] + period])
     k = int(np.argmax(gaps))
     return max(0.0, float(gaps[k])), float(starts[k]), float(ends[k])
@@ -261,9 +261,9 @@ def check_packing(x, y, r, tolerance_in_radii=0.3, layer_depth_in_radii=3.0, sou
             hint = ('; are these diameters? the r column is the radius in metres (%d of %d neighbouring pairs overlap so, '
                     'solid fraction %.2f)' % (int(big.sum()), int(neighbours.sum()), solid))
         k = int(np.argmax(overlap))
-        raise ValueError('%s: %d pairs of disks overlap by more than %g %% of the smaller radius (the most, %.0f %%, rows '
-                         '%d and %d): %s%s' % (source, int(big.sum()), 100 * OVERLAP_FRACTION, 100 * overlap[k], rows[i[k]],
-                                               rows[j[k]], _list_pairs(rows[i[big]], rows[j[big]]), hint))
+        raise ValueError('%s: %d %s of disks overlap by more than %g %% of the smaller radius (the most, %.0f %%, rows '
+                         '%d and %d): %s%s' % (source, int(big.sum()), 'pair' if big.sum() == 1 else 'pairs', 100 * OVERLAP_FRACTION,
+                                               100 * overlap[k], rows[i[k]], rows[j[k]], _list_pairs(rows[i[big]], rows[j[big]]), hint))
     graph = coo_matrix((np.ones(int(neighbours.sum())), (i[neighbours], j[neighbours])), shape=(n, n))
     count, label = connected_components(graph, directed=False)
     sizes = np.bincount(label, minlength=count)
