@@ -12,15 +12,10 @@ radii 0.7 mm and 1.4 mm), columns x, y, r [m] (centres wrapped into the cell, th
 '#' comment lines saying how each was made; each is checked with dem.packing.read_packing (the box's
 refusals) and its solid fraction printed. Units SI.
 """
-import inspect
 import math
 import os
 import sys
 import time
-
-# dem from this file's folder, not from the checkout whose scripts/yade-ext runs it (that one puts its own studies/
-# first on the path); under yade -x, __file__ names yade's executable, the code object names this file
-sys.path.insert(0, os.path.dirname(os.path.abspath(inspect.currentframe().f_code.co_filename)))
 
 import numpy as np
 from yade import O, utils

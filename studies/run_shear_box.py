@@ -135,13 +135,15 @@ def main(argv):
     if P.packing:
         if P.setup == 'periodicCell':
             raise ValueError('packing=FILE needs setup=weakPeriodic or walls: a packing of its own is not periodic in height')
-        packing.read_packing(P.packing)  # a packing that cannot be used fails here, before anything runs
+        packing.read_packing(P.packing, tolerance_in_radii=P.toleranceInRadii,  # a packing that cannot be used
+                             layer_depth_in_radii=P.layerDepthInRadii)  # fails here, before anything runs
 
     out = cli.output_folder(argv, 'shear-box', O.tags)
     t_start = time.time()
     radius = 1e-3
     if P.packing:
-        comp = packing.load_packing(P.packing, young=P.young, friction=P.friction, density=P.density)
+        comp = packing.load_packing(P.packing, young=P.young, friction=P.friction, density=P.density,
+                                    tolerance_in_radii=P.toleranceInRadii, layer_depth_in_radii=P.layerDepthInRadii)
         print('shear-box [%s]: %d disks from %s, period %.6g m (the images just touch), solid fraction %.4f'
               % (P.setup, len(comp['ids']), P.packing, comp['width'], comp['solidFraction']), flush=True)
     else:

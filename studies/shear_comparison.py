@@ -18,7 +18,7 @@ summary.csv over all folders and windows. The standard error of a mean is taken 
 (the tables list it otherwise). --combos N400-I0.01,N1600-I0.001 runs only those folders, --groups
 periodicCell,weakContact only those groups. Quick (CI): N = 200, I = 1e-2, seeds 1-2, strain 1.2,
 windows 0.2-0.6 and 0.6-1.2. `--combos packings` (part of the full size): the packings in
-studies/results/shear-comparison/packings/ (studies/make_packings.py: settled under gravity, not compacted),
+studies/results/packings/ (studies/make_packings.py: settled under gravity, not compacted),
 sheared by the weak box with contacts and between walls at I = 1e-2 to the same strain, each compared with
 the compacted N = 400 cell's runs (summary.csv rows with `packing` set).
 Cost: a weak box of N = 400 at I = 1e-2 takes about 90 CPU s to strain 10, one of N = 1600 about four times
@@ -40,7 +40,7 @@ GROUPS = [('periodicCell', "'periodicCell'", "'velocity'", 0.25), ('walls', "'wa
           ('weakContactNoRecut', "'weakPeriodic'", "'contact'", 0)]
 NO_RECUT_AT = (400,)
 # packings of the study's own making, not from the compaction (studies/make_packings.py): sheared from packing=
-PACKINGS = os.path.join(sweep.ROOT, 'studies', 'results', 'shear-comparison', 'packings')
+PACKINGS = os.path.join(sweep.ROOT, 'studies', 'results', 'packings')
 PACKING_GROUPS = [('weakContact', "'weakPeriodic'", "'contact'"), ('walls', "'walls'", "'velocity'")]
 
 

@@ -215,7 +215,7 @@ def check_packing(x, y, r, tolerance_in_radii=0.3, layer_depth_in_radii=3.0, sou
         of 2 or more disks, or lone disks more than 1 % of N;
       - a shape the box cannot use (it needs a layer spanning its width, with a flat top and bottom): the
         top and the bottom driven layers (centres within layer_depth_in_radii mean radii of the packing's
-        top-most and bottom-most extent y.max() + r.max() and y.min() - r.max(), as shear_box.cut_layers cuts
+        top-most and bottom-most centres, as shear_box.cut_layers cuts
         them from load_packing's cell) must each be filled across the packing's period (touching_period):
         the union of the layer disks' [x - r, x + r] and of the chords inside the layer of the disks that
         cross its inner edge, wrapped by the period, leaves no gap wider than one mean diameter. (The layer
@@ -285,7 +285,7 @@ def check_packing(x, y, r, tolerance_in_radii=0.3, layer_depth_in_radii=3.0, sou
     x0 = float(x.min())
     for name, sign in (('top', 1.0), ('bottom', -1.0)):
         h = sign * y  # height measured into the packing from this side: the top, or the bottom turned up
-        cut = h.max() + rmax - depth  # the driven layer: centres above the cut (shear_box.cut_layers)
+        cut = h.max() + EDGE * rmean - depth  # the driven layer: centres above the cut (shear_box.cut_layers)
         layer = h >= cut
         if not layer.any():
             raise ValueError('%s: the %s driven layer (centres within %g mean radii of the %s-most extent) holds no '
@@ -317,6 +317,9 @@ def touching_period(x, y, r):
     return float(np.max(np.where(level, xb - xa + np.sqrt(np.where(level, s2 - dy2, 0)), -np.inf)))
 
 
+EDGE = 1e-3  # load_packing's cell edges lie this many mean radii beyond the extreme centres
+
+
 def load_packing(path, young=1e8, friction=0.5, density=2600.0, tolerance_in_radii=0.3, layer_depth_in_radii=3.0):
     """Starts the box from a user's packing (read_packing) instead of compact_periodic: the disks are put
     into a periodic cell whose width is the packing's own period (touching_period) and whose height spans
@@ -327,11 +330,13 @@ def load_packing(path, young=1e8, friction=0.5, density=2600.0, tolerance_in_rad
     read_packing's checks."""
     x, y, r = read_packing(path, tolerance_in_radii=tolerance_in_radii, layer_depth_in_radii=layer_depth_in_radii)
     period = touching_period(x, y, r)
-    x0, y0 = x.min(), y.min() - r.max()
+    # the cell's top and bottom edges just beyond the extreme centres: the driven layers are the centres within
+    # the layer depth of the top-most and bottom-most ones (an edge a radius further out left layers one row thin)
+    x0, y0 = x.min(), y.min() - EDGE * r.mean()
     if (x - x0).max() >= period:
         raise ValueError('packing %s: a disk lies more than one period (%g m) right of the left-most one; the packing '
                          'has no straight left and right sides' % (path, period))
-    height = y.max() + r.max() - y0
+    height = y.max() + EDGE * r.mean() - y0
     O.reset()
     mat = O.materials.append(FrictMat(young=young, poisson=0.3, density=density, frictionAngle=math.atan(friction), label='grains'))
     O.periodic = True

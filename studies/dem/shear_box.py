@@ -195,7 +195,8 @@ class Drive:
             sigma = self.normal_stress()
             yb, yt = self.layer_lines()
             h = yt - yb
-            rate = self.gain() * self.shearRate * (sigma / self.normalStress - 1)
+            gain_rate = self.gain() * self.shearRate if self.shearing else self.consolidationRate
+            rate = gain_rate * (sigma / self.normalStress - 1)
             rate = max(-0.5 * self.shearRate, min(0.5 * self.shearRate, rate))  # |dh/dt| <= shearRate * h / 2
             self.vy = rate * h
         vx = self.velocity if self.shearing else 0.0
@@ -405,11 +406,13 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
                 verbose=True):
     """Brings the built set-up (the module's `drive`) to the normal stress `pressure` [Pa] with no shear: the
     layers move only vertically, the top servoed (Drive.step) with the rate scale `rate` [1/s] (the servo's
-    speed is capped at rate * height / 2), NewtonIntegrator's damping set to `damping` meanwhile. Settled when,
+    speed is capped at rate * height / 2; its gain is slow against the packing's elastic waves, see below),
+    NewtonIntegrator's damping set to `damping` meanwhile. Settled when,
     at `checks` checks in a row `chunk` steps apart, the normal stress is within `tolerance` of `pressure` and
     the free disks' kinetic energy is below `energy_ratio` * pressure * area * thickness (area: width x height).
     Then the shear starts from here: Drive.time0, iter0 and height0 are reset. RuntimeError, saying so, if that
-    is not reached within max_strain / (rate * dt) steps (the servo could change the height by max_strain / 2).
+    is not reached within max_strain / (r * dt) steps, r the smaller of `rate` and the servo's rate constant
+    (the servo could change the height by about max_strain / 2).
     Returns dict(steps, normalStress, kineticEnergyRatio, solidFraction, height)."""
     d = drive
     if not (pressure > 0 and rate > 0 and 0 < tolerance < 1 and energy_ratio > 0):
@@ -420,8 +423,15 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
     if bottom is not None:
         saved['bottomVelocity'] = bottom.velocity
         bottom.velocity = 0.0
+    # The servo's response must be slow against the time an elastic wave takes through the packing (measured:
+    # the shear's servo, g = 2.25 at I = 1e-2, N = 400, bangs between its caps with a period of about 1000
+    # steps in a packing at rest). Its rate constant g' (E/p) is kept at a quarter of 1/tau, tau = 2 h/c the
+    # round trip at the disks' bar wave speed c = sqrt(E/rho) (the packing's waves are slower still).
+    young, dens = O.bodies[d.free[0]].material.young, O.bodies[d.free[0]].material.density
+    yb, yt = d.layer_lines()
+    d.consolidationRate = 0.25 * pressure * math.sqrt(young / dens) / (2 * young * (yt - yb))
     d.normalStress, d.shearRate, d.shearing, newton.damping = pressure, rate, False, damping
-    max_steps = int(math.ceil(max_strain / (rate * O.dt)))
+    max_steps = int(math.ceil(max_strain / (min(rate, d.consolidationRate) * O.dt)))
     start, ok, sigma, ratio = O.iter, 0, float('nan'), float('nan')
     wp = getattr(d, 'weakEngine', None)
 
