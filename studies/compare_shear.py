@@ -25,7 +25,9 @@ sideMismatchOverV: the time-averaged left minus right velocity in each of 10 hei
 RMS over the bins; its stderr is the RMS of the bins' standard errors (the noise floor);
 nLost is the mean number of free disks outside the layer (0 unless the set-up breaks down), maxLost the
 largest number at any frame of the whole run, cpuSecondsPerStrain the run's CPU time per unit strain,
-degraded the fraction of runs whose status (params.json, dem.health) is not 'ok'.
+degraded the fraction of runs whose status (params.json, dem.health) is not 'ok', failedIdentifications the
+number of identifications of the whole run whose final status was not 'ok' (events.csv: the sides of the last
+good one were kept).
 The reference group is the one named periodicCell (cell runs with an empty variant label).
 """
 import argparse
@@ -54,6 +56,10 @@ def load(run):
     params = json.load(open(os.path.join(run, 'params.json')))
     series = pd.read_csv(os.path.join(run, 'series.csv'), comment='#')
     profile = pd.read_csv(os.path.join(run, 'profile.csv'), comment='#')
+    events = os.path.join(run, 'events.csv')
+    if os.path.exists(events):  # identifications that found no boundary (kept the last one) and re-cuts: the whole run's
+        ev = pd.read_csv(events, comment='#')
+        params['_failedIdentifications'] = int(((ev.get('event', 'identification') == 'identification') & (ev.status != 'ok')).sum())
     return params, series, profile
 
 
@@ -76,6 +82,7 @@ def run_values(params, series, profile, lo, hi):
     out['maxLost'] = float(series.nLost.max())
     out['cpuSecondsPerStrain'] = float(params.get('cpuSecondsPerStrain', np.nan))
     out['degraded'] = float(params.get('status', 'ok') != 'ok')  # its mean: the fraction of runs not 'ok'
+    out['failedIdentifications'] = float(params.get('_failedIdentifications', np.nan))
     return out
 
 

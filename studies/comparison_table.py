@@ -5,8 +5,10 @@ Run:  python3.11 studies/comparison_table.py [--brief] [SUMMARY_CSV]   (default:
 One row per (N, inertial number, window): the periodic cell's stress ratio, and each set-up's difference
 from the cell in per cent, +- one standard error across the seeds; for the weak box with contacts also
 solid fraction, dilatancy, disks lost (each run's largest number at any frame of the whole run, averaged
-over the seeds) and the left/right difference of the mean flow per height (RMS over 10 bins, over V). A group missing from a window broke down before its
-end (see the window's comparison.txt).
+over the seeds) and the left/right difference of the mean flow per height (RMS over 10 bins, over V), and for the
+never re-cut box its disks lost. A group missing from a window broke down before its end (see the window's
+comparison.txt). --packings: the packings of the study's own making (summary rows with `packing` set) against the
+compacted periodic cell.
 """
 import os
 import sys
@@ -34,25 +36,47 @@ def _value(t, q, setup, fmt):
     return fmt % r['mean'] + ('' if np.isnan(r.stderr) or r.quantity == 'maxLost' else ' ± ' + fmt % r.stderr)
 
 
+def _compacted(summary):
+    """The rows of the compacted packings (not those of a packing of the study's own making)."""
+    return summary[summary.packing.fillna('') == ''] if 'packing' in summary else summary
+
+
 def markdown(summary):
     head = ('| N | I | strain window | cell τ/σ | contact: τ/σ | solid fraction | dilatancy | disks lost | left−right / V '
-            '| velocity (paper): τ/σ | walls: τ/σ |')
+            '| never re-cut: disks lost | velocity (paper): τ/σ | walls: τ/σ |')
     lines = [head, '|' + '|'.join(['---'] * (head.count('|') - 1)) + '|']
-    for (n, i, lo, hi), t in summary.groupby(['nParticles', 'inertial', 'strainFrom', 'strainTo'], sort=True):
-        lines.append('| %d | %g | %g–%g | %s | %s | %s | %s | %s | %s | %s | %s |' % (
+    for (n, i, lo, hi), t in _compacted(summary).groupby(['nParticles', 'inertial', 'strainFrom', 'strainTo'], sort=True):
+        lines.append('| %d | %g | %g–%g | %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
             n, i, lo, hi, _value(t, 'stressRatio', 'periodicCell', '%.3f'), _diff(t, 'stressRatio', 'weakContact'),
             _diff(t, 'solidFraction', 'weakContact'), _diff(t, 'dilatancy', 'weakContact'),
             _value(t, 'maxLost', 'weakContact', '%.2g'), _value(t, 'sideMismatchOverV', 'weakContact', '%.3f'),
-            _diff(t, 'stressRatio', 'weakVelocity'), _diff(t, 'stressRatio', 'walls')))
+            _value(t, 'maxLost', 'weakContactNoRecut', '%.3g'), _diff(t, 'stressRatio', 'weakVelocity'),
+            _diff(t, 'stressRatio', 'walls')))
+    return '\n'.join(lines) + '\n'
+
+
+def packings(summary):
+    """The packings of the study's own making (one run each) against the compacted N = 400 cell (3 seeds)."""
+    head = ('| packing | strain window | weak box τ/σ | vs compacted cell | solid fraction vs cell | disks lost | '
+            'walls τ/σ vs cell |')
+    lines = [head, '|' + '|'.join(['---'] * (head.count('|') - 1)) + '|']
+    if 'packing' not in summary:
+        return '\n'.join(lines) + '\n'
+    own = summary[summary.packing.fillna('') != '']
+    for (name, lo, hi), t in own.groupby(['packing', 'strainFrom', 'strainTo'], sort=True):
+        lines.append('| %s | %g–%g | %s | %s | %s | %s | %s |' % (
+            name, lo, hi, _value(t, 'stressRatio', 'weakContact', '%.3f'), _diff(t, 'stressRatio', 'weakContact'),
+            _diff(t, 'solidFraction', 'weakContact'), _value(t, 'maxLost', 'weakContact', '%.2g'),
+            _diff(t, 'stressRatio', 'walls')))
     return '\n'.join(lines) + '\n'
 
 
 def brief(summary):
-    """The README's short table: the steady-state window (strain 2-5) only, contact coupling and the paper's."""
+    """The README's short table: the steady-state window (from strain 2) only, contact coupling and the paper's."""
     head = ('| N | I | contact: stress ratio vs cell | solid fraction | dilatancy | disks lost | paper\'s velocity coupling: '
             'stress ratio |')
     lines = [head, '|' + '|'.join(['---'] * (head.count('|') - 1)) + '|']
-    steady = summary[(summary.strainFrom == 2) & (summary.strainTo == 5)]
+    steady = _compacted(summary)[_compacted(summary).strainFrom == 2]
     for (n, i), t in steady.groupby(['nParticles', 'inertial'], sort=True):
         lines.append('| %d | %g | %s | %s | %s | %s | %s |' % (
             n, i, _diff(t, 'stressRatio', 'weakContact'), _diff(t, 'solidFraction', 'weakContact'),
@@ -63,12 +87,14 @@ def brief(summary):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    short = '--brief' in argv
-    if short:
-        argv.remove('--brief')
+    make = markdown
+    for flag, fn in (('--brief', brief), ('--packings', packings)):
+        if flag in argv:
+            argv.remove(flag)
+            make = fn
     path = argv[0] if argv else DEFAULT
     summary = pd.read_csv(path, comment='#')
-    text = brief(summary) if short else markdown(summary)
+    text = make(summary)
     sys.stdout.write(text)
     return text
 

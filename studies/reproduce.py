@@ -71,6 +71,7 @@ def docs_tables():
     return [
         ('README.md', 'brief-comparison', lambda: comparison_table.main(['--brief'])),
         (os.path.join('docs', 'shear-box.md'), 'comparison-table', lambda: comparison_table.main([])),
+        (os.path.join('docs', 'shear-box.md'), 'packing-table', lambda: comparison_table.main(['--packings'])),
         (os.path.join('docs', 'studies.md'), 'speed-accuracy-table',
          lambda: speed_accuracy.markdown(os.path.join(RESULTS, 'speed-accuracy', 'speed-accuracy.csv'))),
         (os.path.join('docs', 'boundary-pressure.md'), 'biaxial-table',

@@ -266,6 +266,9 @@ def test_the_comparison_tables_are_generated_from_the_committed_results():
     brief = _block('README.md', 'brief-comparison')
     assert brief == comparison_table.main(['--brief']), 'regenerate with: python3.11 studies/comparison_table.py --brief'
     assert brief.count('\n') >= 4
+    own = _block(os.path.join('docs', 'shear-box.md'), 'packing-table')
+    assert own == comparison_table.main(['--packings']), 'regenerate with: python3.11 studies/comparison_table.py --packings'
+    assert own.count('\n') >= 4  # header, separator, two packings in the steady window
 
 
 def test_the_docs_speed_accuracy_table_is_generated_from_the_committed_results():
