@@ -27,7 +27,8 @@ nLost is the mean number of free disks outside the layer (0 unless the set-up br
 largest number at any frame of the whole run, cpuSecondsPerStrain the run's CPU time per unit strain,
 degraded the fraction of runs whose status (params.json, dem.health) is not 'ok', failedIdentifications the
 number of identifications of the whole run whose final status was not 'ok' (events.csv: the sides of the last
-good one were kept).
+good one were kept), strainReached the strain each run of the group reached (runs that stopped before the
+window's end included).
 The reference group is the one named periodicCell (cell runs with an empty variant label).
 """
 import argparse
@@ -113,12 +114,14 @@ def compare(runs, lo, hi, skip_short=False):
     values, info, sides = {}, {}, {}
     for run in runs:
         params, series, profile = load(run)
+        setup = group_of(params)
+        # how far every run of the group got, those that stopped before the window's end included
+        values.setdefault(('strainReached', setup), []).append(float(series.strain.max()))
         if series.strain.max() < hi - 0.02 * (hi - lo):
             if skip_short:
                 info.setdefault('_short', []).append((run, float(series.strain.max())))
                 continue
             raise ValueError('%s reaches strain %.3g only, the window ends at %g' % (run, series.strain.max(), hi))
-        setup = group_of(params)
         for q, v in run_values(params, series, profile, lo, hi).items():
             values.setdefault((q, setup), []).append(v)
         info.setdefault(setup, []).append(params)

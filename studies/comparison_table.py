@@ -36,6 +36,16 @@ def _value(t, q, setup, fmt):
     return fmt % r['mean'] + ('' if np.isnan(r.stderr) or r.quantity == 'maxLost' else ' ± ' + fmt % r.stderr)
 
 
+def _lost_and_reach(t):
+    """The never re-cut box: disks lost in the runs that reached the window's end, and the strain its runs reached."""
+    r = t[(t.quantity == 'strainReached') & (t.setup == 'weakContactNoRecut')]
+    if not len(r):
+        return '—'
+    lost = t[(t.quantity == 'maxLost') & (t.setup == 'weakContactNoRecut')]
+    return '%s; reached strain %.3g ± %.2g' % (('%.3g' % lost['mean'].iloc[0]) if len(lost) else 'all stopped',
+                                               r['mean'].iloc[0], r.stderr.iloc[0])
+
+
 def _compacted(summary):
     """The rows of the compacted packings (not those of a packing of the study's own making)."""
     return summary[summary.packing.fillna('') == ''] if 'packing' in summary else summary
@@ -43,14 +53,14 @@ def _compacted(summary):
 
 def markdown(summary):
     head = ('| N | I | strain window | cell τ/σ | contact: τ/σ | solid fraction | dilatancy | disks lost | left−right / V '
-            '| never re-cut: disks lost | velocity (paper): τ/σ | walls: τ/σ |')
+            '| never re-cut: disks lost; strain reached | velocity (paper): τ/σ | walls: τ/σ |')
     lines = [head, '|' + '|'.join(['---'] * (head.count('|') - 1)) + '|']
     for (n, i, lo, hi), t in _compacted(summary).groupby(['nParticles', 'inertial', 'strainFrom', 'strainTo'], sort=True):
         lines.append('| %d | %g | %g–%g | %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
             n, i, lo, hi, _value(t, 'stressRatio', 'periodicCell', '%.3f'), _diff(t, 'stressRatio', 'weakContact'),
             _diff(t, 'solidFraction', 'weakContact'), _diff(t, 'dilatancy', 'weakContact'),
             _value(t, 'maxLost', 'weakContact', '%.2g'), _value(t, 'sideMismatchOverV', 'weakContact', '%.3f'),
-            _value(t, 'maxLost', 'weakContactNoRecut', '%.3g'), _diff(t, 'stressRatio', 'weakVelocity'),
+            _lost_and_reach(t), _diff(t, 'stressRatio', 'weakVelocity'),
             _diff(t, 'stressRatio', 'walls')))
     return '\n'.join(lines) + '\n'
 
