@@ -194,6 +194,33 @@ def test_tolerance_in_radii_given_as_metres_is_refused():
         bi.neighbourTolerance = 1e-4
 
 
+def test_thickness_in_millimetres_is_refused():
+    mm_disks()
+    mean_r = np.mean([b.shape.radius for b in O.bodies])
+    bi = BoundaryIdentifier(relativeTolerance=0.5, iterPeriod=100, initRun=True)
+    # before the identifier has run the mean radius is unknown: the engine refuses at its first step
+    bp = BoundaryPressure(identifier=bi, pressure=P, thickness=2)  # meant: 2 mm
+    O.engines = engines(bi, bp)
+    O.dt = 1e-7
+    with pytest.raises(ValueError, match=r"thickness: 2 m is 2\d{3}(\.\d+)? mean radii .*mean radius %s m.*"
+                                         r"thickness is in metres; the mean diameter is a common choice" % ('%g' % mean_r)):
+        O.step()
+    assert bi.meanRadius == pytest.approx(mean_r, rel=1e-12)
+    assert max(b.state.vel.norm() for b in O.bodies) == 0  # refused before any load reached the integrator
+    # once the identifier has run, the constructor and the setter refuse it too
+    with pytest.raises(ValueError, match='thickness is in metres'):
+        BoundaryPressure(identifier=bi, pressure=P, thickness=2)
+    bp.thickness = 9.9 * mean_r  # just under the bound: accepted
+    with pytest.raises(ValueError, match='mean radii'):
+        bp.thickness = 10.1 * mean_r
+    # a refused value stays set (YADE assigns before it checks): the next step refuses it again
+    with pytest.raises(ValueError, match='mean radii'):
+        O.step()
+    bp.thickness = 2 * mean_r
+    O.step()
+    assert bp.nLoaded == len(bi.boundary) > 0
+
+
 def test_pair_cap_stops_a_huge_graph():
     mm_disks()
     bi = BoundaryIdentifier(neighbourTolerance=5e-3, maxPairsPerSphere=2)  # 5 radii: allowed, but many pairs

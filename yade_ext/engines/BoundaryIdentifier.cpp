@@ -143,6 +143,7 @@ void BoundaryIdentifier::identify()
 	for (double r : disks.r)
 		meanR += r;
 	meanR                  = disks.size() ? meanR / double(disks.size()) : 0.;
+	meanRadius             = meanR;
 	opt.neighbourTolerance = effectiveTolerance(meanR);
 	opt.maxNeighbourPairs  = size_t(maxPairsPerSphere) * std::max<size_t>(disks.size(), 1);
 	// a tolerance in radii given as metres passes every check of the walk and returns the convex hull as ok

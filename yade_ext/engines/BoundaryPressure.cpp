@@ -4,17 +4,28 @@
 #include "EngineOrder.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace yade {
+
+namespace {
+	// a number as printf's %g prints it (std::to_string would give 6 fixed decimals: 0.000950 for 9.5e-4)
+	std::string g(double v)
+	{
+		char b[32];
+		std::snprintf(b, sizeof b, "%g", v);
+		return b;
+	}
+} // namespace
 
 YADE_PLUGIN((BoundaryPressure));
 CREATE_LOGGER(BoundaryPressure);
 
 void BoundaryPressure::checkSettings() const
 {
-	if (!std::isfinite(pressure)) throw std::invalid_argument("BoundaryPressure.pressure: must be finite [Pa], got " + std::to_string(pressure));
+	if (!std::isfinite(pressure)) throw std::invalid_argument("BoundaryPressure.pressure: must be finite [Pa], got " + g(double(pressure)));
 	if (!std::isfinite(thickness) || thickness <= 0)
-		throw std::invalid_argument("BoundaryPressure.thickness: must be > 0 [m] (the out-of-plane thickness of the 2D assembly), got " + std::to_string(thickness));
+		throw std::invalid_argument("BoundaryPressure.thickness: must be > 0 [m] (the out-of-plane thickness of the 2D assembly), got " + g(double(thickness)));
 	if (segments.empty()) throw std::invalid_argument("BoundaryPressure.segments: empty; use ['all'] or any of 'left', 'bottom', 'right', 'top'");
 	for (const std::string& s : segments)
 		if (s != "all" && s != "left" && s != "bottom" && s != "right" && s != "top")
@@ -22,6 +33,24 @@ void BoundaryPressure::checkSettings() const
 	if (segments.size() > 1)
 		for (const std::string& s : segments)
 			if (s == "all") throw std::invalid_argument("BoundaryPressure.segments: 'all' cannot be combined with other segments");
+}
+
+void BoundaryPressure::checkThickness() const
+{
+	// a thickness in millimetres given as metres passes every other check and drives the contour at absurd velocities
+	if (!identifier) return;
+	const double meanR = double(identifier->meanRadius), t = double(thickness);
+	if (std::isfinite(meanR) && meanR > 0 && t > 10 * meanR)
+		throw std::invalid_argument(
+		        "BoundaryPressure.thickness: " + g(t) + " m is " + g(t / meanR) + " mean radii of the identifier's spheres (mean radius " + g(meanR)
+		        + " m), more than 10: probably millimetres given as metres. thickness is in metres; the mean diameter is a common choice (here "
+		        + g(2 * meanR) + " m)");
+}
+
+void BoundaryPressure::postLoad(BoundaryPressure&)
+{
+	checkSettings();
+	checkThickness();
 }
 
 void BoundaryPressure::parseSegments()
@@ -41,13 +70,21 @@ void BoundaryPressure::parseSegments()
 void BoundaryPressure::action()
 {
 	if (!identifier) throw std::invalid_argument("BoundaryPressure.identifier: not set (a BoundaryIdentifier is required)");
-	if (checkedSegments != segments) {
-		checkSettings();
-		parseSegments();
-	}
 	engineOrder.require(scene, this, "BoundaryPressure");
 	const std::vector<int>& ids  = identifier->boundary;
 	const std::vector<int>& code = identifier->segmentOf;
+	// settings set from Python were checked by postLoad, but a refused value stays set; the identifier's mean
+	// radius changes only at an identification
+	const bool fresh = identifier->nIdentify != seenIdentify || (seenIdentifier && identifier.get() != seenIdentifier);
+	if (fresh || checkedSegments != segments || !(pressure == checkedPressure) || !(thickness == checkedThickness)) {
+		checkSettings();
+		checkThickness();
+		parseSegments();
+		checkedPressure  = pressure;
+		checkedThickness = thickness;
+		seenIdentifier   = identifier.get();
+		seenIdentify     = identifier->nIdentify;
+	}
 	totalForce                   = Vector3r::Zero();
 	nLoaded                      = 0;
 	loadedLength                 = 0;

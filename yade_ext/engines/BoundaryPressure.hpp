@@ -15,12 +15,15 @@ class BoundaryPressure : public GlobalEngine {
 	std::vector<std::string> checkedSegments; // the segments value `loaded` was built from
 	std::vector<int>    liveIds, liveCodes;   // contour entries whose bodies exist (buffer)
 	EngineOrderCheck    engineOrder;
+	Real                checkedPressure = NaN, checkedThickness = NaN; // the values checkSettings last accepted
+	const BoundaryIdentifier* seenIdentifier = nullptr;              // the identifier of seenIdentify (null after a load)
 	void                parseSegments();
+	void                checkThickness() const; // against the identifier's mean radius, once it is known
 
 public:
 	void action() override;
 	void checkSettings() const;
-	void postLoad(BoundaryPressure&) { checkSettings(); }
+	void postLoad(BoundaryPressure&);
 	DECLARE_LOGGER;
 
 	// clang-format off
@@ -39,15 +42,19 @@ public:
 		"change by one sphere. A contour entry whose body has been erased is skipped, with its neighbours' loads computed from the "
 		"remaining positions, until the next identification. While the identifier holds no boundary (a failed identification with "
 		"keepOnFailure=False) nothing is loaded and :yref:`nUnloadedSteps` counts the steps. Runs every step; place it after "
-		"InteractionLoop and before NewtonIntegrator (it raises otherwise). Cost O(B) for B contour entries.",
+		"InteractionLoop and before NewtonIntegrator (it raises otherwise). Cost O(B) for B contour entries.\n\n"
+		"A :yref:`thickness` above 10 mean radii of the identifier's spheres (:yref:`BoundaryIdentifier.meanRadius`) is refused "
+		"(ValueError, from the constructor or setter once the identifier has run, otherwise at the first step): it is almost "
+		"always a value in millimetres given for a scene in metres, and would drive the contour at absurd velocities.",
 		((shared_ptr<BoundaryIdentifier>, identifier, , , "The BoundaryIdentifier whose contour is loaded (required)."))
 		((Real, pressure, 0, Attr::triggerPostLoad, "Pressure on the contour [Pa]; > 0 pushes inwards (compression), < 0 pulls outwards."))
-		((Real, thickness, 0, Attr::triggerPostLoad, "Out-of-plane thickness of the 2D assembly [m], > 0: the force per unit contour length is pressure * thickness. Use the thickness the scene's stresses are referred to (e.g. the mean diameter)."))
+		((Real, thickness, 0, Attr::triggerPostLoad, "Out-of-plane thickness of the 2D assembly [m], > 0: the force per unit contour length is pressure * thickness. Use the thickness the scene's stresses are referred to (e.g. the mean diameter). A thickness above 10 mean radii of the identifier's spheres is refused (ValueError): it is almost always millimetres given as metres."))
 		((std::vector<std::string>, segments, std::vector<std::string>({ "all" }), Attr::triggerPostLoad, "Which entries are loaded: ``['all']`` (every contour entry, including those in no segment) or any of ``'left'``, ``'bottom'``, ``'right'``, ``'top'`` (the identifier's :yref:`segmentOf`; with ``segmentMode='drivenLayers'`` and platens as the driven bodies, ``['left', 'right']`` is a lateral membrane)."))
 		((Vector3r, totalForce, Vector3r::Zero(), Attr::readonly, "Sum of the forces applied in the last step [N]; zero for the whole closed contour."))
 		((int, nLoaded, 0, Attr::readonly, "Contour entries loaded in the last step [-]."))
 		((Real, loadedLength, 0, Attr::readonly, "Sum of |a_k| over the loaded entries in the last step [m]."))
 		((long, nUnloadedSteps, 0, Attr::readonly, "Steps in which the identifier held no boundary and nothing was loaded [-]."))
+		((long, seenIdentify, -1, Attr::hidden, "The identifier's nIdentify when this engine last saw a new identification (saved, so that a resumed run does not take the current one for new)."))
 		, /*ctor*/
 		, /*py*/
 	);
