@@ -101,6 +101,33 @@ def test_only_the_chosen_segments_are_loaded():
     assert bp.nLoaded == len(bi.left) + len(bi.right)
 
 
+def test_loads_with_a_resultant_are_counted_and_warned_once():
+    lattice(6, 5)  # centres span 10 x 8 m: left + right and top + bottom cancel by symmetry, the top alone does not
+    bi = BoundaryIdentifier(neighbourTolerance=0.1, iterPeriod=10, initRun=True)
+    whole = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5)
+    sides = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5, segments=['left', 'right'])
+    top = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5, segments=['top'])
+    O.engines = [ForceResetter(), bi, whole, sides, top]
+    O.dt = 1e-3
+    O.run(35, True)
+    assert bi.nIdentify == 4
+    assert whole.nUnbalancedIdentifications == sides.nUnbalancedIdentifications == 0
+    assert whole.lastWarning == sides.lastWarning == ''
+    # the top row carries 10 m of contour (corners included, their x loads cancel): p t 10 m downwards
+    assert tuple(top.totalForce) == pytest.approx((0, -15.0, 0), abs=1e-12)
+    assert top.nUnbalancedIdentifications == 4  # every identification counted
+    w = top.lastWarning
+    assert "segments ['top']" in w and '-15) N' in w and '|F| = 15 N' in w and "segments=['all']" in w and 'driven or fixed' in w
+    assert 'at iteration 0,' in w  # written (and logged) once: at the first identification, not the last
+    # a change of segments is checked at the next step, without waiting for an identification
+    top.segments = ['all']
+    O.step()
+    assert top.nUnbalancedIdentifications == 4
+    top.segments = ['bottom']
+    O.step()
+    assert top.nUnbalancedIdentifications == 5 and 'at iteration 0,' in top.lastWarning
+
+
 @pytest.mark.parametrize('attr,value,message', [
     ('thickness', 0.0, 'thickness'), ('pressure', float('nan'), 'pressure'),
     ('segments', ['side'], "unknown segment 'side'"), ('segments', ['all', 'left'], 'cannot be combined'),

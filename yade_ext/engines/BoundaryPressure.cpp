@@ -47,6 +47,24 @@ void BoundaryPressure::checkThickness() const
 		        + g(2 * meanR) + " m)");
 }
 
+void BoundaryPressure::checkResultant()
+{
+	// loads on part of the contour do not cancel: what is left accelerates the whole assembly unless driven or
+	// fixed bodies hold it (platens); say so once, count every identification
+	const double scale = std::abs(double(pressure * thickness)) * double(loadedLength);
+	const double f     = double(totalForce.norm());
+	if (!(f > 1e-6 * scale)) return;
+	if (++nUnbalancedIdentifications > 1) return;
+	std::string names;
+	for (const std::string& s : segments)
+		names += (names.empty() ? "'" : ", '") + s + "'";
+	lastWarning = "BoundaryPressure: the loads on segments [" + names + "] have a resultant of (" + g(double(totalForce[0])) + ", "
+	        + g(double(totalForce[1])) + ") N, |F| = " + g(f) + " N (" + g(f / scale) + " of pressure*thickness*loadedLength) at iteration "
+	        + std::to_string(scene->iter) + ", the first step after an identification or a change of segments: unless driven or fixed bodies hold it, it accelerates the whole assembly. Load the whole contour (segments=['all']), "
+	        "or balance it with driven or fixed bodies (platens, walls). nUnbalancedIdentifications counts such identifications; this warning is logged once";
+	LOG_WARN(lastWarning);
+}
+
 void BoundaryPressure::postLoad(BoundaryPressure&)
 {
 	checkSettings();
@@ -76,7 +94,8 @@ void BoundaryPressure::action()
 	// settings set from Python were checked by postLoad, but a refused value stays set; the identifier's mean
 	// radius changes only at an identification
 	const bool fresh = identifier->nIdentify != seenIdentify || (seenIdentifier && identifier.get() != seenIdentifier);
-	if (fresh || checkedSegments != segments || !(pressure == checkedPressure) || !(thickness == checkedThickness)) {
+	const bool newLoads = fresh || checkedSegments != segments; // check the resultant of this step's loads
+	if (newLoads || !(pressure == checkedPressure) || !(thickness == checkedThickness)) {
 		checkSettings();
 		checkThickness();
 		parseSegments();
@@ -124,6 +143,7 @@ void BoundaryPressure::action()
 		loadedLength += std::hypot(ax, ay);
 		++nLoaded;
 	}
+	if (newLoads && nLoaded > 0) checkResultant();
 }
 
 } // namespace yade

@@ -19,6 +19,7 @@ class BoundaryPressure : public GlobalEngine {
 	const BoundaryIdentifier* seenIdentifier = nullptr;              // the identifier of seenIdentify (null after a load)
 	void                parseSegments();
 	void                checkThickness() const; // against the identifier's mean radius, once it is known
+	void                checkResultant();       // after an identification: counts and warns about a non-zero resultant
 
 public:
 	void action() override;
@@ -35,7 +36,10 @@ public:
 		"centres, each edge's share split half to each end. At an identification this is exactly -p t weights[k] normals[k] of the "
 		"identifier; between identifications the load follows the contour spheres as they move. Loading the whole contour "
 		"(``segments=['all']``) puts no resultant force on the assembly (the a_k of a closed polygon sum to zero) and, in static "
-		"equilibrium, an internal Love-Weber stress of -p times the identity over the polygon's area times the thickness.\n\n"
+		"equilibrium, an internal Love-Weber stress of -p times the identity over the polygon's area times the thickness. Loads on "
+		"some segments only generally have a resultant [N], which accelerates the whole assembly unless driven or fixed bodies "
+		"(platens) hold it: after each identification where it exceeds 1e-6 of |p| t :yref:`loadedLength`, "
+		":yref:`nUnbalancedIdentifications` counts it, and the first time a warning is logged (and kept in :yref:`lastWarning`).\n\n"
 		"Between identifications only the spheres of the last contour are loaded: a sphere that becomes exposed is loaded from the "
 		"next identification on (its neighbours on the contour carry the pressure meanwhile, the polygon spanning it), and one that "
 		"goes inside keeps its load until then; choose the identifier's iterPeriod short against the time the contour takes to "
@@ -54,6 +58,8 @@ public:
 		((int, nLoaded, 0, Attr::readonly, "Contour entries loaded in the last step [-]."))
 		((Real, loadedLength, 0, Attr::readonly, "Sum of |a_k| over the loaded entries in the last step [m]."))
 		((long, nUnloadedSteps, 0, Attr::readonly, "Steps in which the identifier held no boundary and nothing was loaded [-]."))
+		((long, nUnbalancedIdentifications, 0, Attr::readonly, "Identifications (or changes of :yref:`segments`) after which the resultant of the loads, :yref:`totalForce` of the first step after it, exceeded 1e-6 of |pressure| * thickness * loadedLength [-]: loads on part of the contour that do not cancel, which accelerate the whole assembly unless driven or fixed bodies hold it. The first one is logged as a warning (once per engine) and kept in :yref:`lastWarning`."))
+		((std::string, lastWarning, "", Attr::readonly, "Text of the last warning this engine logged (each kind is logged once per engine); empty if none."))
 		((long, seenIdentify, -1, Attr::hidden, "The identifier's nIdentify when this engine last saw a new identification (saved, so that a resumed run does not take the current one for new)."))
 		, /*ctor*/
 		, /*py*/
