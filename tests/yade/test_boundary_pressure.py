@@ -128,6 +128,52 @@ def test_loads_with_a_resultant_are_counted_and_warned_once():
     assert top.nUnbalancedIdentifications == 5 and 'at iteration 0,' in top.lastWarning
 
 
+def test_nothing_loaded_for_a_whole_identifier_period_is_counted():
+    bi = BoundaryIdentifier(neighbourTolerance=0.1, iterPeriod=50)
+    bi.identify()  # on an empty scene: status 'ok', no boundary
+    assert bi.status == 'ok' and bi.boundary == []
+    lattice(4, 4)  # the bodies come after the identification
+    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)
+    O.engines = [ForceResetter(), bi, bp]
+    O.dt = 1e-3
+    O.run(20, True)
+    late = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)  # sees only the last 30 steps of the period
+    O.engines = O.engines + [late]
+    O.run(29, True)
+    assert bp.nEmptyPeriods == 0 and bp.nUnloadedSteps == 49 and bp.lastWarning == ''
+    O.step()  # the 50th step with nothing loaded: a whole period
+    assert bp.nEmptyPeriods == 1
+    w = bp.lastWarning
+    assert 'nothing was loaded for 50 steps' in w and 'iterPeriod 50' in w and 'identify again' in w
+    O.run(100, True)  # the identifier ran at iteration 50 and found the bodies
+    assert bi.nIdentify == 3 and bp.nLoaded == len(bi.boundary) > 0
+    assert bp.nEmptyPeriods == 1 and bp.lastWarning == w
+    assert late.nUnloadedSteps == 30 and late.nEmptyPeriods == 0 and late.nLoaded > 0
+
+
+def test_nothing_loaded_between_two_identifications_is_counted():
+    # an identifier called by hand, without a period: the time between two identifications is the period
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    lattice(4, 4)
+    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)
+    O.engines = [ForceResetter(), bp]
+    O.dt = 1e-3
+    O.run(20, True)
+    assert bp.nEmptyPeriods == 0 and bp.nUnloadedSteps == 20
+    bi.identify()
+    O.step()
+    assert bp.nEmptyPeriods == 1 and bp.nLoaded > 0
+    assert 'nothing was loaded for 20 steps (since the previous identification)' in bp.lastWarning
+    # a contour whose bodies are all gone loads nothing either, though the identifier holds a boundary
+    bi.iterPeriod = 5  # taken as the period, even with the identifier outside O.engines
+    for i in set(bi.boundary):
+        O.bodies.erase(i)
+    O.run(5, True)
+    assert bp.nLoaded == 0 and bp.nEmptyPeriods == 2 and bp.nUnloadedSteps == 20
+    assert 'since the previous identification' in bp.lastWarning  # the warning is the first one, logged once
+
+
 @pytest.mark.parametrize('attr,value,message', [
     ('thickness', 0.0, 'thickness'), ('pressure', float('nan'), 'pressure'),
     ('segments', ['side'], "unknown segment 'side'"), ('segments', ['all', 'left'], 'cannot be combined'),

@@ -65,6 +65,28 @@ void BoundaryPressure::checkResultant()
 	LOG_WARN(lastWarning);
 }
 
+void BoundaryPressure::emptyPeriod(long steps, long iterPeriod)
+{
+	// a contour identified before the bodies were added (or with empty segments) loads nothing, with status 'ok'
+	unloadedRun = 0;
+	if (++nEmptyPeriods > 1) return;
+	const std::vector<int>& ids = identifier->boundary;
+	std::string             why;
+	if (ids.empty() && identifier->status == "ok")
+		why = "it found no spheres when it last ran (or its mask selects none): if the bodies were added after that, identify again "
+		      "(identifier.identify()) or give the identifier a shorter iterPeriod";
+	else if (ids.empty())
+		why = "its last identification failed (status '" + identifier->status + "') and kept no boundary (keepOnFailure=False)";
+	else
+		why = "none of its " + std::to_string(ids.size()) + " contour entries is in the loaded segments with a body that exists: check segments "
+		      "against the identifier's left, bottom, right and top";
+	const std::string which = iterPeriod > 0 ? "a whole identifier period, iterPeriod " + std::to_string(iterPeriod) : "since the previous identification";
+	lastWarning = "BoundaryPressure: nothing was loaded for " + std::to_string(steps) + " steps (" + which + "), up to iteration "
+	        + std::to_string(scene->iter) + ": the identifier holds " + std::to_string(ids.size()) + " contour entries; " + why
+	        + ". nEmptyPeriods counts such periods; this warning is logged once";
+	LOG_WARN(lastWarning);
+}
+
 void BoundaryPressure::postLoad(BoundaryPressure&)
 {
 	checkSettings();
@@ -89,11 +111,11 @@ void BoundaryPressure::action()
 {
 	if (!identifier) throw std::invalid_argument("BoundaryPressure.identifier: not set (a BoundaryIdentifier is required)");
 	engineOrder.require(scene, this, "BoundaryPressure");
-	const std::vector<int>& ids  = identifier->boundary;
-	const std::vector<int>& code = identifier->segmentOf;
+	const std::vector<int>& ids = identifier->boundary;
 	// settings set from Python were checked by postLoad, but a refused value stays set; the identifier's mean
 	// radius changes only at an identification
 	const bool fresh = identifier->nIdentify != seenIdentify || (seenIdentifier && identifier.get() != seenIdentifier);
+	const long previousIdentify = seenIdentify;
 	const bool newLoads = fresh || checkedSegments != segments; // check the resultant of this step's loads
 	if (newLoads || !(pressure == checkedPressure) || !(thickness == checkedThickness)) {
 		checkSettings();
@@ -104,17 +126,32 @@ void BoundaryPressure::action()
 		seenIdentifier   = identifier.get();
 		seenIdentify     = identifier->nIdentify;
 	}
-	totalForce                   = Vector3r::Zero();
-	nLoaded                      = 0;
-	loadedLength                 = 0;
-	if (ids.empty()) {
-		if (identifier->status == "notRun")
-			throw std::invalid_argument(
-			        "BoundaryPressure: the identifier has not run yet (status 'notRun'), so there is no contour to load: run identifier.identify(), "
-			        "or set its initRun=True and place it before this engine");
-		++nUnloadedSteps;
-		return;
+	if (ids.empty() && identifier->status == "notRun")
+		throw std::invalid_argument(
+		        "BoundaryPressure: the identifier has not run yet (status 'notRun'), so there is no contour to load: run identifier.identify(), "
+		        "or set its initRun=True and place it before this engine");
+	if (fresh) {
+		// an identifier without an iterPeriod: the whole time since its previous identification loaded nothing
+		if (identifier->iterPeriod <= 0 && previousIdentify >= 0 && stepsSinceIdentification > 0 && unloadedRun >= stepsSinceIdentification)
+			emptyPeriod(stepsSinceIdentification, 0);
+		stepsSinceIdentification = 0;
 	}
+	++stepsSinceIdentification;
+	totalForce   = Vector3r::Zero();
+	nLoaded      = 0;
+	loadedLength = 0;
+	if (ids.empty()) ++nUnloadedSteps;
+	else
+		load(newLoads);
+	if (nLoaded > 0) unloadedRun = 0;
+	else if (++unloadedRun >= identifier->iterPeriod && identifier->iterPeriod > 0)
+		emptyPeriod(unloadedRun, identifier->iterPeriod);
+}
+
+void BoundaryPressure::load(bool newLoads)
+{
+	const std::vector<int>& ids  = identifier->boundary;
+	const std::vector<int>& code = identifier->segmentOf;
 	if (code.size() != ids.size()) throw std::logic_error("BoundaryPressure: the identifier's segmentOf does not match its boundary");
 	// current centres; an erased body is left out of the polygon until the next identification
 	x.clear();

@@ -20,6 +20,8 @@ class BoundaryPressure : public GlobalEngine {
 	void                parseSegments();
 	void                checkThickness() const; // against the identifier's mean radius, once it is known
 	void                checkResultant();       // after an identification: counts and warns about a non-zero resultant
+	void                load(bool newLoads);    // the loads of this step, on a non-empty contour
+	void                emptyPeriod(long steps, long iterPeriod); // counts and warns about a period with nothing loaded (iterPeriod 0: between identifications)
 
 public:
 	void action() override;
@@ -45,7 +47,11 @@ public:
 		"goes inside keeps its load until then; choose the identifier's iterPeriod short against the time the contour takes to "
 		"change by one sphere. A contour entry whose body has been erased is skipped, with its neighbours' loads computed from the "
 		"remaining positions, until the next identification. While the identifier holds no boundary (a failed identification with "
-		"keepOnFailure=False) nothing is loaded and :yref:`nUnloadedSteps` counts the steps. Runs every step; place it after "
+		"keepOnFailure=False) nothing is loaded and :yref:`nUnloadedSteps` counts the steps. When nothing is loaded for a whole "
+		"identifier period (identifier.iterPeriod consecutive steps, or, for an identifier without an iterPeriod, all the steps between "
+		"two identifications), for example because the "
+		"contour was identified before the bodies were added, :yref:`nEmptyPeriods` counts it and the first time a warning is "
+		"logged (and kept in :yref:`lastWarning`). Runs every step; place it after "
 		"InteractionLoop and before NewtonIntegrator (it raises otherwise). Cost O(B) for B contour entries.\n\n"
 		"A :yref:`thickness` above 10 mean radii of the identifier's spheres (:yref:`BoundaryIdentifier.meanRadius`) is refused "
 		"(ValueError, from the constructor or setter once the identifier has run, otherwise at the first step): it is almost "
@@ -60,6 +66,9 @@ public:
 		((long, nUnloadedSteps, 0, Attr::readonly, "Steps in which the identifier held no boundary and nothing was loaded [-]."))
 		((long, nUnbalancedIdentifications, 0, Attr::readonly, "Identifications (or changes of :yref:`segments`) after which the resultant of the loads, :yref:`totalForce` of the first step after it, exceeded 1e-6 of |pressure| * thickness * loadedLength [-]: loads on part of the contour that do not cancel, which accelerate the whole assembly unless driven or fixed bodies hold it. The first one is logged as a warning (once per engine) and kept in :yref:`lastWarning`."))
 		((std::string, lastWarning, "", Attr::readonly, "Text of the last warning this engine logged (each kind is logged once per engine); empty if none."))
+		((long, nEmptyPeriods, 0, Attr::readonly, "Periods in which nothing was loaded (:yref:`nLoaded` 0 in every step) [-]: identifier.iterPeriod consecutive steps when the identifier has an iterPeriod, otherwise all the steps between two identifications; for example a contour identified before the bodies were added. The first one is logged as a warning (once per engine) and kept in :yref:`lastWarning`. (:yref:`nUnloadedSteps` counts single steps, and only those where the identifier held no boundary.)"))
+		((long, stepsSinceIdentification, 0, Attr::hidden, "Steps of this engine since it saw the last identification (saved for an exact resume)."))
+		((long, unloadedRun, 0, Attr::hidden, "Consecutive steps with nothing loaded, since the last loaded step or counted empty period (saved for an exact resume)."))
 		((long, seenIdentify, -1, Attr::hidden, "The identifier's nIdentify when this engine last saw a new identification (saved, so that a resumed run does not take the current one for new)."))
 		, /*ctor*/
 		, /*py*/
