@@ -101,6 +101,79 @@ def test_only_the_chosen_segments_are_loaded():
     assert bp.nLoaded == len(bi.left) + len(bi.right)
 
 
+def test_loads_with_a_resultant_are_counted_and_warned_once():
+    lattice(6, 5)  # centres span 10 x 8 m: left + right and top + bottom cancel by symmetry, the top alone does not
+    bi = BoundaryIdentifier(neighbourTolerance=0.1, iterPeriod=10, initRun=True)
+    whole = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5)
+    sides = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5, segments=['left', 'right'])
+    top = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5, segments=['top'])
+    O.engines = [ForceResetter(), bi, whole, sides, top]
+    O.dt = 1e-3
+    O.run(35, True)
+    assert bi.nIdentify == 4
+    assert whole.nUnbalancedIdentifications == sides.nUnbalancedIdentifications == 0
+    assert whole.lastWarning == sides.lastWarning == ''
+    # the top row carries 10 m of contour (corners included, their x loads cancel): p t 10 m downwards
+    assert tuple(top.totalForce) == pytest.approx((0, -15.0, 0), abs=1e-12)
+    assert top.nUnbalancedIdentifications == 4  # every identification counted
+    w = top.lastWarning
+    assert "segments ['top']" in w and '-15) N' in w and '|F| = 15 N' in w and "segments=['all']" in w and 'driven or fixed' in w
+    assert 'at iteration 0,' in w  # written (and logged) once: at the first identification, not the last
+    # a change of segments is checked at the next step, without waiting for an identification
+    top.segments = ['all']
+    O.step()
+    assert top.nUnbalancedIdentifications == 4
+    top.segments = ['bottom']
+    O.step()
+    assert top.nUnbalancedIdentifications == 5 and 'at iteration 0,' in top.lastWarning
+
+
+def test_nothing_loaded_for_a_whole_identifier_period_is_counted():
+    bi = BoundaryIdentifier(neighbourTolerance=0.1, iterPeriod=50)
+    bi.identify()  # on an empty scene: status 'ok', no boundary
+    assert bi.status == 'ok' and bi.boundary == []
+    lattice(4, 4)  # the bodies come after the identification
+    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)
+    O.engines = [ForceResetter(), bi, bp]
+    O.dt = 1e-3
+    O.run(20, True)
+    late = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)  # sees only the last 30 steps of the period
+    O.engines = O.engines + [late]
+    O.run(29, True)
+    assert bp.nEmptyPeriods == 0 and bp.nUnloadedSteps == 49 and bp.lastWarning == ''
+    O.step()  # the 50th step with nothing loaded: a whole period
+    assert bp.nEmptyPeriods == 1
+    w = bp.lastWarning
+    assert 'nothing was loaded for 50 steps' in w and 'iterPeriod 50' in w and 'identify again' in w
+    O.run(100, True)  # the identifier ran at iteration 50 and found the bodies
+    assert bi.nIdentify == 3 and bp.nLoaded == len(bi.boundary) > 0
+    assert bp.nEmptyPeriods == 1 and bp.lastWarning == w
+    assert late.nUnloadedSteps == 30 and late.nEmptyPeriods == 0 and late.nLoaded > 0
+
+
+def test_nothing_loaded_between_two_identifications_is_counted():
+    # an identifier called by hand, without a period: the time between two identifications is the period
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    bi.identify()
+    lattice(4, 4)
+    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)
+    O.engines = [ForceResetter(), bp]
+    O.dt = 1e-3
+    O.run(20, True)
+    assert bp.nEmptyPeriods == 0 and bp.nUnloadedSteps == 20
+    bi.identify()
+    O.step()
+    assert bp.nEmptyPeriods == 1 and bp.nLoaded > 0
+    assert 'nothing was loaded for 20 steps (since the previous identification)' in bp.lastWarning
+    # a contour whose bodies are all gone loads nothing either, though the identifier holds a boundary
+    bi.iterPeriod = 5  # taken as the period, even with the identifier outside O.engines
+    for i in set(bi.boundary):
+        O.bodies.erase(i)
+    O.run(5, True)
+    assert bp.nLoaded == 0 and bp.nEmptyPeriods == 2 and bp.nUnloadedSteps == 20
+    assert 'since the previous identification' in bp.lastWarning  # the warning is the first one, logged once
+
+
 @pytest.mark.parametrize('attr,value,message', [
     ('thickness', 0.0, 'thickness'), ('pressure', float('nan'), 'pressure'),
     ('segments', ['side'], "unknown segment 'side'"), ('segments', ['all', 'left'], 'cannot be combined'),
@@ -192,6 +265,33 @@ def test_tolerance_in_radii_given_as_metres_is_refused():
     assert same.boundary == bi.boundary
     with pytest.raises(ValueError, match='not both'):
         bi.neighbourTolerance = 1e-4
+
+
+def test_thickness_in_millimetres_is_refused():
+    mm_disks()
+    mean_r = np.mean([b.shape.radius for b in O.bodies])
+    bi = BoundaryIdentifier(relativeTolerance=0.5, iterPeriod=100, initRun=True)
+    # before the identifier has run the mean radius is unknown: the engine refuses at its first step
+    bp = BoundaryPressure(identifier=bi, pressure=P, thickness=2)  # meant: 2 mm
+    O.engines = engines(bi, bp)
+    O.dt = 1e-7
+    with pytest.raises(ValueError, match=r"thickness: 2 m is 2\d{3}(\.\d+)? mean radii .*mean radius %s m.*"
+                                         r"thickness is in metres; the mean diameter is a common choice" % ('%g' % mean_r)):
+        O.step()
+    assert bi.meanRadius == pytest.approx(mean_r, rel=1e-12)
+    assert max(b.state.vel.norm() for b in O.bodies) == 0  # refused before any load reached the integrator
+    # once the identifier has run, the constructor and the setter refuse it too
+    with pytest.raises(ValueError, match='thickness is in metres'):
+        BoundaryPressure(identifier=bi, pressure=P, thickness=2)
+    bp.thickness = 9.9 * mean_r  # just under the bound: accepted
+    with pytest.raises(ValueError, match='mean radii'):
+        bp.thickness = 10.1 * mean_r
+    # a refused value stays set (YADE assigns before it checks): the next step refuses it again
+    with pytest.raises(ValueError, match='mean radii'):
+        O.step()
+    bp.thickness = 2 * mean_r
+    O.step()
+    assert bp.nLoaded == len(bi.boundary) > 0
 
 
 def test_pair_cap_stops_a_huge_graph():

@@ -4,17 +4,28 @@
 #include "EngineOrder.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace yade {
+
+namespace {
+	// a number as printf's %g prints it (std::to_string would give 6 fixed decimals: 0.000950 for 9.5e-4)
+	std::string g(double v)
+	{
+		char b[32];
+		std::snprintf(b, sizeof b, "%g", v);
+		return b;
+	}
+} // namespace
 
 YADE_PLUGIN((BoundaryPressure));
 CREATE_LOGGER(BoundaryPressure);
 
 void BoundaryPressure::checkSettings() const
 {
-	if (!std::isfinite(pressure)) throw std::invalid_argument("BoundaryPressure.pressure: must be finite [Pa], got " + std::to_string(pressure));
+	if (!std::isfinite(pressure)) throw std::invalid_argument("BoundaryPressure.pressure: must be finite [Pa], got " + g(double(pressure)));
 	if (!std::isfinite(thickness) || thickness <= 0)
-		throw std::invalid_argument("BoundaryPressure.thickness: must be > 0 [m] (the out-of-plane thickness of the 2D assembly), got " + std::to_string(thickness));
+		throw std::invalid_argument("BoundaryPressure.thickness: must be > 0 [m] (the out-of-plane thickness of the 2D assembly), got " + g(double(thickness)));
 	if (segments.empty()) throw std::invalid_argument("BoundaryPressure.segments: empty; use ['all'] or any of 'left', 'bottom', 'right', 'top'");
 	for (const std::string& s : segments)
 		if (s != "all" && s != "left" && s != "bottom" && s != "right" && s != "top")
@@ -22,6 +33,64 @@ void BoundaryPressure::checkSettings() const
 	if (segments.size() > 1)
 		for (const std::string& s : segments)
 			if (s == "all") throw std::invalid_argument("BoundaryPressure.segments: 'all' cannot be combined with other segments");
+}
+
+void BoundaryPressure::checkThickness() const
+{
+	// a thickness in millimetres given as metres passes every other check and drives the contour at absurd velocities
+	if (!identifier) return;
+	const double meanR = double(identifier->meanRadius), t = double(thickness);
+	if (std::isfinite(meanR) && meanR > 0 && t > 10 * meanR)
+		throw std::invalid_argument(
+		        "BoundaryPressure.thickness: " + g(t) + " m is " + g(t / meanR) + " mean radii of the identifier's spheres (mean radius " + g(meanR)
+		        + " m), more than 10: probably millimetres given as metres. thickness is in metres; the mean diameter is a common choice (here "
+		        + g(2 * meanR) + " m)");
+}
+
+void BoundaryPressure::checkResultant()
+{
+	// loads on part of the contour do not cancel: what is left accelerates the whole assembly unless driven or
+	// fixed bodies hold it (platens); say so once, count every identification
+	const double scale = std::abs(double(pressure * thickness)) * double(loadedLength);
+	const double f     = double(totalForce.norm());
+	if (!(f > 1e-6 * scale)) return;
+	if (++nUnbalancedIdentifications > 1) return;
+	std::string names;
+	for (const std::string& s : segments)
+		names += (names.empty() ? "'" : ", '") + s + "'";
+	lastWarning = "BoundaryPressure: the loads on segments [" + names + "] have a resultant of (" + g(double(totalForce[0])) + ", "
+	        + g(double(totalForce[1])) + ") N, |F| = " + g(f) + " N (" + g(f / scale) + " of pressure*thickness*loadedLength) at iteration "
+	        + std::to_string(scene->iter) + ", the first step after an identification or a change of segments: unless driven or fixed bodies hold it, it accelerates the whole assembly. Load the whole contour (segments=['all']), "
+	        "or balance it with driven or fixed bodies (platens, walls). nUnbalancedIdentifications counts such identifications; this warning is logged once";
+	LOG_WARN(lastWarning);
+}
+
+void BoundaryPressure::emptyPeriod(long steps, long iterPeriod)
+{
+	// a contour identified before the bodies were added (or with empty segments) loads nothing, with status 'ok'
+	unloadedRun = 0;
+	if (++nEmptyPeriods > 1) return;
+	const std::vector<int>& ids = identifier->boundary;
+	std::string             why;
+	if (ids.empty() && identifier->status == "ok")
+		why = "it found no spheres when it last ran (or its mask selects none): if the bodies were added after that, identify again "
+		      "(identifier.identify()) or give the identifier a shorter iterPeriod";
+	else if (ids.empty())
+		why = "its last identification failed (status '" + identifier->status + "') and kept no boundary (keepOnFailure=False)";
+	else
+		why = "none of its " + std::to_string(ids.size()) + " contour entries is in the loaded segments with a body that exists: check segments "
+		      "against the identifier's left, bottom, right and top";
+	const std::string which = iterPeriod > 0 ? "a whole identifier period, iterPeriod " + std::to_string(iterPeriod) : "since the previous identification";
+	lastWarning = "BoundaryPressure: nothing was loaded for " + std::to_string(steps) + " steps (" + which + "), up to iteration "
+	        + std::to_string(scene->iter) + ": the identifier holds " + std::to_string(ids.size()) + " contour entries; " + why
+	        + ". nEmptyPeriods counts such periods; this warning is logged once";
+	LOG_WARN(lastWarning);
+}
+
+void BoundaryPressure::postLoad(BoundaryPressure&)
+{
+	checkSettings();
+	checkThickness();
 }
 
 void BoundaryPressure::parseSegments()
@@ -41,24 +110,48 @@ void BoundaryPressure::parseSegments()
 void BoundaryPressure::action()
 {
 	if (!identifier) throw std::invalid_argument("BoundaryPressure.identifier: not set (a BoundaryIdentifier is required)");
-	if (checkedSegments != segments) {
-		checkSettings();
-		parseSegments();
-	}
 	engineOrder.require(scene, this, "BoundaryPressure");
+	const std::vector<int>& ids = identifier->boundary;
+	// settings set from Python were checked by postLoad, but a refused value stays set; the identifier's mean
+	// radius changes only at an identification
+	const bool fresh = identifier->nIdentify != seenIdentify || (seenIdentifier && identifier.get() != seenIdentifier);
+	const long previousIdentify = seenIdentify;
+	const bool newLoads = fresh || checkedSegments != segments; // check the resultant of this step's loads
+	if (newLoads || !(pressure == checkedPressure) || !(thickness == checkedThickness)) {
+		checkSettings();
+		checkThickness();
+		parseSegments();
+		checkedPressure  = pressure;
+		checkedThickness = thickness;
+		seenIdentifier   = identifier.get();
+		seenIdentify     = identifier->nIdentify;
+	}
+	if (ids.empty() && identifier->status == "notRun")
+		throw std::invalid_argument(
+		        "BoundaryPressure: the identifier has not run yet (status 'notRun'), so there is no contour to load: run identifier.identify(), "
+		        "or set its initRun=True and place it before this engine");
+	if (fresh) {
+		// an identifier without an iterPeriod: the whole time since its previous identification loaded nothing
+		if (identifier->iterPeriod <= 0 && previousIdentify >= 0 && stepsSinceIdentification > 0 && unloadedRun >= stepsSinceIdentification)
+			emptyPeriod(stepsSinceIdentification, 0);
+		stepsSinceIdentification = 0;
+	}
+	++stepsSinceIdentification;
+	totalForce   = Vector3r::Zero();
+	nLoaded      = 0;
+	loadedLength = 0;
+	if (ids.empty()) ++nUnloadedSteps;
+	else
+		load(newLoads);
+	if (nLoaded > 0) unloadedRun = 0;
+	else if (++unloadedRun >= identifier->iterPeriod && identifier->iterPeriod > 0)
+		emptyPeriod(unloadedRun, identifier->iterPeriod);
+}
+
+void BoundaryPressure::load(bool newLoads)
+{
 	const std::vector<int>& ids  = identifier->boundary;
 	const std::vector<int>& code = identifier->segmentOf;
-	totalForce                   = Vector3r::Zero();
-	nLoaded                      = 0;
-	loadedLength                 = 0;
-	if (ids.empty()) {
-		if (identifier->status == "notRun")
-			throw std::invalid_argument(
-			        "BoundaryPressure: the identifier has not run yet (status 'notRun'), so there is no contour to load: run identifier.identify(), "
-			        "or set its initRun=True and place it before this engine");
-		++nUnloadedSteps;
-		return;
-	}
 	if (code.size() != ids.size()) throw std::logic_error("BoundaryPressure: the identifier's segmentOf does not match its boundary");
 	// current centres; an erased body is left out of the polygon until the next identification
 	x.clear();
@@ -87,6 +180,7 @@ void BoundaryPressure::action()
 		loadedLength += std::hypot(ax, ay);
 		++nLoaded;
 	}
+	if (newLoads && nLoaded > 0) checkResultant();
 }
 
 } // namespace yade
