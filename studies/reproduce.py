@@ -53,7 +53,7 @@ STUDIES = {
     'vortex-study': (_py('vortex_study.py') + ['--out', 'OUT'], ['--quick'], '50 min',
                      ['vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png', 'summary.csv', 'census.csv',
                       'correlation.csv']),
-    'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '2.5 h',
+    'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '10 h',
                          ['summary.csv', 'N*-I*/window-*/comparison.txt', 'N*-I*/window-*/compare-series.png',
                           'N*-I*/window-*/compare-profile.png']),
 }

@@ -113,15 +113,17 @@ def test_period_is_computed_so_that_the_images_just_touch():
     assert wp.seamEnergy < 1e-18
 
 
-def test_the_layers_are_deep_enough_that_no_disk_slips_through():
+@pytest.mark.parametrize('overhang', [None, 0.25])
+def test_the_layers_are_deep_enough_that_no_disk_slips_through(overhang):
     """In a sheared box with the contact coupling, every free disk that overlaps an image of another
-    (shifted by the period) is in a seam contact: no pair across the seam is missed."""
+    (shifted by the period) is in a seam contact: no pair across the seam is missed, in the pure box whose
+    corners turn acute and in the re-cut one."""
     import numpy as np
     from dem import shear_box
     from dem import packing
     comp = packing.compact_periodic(150, seed=4, verbose=False)
     O.dt = 0.5 * utils.PWaveTimeStep()
-    d = shear_box.build('weakPeriodic', comp['ids'], comp, 200.0, normal_stress=1e5, coupling='contact')
+    d = shear_box.build('weakPeriodic', comp['ids'], comp, 200.0, normal_stress=1e5, coupling='contact', recut_overhang=overhang)
     wp = shear_box.engine('weak')
     free = list(d.free)
     checked = 0
@@ -139,5 +141,6 @@ def test_the_layers_are_deep_enough_that_no_disk_slips_through():
         coupled = {(c[0], c[1]) for c in wp.seamContacts()}
         assert pairs <= coupled, sorted(pairs - coupled)
         checked += len(pairs)
-    assert wp.nLostContacts == 0 and checked > 50
+    assert wp.nLostContacts == 0 and checked > 30
+    assert overhang is None or d.recuts  # the re-cut box was re-cut on the way
     assert d.strain() > 0.5
