@@ -17,7 +17,7 @@ summary.csv over all folders and windows. The standard error of a mean is taken 
 (independent runs): std(run means)/sqrt(seeds). A run that breaks down counts in the windows it reached
 (the tables list it otherwise). --combos N400-I0.01,N1600-I0.001 runs only those folders, --groups
 periodicCell,weakContact only those groups. Quick (CI): N = 200, I = 1e-2, seeds 1-2, strain 1.2,
-windows 0.2-0.6 and 0.6-1.2. `--combos packings` (part of the full size): the packings in
+windows 0.2-0.6 and 0.6-1.2. --no-run: compare the runs already in the folders (their runs.table), run nothing. `--combos packings` (part of the full size): the packings in
 studies/results/packings/ (studies/make_packings.py: settled under gravity, not compacted),
 sheared by the weak box with contacts and between walls at I = 1e-2 to the same strain, each compared with
 the compacted N = 400 cell's runs (summary.csv rows with `packing` set).
@@ -54,7 +54,7 @@ def write_packing_table(path, packings, strain, inertial):
     return path
 
 
-def packing_part(a, strain, windows, script, reference):
+def packing_part(a, strain, windows, script, reference, no_run=False):
     """The packings' runs (weak box with contacts and walls, I = 1e-2), each compared with the compacted
     N = 400 periodic cell's runs in `reference` (a folder of this study). Returns summary rows."""
     packings = sorted((f[:-4], os.path.join(PACKINGS, f)) for f in os.listdir(PACKINGS) if f.endswith('.csv'))
@@ -62,7 +62,8 @@ def packing_part(a, strain, windows, script, reference):
     os.makedirs(folder, exist_ok=True)
     table = write_packing_table(os.path.join(folder, 'runs.table'), packings, strain, 1e-2)
     print('shear-comparison: packings %s: %d runs into %s' % (', '.join(n for n, _ in packings), len(sweep.read_table(table)), folder), flush=True)
-    sweep.sweep(table, script, folder, jobs=a.jobs, backend=a.backend)
+    if not no_run:
+        sweep.sweep(table, script, folder, jobs=a.jobs, backend=a.backend)
     cells = [os.path.join(reference, d) for d in sorted(os.listdir(reference)) if d.startswith('periodicCell-s')
              and os.path.exists(os.path.join(reference, d, 'series.csv'))] if os.path.isdir(reference) else []
     rows = []
@@ -100,6 +101,9 @@ def main(argv=None):
             picks[opt] = set(argv[k + 1].split(','))
             del argv[k:k + 2]
     combos, groups = picks.get('--combos'), picks.get('--groups')
+    no_run = '--no-run' in argv  # compare the runs already there, run nothing
+    if no_run:
+        argv.remove('--no-run')
     a = sweep.study_arguments(__doc__, os.path.join('out', 'shear-comparison'), argv)
     script = os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py')
     if a.quick:
@@ -115,9 +119,11 @@ def main(argv=None):
     for n, inertial, seeds in plan:
         folder = os.path.join(a.out, 'N%d-I%g' % (n, inertial))
         os.makedirs(folder, exist_ok=True)
-        table = write_table(os.path.join(folder, 'runs.table'), n, inertial, seeds, strain, groups)
+        table = os.path.join(folder, 'runs.table')
+        if not (no_run and os.path.exists(table)):
+            write_table(table, n, inertial, seeds, strain, groups)
         print('shear-comparison: N = %d, I = %g: %d runs into %s' % (n, inertial, len(sweep.read_table(table)), folder), flush=True)
-        res = sweep.sweep(table, script, folder, jobs=a.jobs, backend=a.backend)
+        res = {} if no_run else sweep.sweep(table, script, folder, jobs=a.jobs, backend=a.backend)
         failed = sorted(name for name, (rc, _) in res.items() if rc != 0)
         if failed:  # a set-up that breaks down is a result too: its runs count in the windows they reached
             print('shear-comparison: failed runs (see %s/runs.csv): %s' % (folder, ', '.join(failed)), flush=True)
@@ -131,13 +137,14 @@ def main(argv=None):
             t.insert(0, 'nParticles', n)
             summary.append(t)
     if packings:
-        summary += packing_part(a, strain, windows, script, os.path.join(a.out, 'N400-I0.01'))
+        summary += packing_part(a, strain, windows, script, os.path.join(a.out, 'N400-I0.01'), no_run)
     table = pd.concat(summary, ignore_index=True)
     path = os.path.join(a.out, 'summary.csv')
     with open(path, 'w') as f:
-        f.write('# shear comparison, seeds %s, strain %g; wall time %.0f s on %d jobs (this invocation; finished runs are '
-                'not rerun)\n' % ('; '.join('N%d-I%g: %s' % (n, i, ','.join(map(str, s))) for n, i, s in plan), strain,
-                                  time.time() - t0, a.jobs))
+        f.write('# shear comparison, seeds %s, strain %g; %s (the runs\' times are in each folder\'s runs.csv)\n'
+                % ('; '.join('N%d-I%g: %s' % (n, i, ','.join(map(str, s))) for n, i, s in plan), strain,
+                   'compared without running (--no-run)' if no_run else 'wall time %.0f s on %d jobs (this invocation; '
+                   'finished runs are not rerun)' % (time.time() - t0, a.jobs)))
         table.to_csv(f, index=False)
     print('shear-comparison: done; %s' % path, flush=True)
     return 0

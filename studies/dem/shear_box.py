@@ -442,15 +442,25 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
         return len(bi.left) >= 2 and len(bi.right) >= 2
     try:
         d.step()
-        if wp is not None and not sides_found():
-            # a packing at rest that touches no driven layer has no sides yet (nor any pair across the seam):
-            # the coupling waits until the servo has brought the layers into contact and they carry 5 % of the
-            # target (a few first contacts come and go)
+        placeholder = False
+        if wp is not None:
+            # the sides are the contour's runs between its contacts with the two driven layers: one step first,
+            # so that the collider has made those contacts. A packing at rest that touches no driven layer has no
+            # sides yet: until it has, the disks within two largest diameters of its left-most and right-most
+            # centres are coupled instead (without lateral coupling it spreads under the layers while compressed)
             wp.dead = True
+            run_to_stop(1)
+            wp.dead = False
+            if not sides_found():
+                x = np.array([O.bodies[i].state.pos[0] for i in d.free])
+                dmax = 2 * max(O.bodies[i].shape.radius for i in d.free)
+                wp.identifier, wp.layerMask, placeholder = None, IDENTIFY_MASK, True
+                wp.leftIds = [i for i, xi in zip(d.free, x) if xi < x.min() + 2 * dmax]
+                wp.rightIds = [i for i, xi in zip(d.free, x) if xi > x.max() - 2 * dmax]
         while O.iter - start < max_steps:
             run_to_stop(chunk)
-            if wp is not None and wp.dead and d.normal_stress() > 0.05 * pressure and sides_found():
-                wp.dead = False
+            if placeholder and sides_found():
+                wp.identifier, wp.layerMask, placeholder = engine('boundary'), 0, False
             yb, yt = d.layer_lines()
             sigma = d.normal_stress()
             ratio = free_kinetic_energy() / (pressure * d.current_width() * (yt - yb) * d.thickness)
@@ -462,8 +472,8 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
                 break
     finally:
         d.normalStress, d.shearRate, d.shearing, newton.damping = saved['normalStress'], saved['shearRate'], True, saved['damping']
-        if wp is not None and wp.dead:
-            wp.dead = False
+        if placeholder:
+            wp.identifier, wp.layerMask = engine('boundary'), 0
             ok = 0  # the sides were never found: not consolidated
         if bottom is not None:
             bottom.velocity = saved['bottomVelocity']
