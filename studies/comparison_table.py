@@ -22,9 +22,11 @@ DEFAULT = os.path.join(ROOT, 'studies', 'results', 'shear-comparison', 'summary.
 
 def _diff(t, q, setup):
     r = t[(t.quantity == q) & (t.setup == setup)]
-    if not len(r):
-        return 'broke down'
+    if not len(r):  # runs that stopped before the window's end still count in strainReached
+        return 'broke down' if len(t[(t.quantity == 'strainReached') & (t.setup == setup)]) else 'not run'
     r = r.iloc[0]
+    if np.isnan(r.diffStderrPercent):  # one run: no error across seeds
+        return '%+.1f %%' % r.diffToCellPercent
     return '%+.1f ± %.1f %%' % (r.diffToCellPercent, r.diffStderrPercent)
 
 
