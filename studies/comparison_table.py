@@ -53,48 +53,44 @@ def _compacted(summary):
     return summary[summary.packing.fillna('') == ''] if 'packing' in summary else summary
 
 
+def _table(head, groups, cells):
+    """A Markdown table: the header `head`, then one row of cells(key, frame) per (key, frame) of `groups`."""
+    lines = [head, '|' + '|'.join(['---'] * (head.count('|') - 1)) + '|']
+    lines += ['| ' + ' | '.join(cells(key, t)) + ' |' for key, t in groups]
+    return '\n'.join(lines) + '\n'
+
+
 def markdown(summary):
     head = ('| N | I | strain window | cell τ/σ | contact: τ/σ | solid fraction | dilatancy | disks lost | left−right / V '
             '| never re-cut: disks lost; strain reached | velocity (paper): τ/σ | walls: τ/σ |')
-    lines = [head, '|' + '|'.join(['---'] * (head.count('|') - 1)) + '|']
-    for (n, i, lo, hi), t in _compacted(summary).groupby(['nParticles', 'inertial', 'strainFrom', 'strainTo'], sort=True):
-        lines.append('| %d | %g | %g–%g | %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
-            n, i, lo, hi, _value(t, 'stressRatio', 'periodicCell', '%.3f'), _diff(t, 'stressRatio', 'weakContact'),
-            _diff(t, 'solidFraction', 'weakContact'), _diff(t, 'dilatancy', 'weakContact'),
-            _value(t, 'maxLost', 'weakContact', '%.2g'), _value(t, 'sideMismatchOverV', 'weakContact', '%.3f'),
-            _lost_and_reach(t), _diff(t, 'stressRatio', 'weakVelocity'),
-            _diff(t, 'stressRatio', 'walls')))
-    return '\n'.join(lines) + '\n'
+    return _table(head, _compacted(summary).groupby(['nParticles', 'inertial', 'strainFrom', 'strainTo'], sort=True),
+                  lambda k, t: ['%d' % k[0], '%g' % k[1], '%g–%g' % k[2:], _value(t, 'stressRatio', 'periodicCell', '%.3f'),
+                                _diff(t, 'stressRatio', 'weakContact'), _diff(t, 'solidFraction', 'weakContact'),
+                                _diff(t, 'dilatancy', 'weakContact'), _value(t, 'maxLost', 'weakContact', '%.2g'),
+                                _value(t, 'sideMismatchOverV', 'weakContact', '%.3f'), _lost_and_reach(t),
+                                _diff(t, 'stressRatio', 'weakVelocity'), _diff(t, 'stressRatio', 'walls')])
 
 
 def packings(summary):
     """The packings of the study's own making (one run each) against the compacted N = 400 cell (3 seeds)."""
     head = ('| packing | strain window | weak box τ/σ | vs compacted cell | solid fraction vs cell | disks lost | '
             'walls τ/σ vs cell |')
-    lines = [head, '|' + '|'.join(['---'] * (head.count('|') - 1)) + '|']
-    if 'packing' not in summary:
-        return '\n'.join(lines) + '\n'
-    own = summary[summary.packing.fillna('') != '']
-    for (name, lo, hi), t in own.groupby(['packing', 'strainFrom', 'strainTo'], sort=True):
-        lines.append('| %s | %g–%g | %s | %s | %s | %s | %s |' % (
-            name, lo, hi, _value(t, 'stressRatio', 'weakContact', '%.3f'), _diff(t, 'stressRatio', 'weakContact'),
-            _diff(t, 'solidFraction', 'weakContact'), _value(t, 'maxLost', 'weakContact', '%.2g'),
-            _diff(t, 'stressRatio', 'walls')))
-    return '\n'.join(lines) + '\n'
+    own = summary[summary.packing.fillna('') != ''] if 'packing' in summary else summary.iloc[:0]
+    return _table(head, own.groupby(['packing', 'strainFrom', 'strainTo'], sort=True),
+                  lambda k, t: [k[0], '%g–%g' % k[1:], _value(t, 'stressRatio', 'weakContact', '%.3f'),
+                                _diff(t, 'stressRatio', 'weakContact'), _diff(t, 'solidFraction', 'weakContact'),
+                                _value(t, 'maxLost', 'weakContact', '%.2g'), _diff(t, 'stressRatio', 'walls')])
 
 
 def brief(summary):
     """The README's short table: the steady-state window (from strain 2) only, contact coupling and the paper's."""
     head = ('| N | I | contact: stress ratio vs cell | solid fraction | dilatancy | disks lost | paper\'s velocity coupling: '
             'stress ratio |')
-    lines = [head, '|' + '|'.join(['---'] * (head.count('|') - 1)) + '|']
     steady = _compacted(summary)[_compacted(summary).strainFrom == 2]
-    for (n, i), t in steady.groupby(['nParticles', 'inertial'], sort=True):
-        lines.append('| %d | %g | %s | %s | %s | %s | %s |' % (
-            n, i, _diff(t, 'stressRatio', 'weakContact'), _diff(t, 'solidFraction', 'weakContact'),
-            _diff(t, 'dilatancy', 'weakContact'), _value(t, 'maxLost', 'weakContact', '%.2g'),
-            _diff(t, 'stressRatio', 'weakVelocity')))
-    return '\n'.join(lines) + '\n'
+    return _table(head, steady.groupby(['nParticles', 'inertial'], sort=True),
+                  lambda k, t: ['%d' % k[0], '%g' % k[1], _diff(t, 'stressRatio', 'weakContact'),
+                                _diff(t, 'solidFraction', 'weakContact'), _diff(t, 'dilatancy', 'weakContact'),
+                                _value(t, 'maxLost', 'weakContact', '%.2g'), _diff(t, 'stressRatio', 'weakVelocity')])
 
 
 def main(argv=None):
