@@ -335,12 +335,15 @@ def main(argv):
 
 def run(argv):
     """main(argv) as a command: a user's mistake (ValueError: a bad parameter or packing) is one line on stderr and
-    exit code 2; a run that stopped or broke down exits 1; else 0."""
+    exit code 2; a run that stopped or broke down, or a preparation that did not settle, exits 1 (one line); else 0."""
     try:
         return main(argv)
     except ValueError as e:
         print('shear-box: error: %s' % str(e).strip().splitlines()[0], file=sys.stderr, flush=True)
         return 2
+    except RuntimeError as e:  # the preparation could not reach its target (compaction, consolidation)
+        print('shear-box: stopped: %s' % str(e).strip().splitlines()[-1], file=sys.stderr, flush=True)
+        return 1
 
 
 
