@@ -451,7 +451,8 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
             wp.dead = True
             run_to_stop(1)
             wp.dead = False
-            if not sides_found():
+            # (an identification that failed is not that case: the coupling then refuses to start, naming it)
+            if not sides_found() and engine('boundary').status == 'ok':
                 x = np.array([O.bodies[i].state.pos[0] for i in d.free])
                 dmax = 2 * max(O.bodies[i].shape.radius for i in d.free)
                 wp.identifier, wp.layerMask, placeholder = None, IDENTIFY_MASK, True
