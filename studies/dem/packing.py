@@ -169,7 +169,7 @@ DUPLICATE_FRACTION = 0.01   # centres closer than this fraction of the smaller r
 OVERLAP_FRACTION = 0.10     # the largest overlap allowed, as a fraction of the smaller radius
 LONE_FRACTION = 0.01        # lone disks (pieces of one) allowed, as a fraction of N
 LAYER_GAP_IN_RADII = 2.0    # the widest gap in a driven layer's material, in mean radii (one mean diameter)
-MEAN_RADIUS_RANGE = (1e-6, 1.0)  # [m]: a mean radius outside it is probably in other units (warning)
+MEAN_RADIUS_RANGE = (1e-6, 0.1)  # [m]: outside it probably other units (warning); 1 mm disks given in mm have a mean of 1
 
 
 def _list_rows(rows, first=5):
