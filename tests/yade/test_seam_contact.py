@@ -1,8 +1,11 @@
 """WeakPeriodicEngine with coupling='contact': pairs across the seam against YADE's own contacts."""
 import math
+import numpy as np
 
 import pytest
 from yade import O, utils
+
+from dem import packing, shear_box
 from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom,
                           Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator,
                           FrictMat, WeakPeriodicEngine)
@@ -144,3 +147,31 @@ def test_the_layers_are_deep_enough_that_no_disk_slips_through(overhang):
     assert wp.nLostContacts == 0 and checked > 30
     assert overhang is None or d.recuts  # the re-cut box was re-cut on the way
     assert d.strain() > 0.5
+
+
+def _box_run(skin, layer_depth, strain=0.8):
+    comp = packing.compact_periodic(150, seed=6, verbose=False)
+    O.dt = 0.5 * utils.PWaveTimeStep()
+    rate = 1e-2 / (2e-3 * math.sqrt(2600 / 1e5))
+    d = shear_box.build('weakPeriodic', comp['ids'], comp, rate, normal_stress=1e5, coupling='contact')
+    wp = shear_box.engine('weak')
+    if skin is not None:
+        wp.skin = skin
+    if layer_depth is not None:
+        wp.layerDepth = layer_depth
+    steps = int(strain / (rate * O.dt))
+    packing.run_to_stop(steps)
+    pos = np.array([tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.vel) for i in d.free])
+    return pos, wp.nSeamSearches, steps, len(wp.leftLayer) + len(wp.rightLayer), len(d.recuts)
+
+
+def test_the_seam_neighbour_list_and_the_seam_layers_change_nothing():
+    """The default seam search (layers along the seam only, candidate list with a skin) gives bit for bit
+    the run of a search every step over layers that hold every free disk, through re-identifications and a re-cut."""
+    ref, searches_ref, steps, disks_ref, _ = _box_run(0.0, 1.0)
+    got, searches, _, disks, recuts = _box_run(None, None)
+    assert searches_ref >= steps  # the reference searched every step
+    assert searches < 0.2 * steps  # the list was reused for most steps
+    assert disks < 0.6 * disks_ref  # the default layers are a band along the seam
+    assert recuts >= 1
+    assert np.array_equal(ref, got)

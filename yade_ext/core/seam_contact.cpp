@@ -73,20 +73,22 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 	fRight.assign(right.size(), SeamForce());
 	++stamp;
 	SeamSummary sum;
-
-	// the right layer's images in a grid of cells 2 r_max wide: a touching pair lies in neighbouring cells
-	const double cell = 2 * rmax;
-	auto         cellOf = [&](double x, double y) {
-                const double lim = 1e9; // cells beyond +-1e9 share the edge cell: correct, only slower
-                const double ix = std::max(-lim, std::min(lim, std::floor(x / cell)));
-                const double iy = std::max(-lim, std::min(lim, std::floor(y / cell)));
-                return (std::uint64_t(std::int64_t(ix) + (1LL << 31)) << 32) | std::uint64_t(std::int64_t(iy) + (1LL << 31));
-	};
-	const std::size_t nR = right.size();
-	grid.resize(nR);
-	for (std::size_t i = 0; i < nR; ++i)
-		grid[i] = { cellOf(right[i].x - period, right[i].y), i };
-	std::sort(grid.begin(), grid.end());
+	if (skin_ == 0) {
+		search(left, right, period, rmax, 0., cand);
+		listValid = false;
+	} else if (!listCurrent(left, right, period)) {
+		search(left, right, period, rmax, skin_, cand);
+		builtIdsL.resize(left.size());
+		builtIdsR.resize(right.size());
+		builtL.resize(3 * left.size());
+		builtR.resize(3 * right.size());
+		for (std::size_t i = 0; i < left.size(); ++i)
+			builtIdsL[i] = left[i].id, builtL[3 * i] = left[i].x, builtL[3 * i + 1] = left[i].y, builtL[3 * i + 2] = left[i].r;
+		for (std::size_t i = 0; i < right.size(); ++i)
+			builtIdsR[i] = right[i].id, builtR[3 * i] = right[i].x, builtR[3 * i + 1] = right[i].y, builtR[3 * i + 2] = right[i].r;
+		builtPeriod = period;
+		listValid   = true;
+	}
 
 	auto visit = [&](std::size_t ia, std::size_t ib) {
 		const SeamDisk& a = left[ia];
@@ -161,14 +163,8 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 		sum.elasticEnergy += 0.5 * (fn * fn / ps.kn + (fsx * fsx + fsy * fsy) / ps.ks);
 		++sum.contacts;
 	};
-	for (std::size_t ia = 0; ia < left.size(); ++ia) {
-		const std::uint64_t c0 = cellOf(left[ia].x, left[ia].y);
-		for (int dx = -1; dx <= 1; ++dx) { // the three cells of a column have consecutive keys: one search each
-			const std::uint64_t first = c0 + (std::uint64_t(std::int64_t(dx)) << 32) - 1, last = first + 2;
-			for (auto it = std::lower_bound(grid.begin(), grid.end(), std::make_pair(first, std::size_t(0))); it != grid.end() && it->first <= last; ++it)
-				visit(ia, it->second);
-		}
-	}
+	for (const auto& c : cand)
+		visit(c.first, c.second);
 	// pairs not met this step: they parted beyond the height search (both disks still in their layers), or
 	// a disk left its layer while they touched (lost). Rare, so the membership is looked up linearly.
 	stale.clear();
@@ -183,6 +179,64 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 		pairs.erase(k);
 	}
 	return sum;
+}
+
+void SeamContacts::setSkin(double s)
+{
+	if (!(s >= 0) || !std::isfinite(s)) throw std::invalid_argument("seam skin must be finite and >= 0 [m], got " + std::to_string(s));
+	skin_     = s;
+	listValid = false;
+}
+
+bool SeamContacts::listCurrent(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right, double period) const
+{
+	if (!listValid || period != builtPeriod || left.size() != builtIdsL.size() || right.size() != builtIdsR.size()) return false;
+	const double lim = 0.25 * skin_ * skin_; // (s/2)^2
+	auto         moved = [&](const std::vector<SeamDisk>& layer, const std::vector<std::int64_t>& ids, const std::vector<double>& at) {
+                for (std::size_t i = 0; i < layer.size(); ++i) {
+                        const SeamDisk& d  = layer[i];
+                        const double    dx = d.x - at[3 * i], dy = d.y - at[3 * i + 1];
+                        if (d.id != ids[i] || d.r != at[3 * i + 2] || dx * dx + dy * dy > lim) return true;
+                }
+                return false;
+	};
+	return !moved(left, builtIdsL, builtL) && !moved(right, builtIdsR, builtR);
+}
+
+void SeamContacts::search(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right, double period, double rmax, double reach,
+                          std::vector<std::pair<std::size_t, std::size_t>>& out)
+{
+	++searches_;
+	out.clear();
+	// the right layer's images in a grid of cells 2 r_max + reach wide: a pair closer than r_a + r_b + reach
+	// lies in neighbouring cells
+	const double cell   = 2 * rmax + reach;
+	auto         cellOf = [&](double x, double y) {
+                const double lim = 1e9; // cells beyond +-1e9 share the edge cell: correct, only slower
+                const double ix = std::max(-lim, std::min(lim, std::floor(x / cell)));
+                const double iy = std::max(-lim, std::min(lim, std::floor(y / cell)));
+                return (std::uint64_t(std::int64_t(ix) + (1LL << 31)) << 32) | std::uint64_t(std::int64_t(iy) + (1LL << 31));
+	};
+	const std::size_t nR = right.size();
+	grid.resize(nR);
+	for (std::size_t i = 0; i < nR; ++i)
+		grid[i] = { cellOf(right[i].x - period, right[i].y), i };
+	std::sort(grid.begin(), grid.end());
+	for (std::size_t ia = 0; ia < left.size(); ++ia) {
+		const SeamDisk&     a  = left[ia];
+		const std::uint64_t c0 = cellOf(a.x, a.y);
+		const std::size_t   n0 = out.size();
+		for (int dx = -1; dx <= 1; ++dx) { // the three cells of a column have consecutive keys: one search each
+			const std::uint64_t first = c0 + (std::uint64_t(std::int64_t(dx)) << 32) - 1, last = first + 2;
+			for (auto it = std::lower_bound(grid.begin(), grid.end(), std::make_pair(first, std::size_t(0))); it != grid.end() && it->first <= last; ++it) {
+				const SeamDisk& b  = right[it->second];
+				const double    ex = (b.x - period) - a.x, ey = b.y - a.y, s = a.r + b.r + reach;
+				if (a.id != b.id && ex * ex + ey * ey <= s * s) out.emplace_back(ia, it->second);
+			}
+		}
+		// one order whatever the cell size: the forces are added in the same order by both searches
+		std::sort(out.begin() + std::ptrdiff_t(n0), out.end());
+	}
 }
 
 std::vector<SeamPairState> SeamContacts::state() const

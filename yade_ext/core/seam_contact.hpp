@@ -21,6 +21,14 @@
 // A pair is created the first step its disks overlap (un >= 0) and removed the first step they part
 // (un < 0); the tangential force is the pair's history, kept across calls for as long as the pair is
 // found again, whatever else changed in the layers (re-identification of the boundary).
+//
+// Search: with skin 0 every step puts the right layer's images in a grid of cells 2 r_max wide and looks
+// up each left disk's three columns of cells. With a skin s > 0 the grid search (cells 2 r_max + s) gives
+// a list of candidate pairs closer than r_a + r_b + s, and the steps that follow test only those, until a
+// disk has moved more than s/2 from where it was at the build, the layers' disks or their order differ, or
+// the period or a radius changes: a pair that touches now was within the skin at the build (each of its
+// disks moved at most s/2). The candidates are visited in the grid's order, so both searches add the same
+// forces in the same order: the results are identical.
 #pragma once
 
 #include <cstddef>
@@ -82,6 +90,13 @@ public:
 
 	std::size_t size() const { return pairs.size(); }
 	void        clear() { pairs.clear(); }
+	// skin [m] >= 0 of the candidate list (0: search every step); a change rebuilds the list at the next step
+	void        setSkin(double s);
+	double      skin() const { return skin_; }
+	// grid searches made so far (one per step with skin 0, one per rebuild of the list otherwise)
+	std::size_t searches() const { return searches_; }
+	// candidate pairs of the current list (0 with skin 0)
+	std::size_t candidates() const { return cand.size(); }
 	// every pair's state (for saving a scene and for diagnosis), sorted by (left, right) id
 	std::vector<SeamPairState> state() const;
 	// restores what state() gave (replacing the current pairs)
@@ -94,8 +109,19 @@ private:
 	};
 	std::unordered_map<std::uint64_t, Pair> pairs;
 	std::uint64_t                           stamp = 0;
-	std::vector<std::pair<std::uint64_t, std::size_t>> grid; // the right layer's images by cell, rebuilt each step
+	std::vector<std::pair<std::uint64_t, std::size_t>> grid; // the right layer's images by cell
 	std::vector<std::uint64_t>              stale;
+	double                                  skin_ = 0;
+	std::size_t                             searches_ = 0;
+	// the candidate list (skin > 0): index pairs (left, right) and the state it was built from
+	std::vector<std::pair<std::size_t, std::size_t>> cand;
+	std::vector<std::int64_t>               builtIdsL, builtIdsR;
+	std::vector<double>                     builtL, builtR; // x, y, r of each disk at the build
+	double                                  builtPeriod = 0;
+	bool                                    listValid = false;
+	bool listCurrent(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right, double period) const;
+	void search(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right, double period, double rmax, double reach,
+	            std::vector<std::pair<std::size_t, std::size_t>>& out);
 	static std::uint64_t key(std::int64_t l, std::int64_t r) { return (std::uint64_t(std::uint32_t(l)) << 32) | std::uint32_t(r); }
 };
 

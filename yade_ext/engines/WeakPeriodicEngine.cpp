@@ -27,6 +27,8 @@ void WeakPeriodicEngine::checkSettings() const
 		throw std::invalid_argument("WeakPeriodicEngine.period: must be > 0 [m] or NaN (computed from the layers), got " + std::to_string(period));
 	if (!std::isnan(layerDepth) && (!std::isfinite(layerDepth) || layerDepth < 0))
 		throw std::invalid_argument("WeakPeriodicEngine.layerDepth: must be >= 0 [m] or NaN (2 largest diameters), got " + std::to_string(layerDepth));
+	if (!std::isnan(skin) && (!std::isfinite(skin) || skin < 0))
+		throw std::invalid_argument("WeakPeriodicEngine.skin: must be >= 0 [m] or NaN (half the mean radius), got " + std::to_string(skin));
 	if (vertical && coupling == "contact")
 		throw std::invalid_argument(
 		        "WeakPeriodicEngine.vertical: applies to the velocity penalty, which coupling 'contact' does not have; use coupling "
@@ -37,6 +39,12 @@ void WeakPeriodicEngine::checkSettings() const
 		        + " (the measured stability limit of the explicit integrator)");
 }
 
+void WeakPeriodicEngine::checkBody(int id, const char* name) const
+{
+	if (id < 0 || !scene->bodies->exists(id))
+		throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " id " + std::to_string(id) + " is not a body of the scene (deleted?)");
+}
+
 void WeakPeriodicEngine::gatherSide(
         const std::vector<int>& ids, const char* name, wpbc::Side& side, std::vector<double>& mass, std::vector<double>& xs, bool checkShapes)
 {
@@ -45,8 +53,7 @@ void WeakPeriodicEngine::gatherSide(
 	mass.clear();
 	xs.clear();
 	for (int id : ids) {
-		if (id < 0 || !scene->bodies->exists(id))
-			throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " id " + std::to_string(id) + " is not a body of the scene (deleted?)");
+		checkBody(id, name);
 		const shared_ptr<Body>& b = (*scene->bodies)[id];
 		// a body keeps its shape: checked when the lists change, not every step
 		if (checkShapes && !dynamic_cast<const Sphere*>(b->shape.get()))
@@ -70,7 +77,10 @@ void WeakPeriodicEngine::fillX(const std::vector<double>& xs, wpbc::Side& side, 
 void WeakPeriodicEngine::postLoad(WeakPeriodicEngine&)
 {
 	checkSettings();
+	if (!std::isnan(skin)) seam.setSkin(double(skin));
 	// a loaded scene: restore the seam contacts' history written by preSave (10 numbers per contact)
+	if (seamHistory.size() % 10 != 0)
+		throw std::invalid_argument("WeakPeriodicEngine.seamHistory: " + std::to_string(seamHistory.size()) + " numbers, not a multiple of 10 (a damaged saved scene?)");
 	if (!seamHistory.empty()) {
 		std::vector<wpbc::SeamPairState> st(seamHistory.size() / 10);
 		for (size_t k = 0; k < st.size(); ++k) {
@@ -173,106 +183,63 @@ void WeakPeriodicEngine::layerDisks(const std::vector<int>& ids, const char* nam
 void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vector<int>& R)
 {
 	const int msk = layerMask ? layerMask : identifier ? identifier->mask : 0;
-	// the spheres that may join a layer, and the largest diameter among them
-	std::vector<int>    cand;
-	double              dmax = 0;
+	auto      point = [&](int id) {
+                const Vector3r& p = (*scene->bodies)[id]->state->pos;
+                wpbc::LayerPoint q;
+                q.id = id, q.x = double(p[0]), q.y = double(p[1]);
+                return q;
+	};
+	// the spheres that may join a layer, and the largest diameter among them and the sides
+	std::vector<wpbc::LayerPoint> cand, left, right, ring;
+	double                        dmax = 0, rsum = 0;
 	for (const auto& b : *scene->bodies) {
 		if (!b || (msk && !(b->groupMask & msk))) continue;
 		const Sphere* s = dynamic_cast<const Sphere*>(b->shape.get());
 		if (!s) continue;
-		cand.push_back(int(b->getId()));
+		cand.push_back(point(int(b->getId())));
 		dmax = std::max(dmax, 2 * double(s->radius));
+		rsum += double(s->radius);
 	}
-	for (const std::vector<int>* side : { &L, &R })
-		for (int id : *side)
+	for (const auto& side : { std::make_pair(&L, &left), std::make_pair(&R, &right) })
+		for (int id : *side.first) {
+			checkBody(id, side.first == &L ? "left side" : "right side");
 			if (const Sphere* s = dynamic_cast<const Sphere*>((*scene->bodies)[id]->shape.get())) dmax = std::max(dmax, 2 * double(s->radius));
-	const double depth = std::isnan(layerDepth) ? 2 * dmax : double(layerDepth);
-	if (depth == 0) { // the sides themselves, each id once
-		auto unique = [](const std::vector<int>& ids) {
-			std::vector<int> out;
-			for (int id : ids)
-				if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
-			return out;
-		};
-		leftLayer  = unique(L);
-		rightLayer = unique(R);
-	} else {
-		// Seeds: the boundary set S (with an identifier: the whole contour, the spheres it excluded, and the
-		// detached ones within `depth` of the contour, e.g. a rattler at an acute corner; without one: the
-		// two sides), for the left layer S and its images at x - period, for the right layer S and its images
-		// at x + period. A layer is every candidate within `depth` of a seed, its own side, and the disks of
-		// the contacts that touch now (a rebuild never drops a touching pair). Both layers hold the whole
-		// boundary ring: seeding the left layer with the images alone missed a pair whose left disk was a
-		// detached rattler farther than `depth` from the contour. Only pairs that really overlap across the
-		// seam become contacts.
-		const double     P    = std::isnan(period) ? 0. : double(period);
-		const auto       kept = seam.state();
-		const double     d2   = depth * depth;
-		std::vector<int> S(L);
-		S.insert(S.end(), R.begin(), R.end());
-		if (identifier) {
-			S.insert(S.end(), identifier->boundary.begin(), identifier->boundary.end());
-			S.insert(S.end(), identifier->excluded.begin(), identifier->excluded.end());
-			for (int id : identifier->detached) {
-				if (!scene->bodies->exists(id)) continue;
-				const Vector3r& p = (*scene->bodies)[id]->state->pos;
-				for (int c : identifier->boundary) {
-					const Vector3r& q = (*scene->bodies)[c]->state->pos;
-					if ((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) < d2) {
-						S.push_back(id);
-						break;
-					}
-				}
-			}
+			side.second->push_back(point(id));
 		}
-		auto grow = [&](const std::vector<int>& own, double shift, bool leftSide, std::vector<int>& layer) {
-			std::vector<char>   in(scene->bodies->size(), 0);
-			std::vector<double> sx, sy;
-			double              x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-			for (int id : S) {
-				if (!scene->bodies->exists(id)) continue;
-				const Vector3r& p = (*scene->bodies)[id]->state->pos;
-				for (int k = 0; k < (shift != 0 ? 2 : 1); ++k) { // the seed, and its image
-					sx.push_back(double(p[0]) + (k ? shift : 0.));
-					sy.push_back(double(p[1]));
-					x0 = std::min(x0, sx.back()), x1 = std::max(x1, sx.back()), y0 = std::min(y0, sy.back()), y1 = std::max(y1, sy.back());
-				}
-			}
-			for (int id : own)
-				in[size_t(id)] = 1;
-			for (const wpbc::SeamPairState& c : kept) {
-				const int id = int(leftSide ? c.left : c.right);
-				if (scene->bodies->exists(id)) in[size_t(id)] = 1;
-			}
-			// seeds sorted by x: each candidate checks only the seeds within `depth` in x
-			std::vector<size_t> order(sx.size());
-			for (size_t k = 0; k < order.size(); ++k)
-				order[k] = k;
-			std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return sx[i] < sx[j]; });
-			std::vector<double> xs(order.size());
-			for (size_t k = 0; k < order.size(); ++k)
-				xs[k] = sx[order[k]];
-			for (int id : cand) {
-				const Vector3r& p = (*scene->bodies)[id]->state->pos;
-				const double    x = double(p[0]), y = double(p[1]);
-				if (in[size_t(id)] || x < x0 - depth || x > x1 + depth || y < y0 - depth || y > y1 + depth) continue;
-				for (size_t k = size_t(std::lower_bound(xs.begin(), xs.end(), x - depth) - xs.begin()); k < xs.size() && xs[k] <= x + depth; ++k) {
-					const size_t j = order[k];
-					if ((x - sx[j]) * (x - sx[j]) + (y - sy[j]) * (y - sy[j]) < d2) {
-						in[size_t(id)] = 1;
+	wpbc::LayerSpec spec;
+	spec.period = std::isnan(period) ? 0. : double(period);
+	spec.depth  = std::isnan(layerDepth) ? 2 * dmax : double(layerDepth);
+	spec.reach  = spec.depth;
+	if (identifier) { // the ring: the contour, the spheres it excluded, and the detached ones within depth of the contour
+		for (const std::vector<int>* ids : { &identifier->boundary, &identifier->excluded })
+			for (int id : *ids)
+				if (scene->bodies->exists(id)) ring.push_back(point(id));
+		for (int id : identifier->detached) {
+			if (!scene->bodies->exists(id)) continue;
+			const wpbc::LayerPoint p = point(id);
+			for (int c : identifier->boundary)
+				if (scene->bodies->exists(c)) {
+					const wpbc::LayerPoint q = point(c);
+					if ((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) < spec.depth * spec.depth) {
+						ring.push_back(p);
 						break;
 					}
 				}
-			}
-			layer.clear();
-			for (size_t id = 0; id < in.size(); ++id)
-				if (in[id]) layer.push_back(int(id));
-		};
-		grow(L, -P, true, leftLayer);
-		grow(R, +P, false, rightLayer);
+		}
 	}
+	std::vector<std::int64_t> keptL, keptR, outL, outR;
+	for (const wpbc::SeamPairState& c : seam.state()) { // the disks of the pairs touching now stay in their layers
+		if (scene->bodies->exists(Body::id_t(c.left))) keptL.push_back(c.left);
+		if (scene->bodies->exists(Body::id_t(c.right))) keptR.push_back(c.right);
+	}
+	wpbc::seamLayers(cand, left, right, ring, keptL, keptR, spec, outL, outR);
+	leftLayer.assign(outL.begin(), outL.end());
+	rightLayer.assign(outR.begin(), outR.end());
 	layerDisks(leftLayer, "left", seamL);
 	layerDisks(rightLayer, "right", seamR);
+	// the candidate list's skin: half the mean radius unless set
+	const double meanR = cand.empty() ? 0.5 * dmax : rsum / double(cand.size());
+	seam.setSkin(std::isnan(skin) ? 0.5 * meanR : double(skin));
 }
 
 void WeakPeriodicEngine::contactStep(bool sidesChanged, const std::vector<int>& L, const std::vector<int>& R)
@@ -311,15 +278,19 @@ void WeakPeriodicEngine::contactStep(bool sidesChanged, const std::vector<int>& 
 	} catch (const std::invalid_argument& e) {
 		throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + e.what());
 	}
-	for (size_t k = 0; k < leftLayer.size(); ++k) {
-		scene->forces.addForce(leftLayer[k], Vector3r(seamFL[k].fx, seamFL[k].fy, 0));
-		scene->forces.addTorque(leftLayer[k], Vector3r(0, 0, seamFL[k].t));
-	}
-	for (size_t k = 0; k < rightLayer.size(); ++k) {
-		scene->forces.addForce(rightLayer[k], Vector3r(seamFR[k].fx, seamFR[k].fy, 0));
-		scene->forces.addTorque(rightLayer[k], Vector3r(0, 0, seamFR[k].t));
-	}
-	nSeamContacts = int(sum.contacts);
+	// only the disks of the pairs in contact get a force (most of a layer touches no image)
+	auto apply = [&](const std::vector<int>& ids, const std::vector<wpbc::SeamForce>& f) {
+		for (size_t k = 0; k < ids.size(); ++k)
+			if (f[k].fx != 0 || f[k].fy != 0 || f[k].t != 0) {
+				scene->forces.addForce(ids[k], Vector3r(f[k].fx, f[k].fy, 0));
+				scene->forces.addTorque(ids[k], Vector3r(0, 0, f[k].t));
+			}
+	};
+	apply(leftLayer, seamFL);
+	apply(rightLayer, seamFR);
+	nSeamContacts   = int(sum.contacts);
+	nSeamSearches   = long(seam.searches());
+	nSeamCandidates = int(seam.candidates());
 	nLostContacts += long(sum.lost);
 	seamForce  = Vector3r(sum.fx, sum.fy, 0);
 	seamEnergy = sum.elasticEnergy;
