@@ -246,3 +246,21 @@ def test_yade_batch_loads_the_plugin(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     results = sorted(p.read_text().split() for p in tmp_path.glob('result-*.txt'))
     assert results == [['mostRight', 'ok', '14'], ['smallestDeviation', 'ok', '14']]
+
+
+def test_a_refused_setting_is_put_back():
+    bi = BoundaryIdentifier()
+    with pytest.raises(ValueError, match='unknown method'):
+        bi.method = 'foo'
+    assert bi.method == 'mostRight'
+    with pytest.raises(ValueError, match='neighbourTolerance'):
+        bi.neighbourTolerance = -1e-7
+    assert bi.neighbourTolerance == 0
+
+
+def test_a_negative_radius_is_named_as_such():
+    O.bodies.append([utils.sphere((x, 0, 0), 1.0) for x in (0, 2, 4)])
+    O.bodies[1].shape.radius = -1.0
+    bi = BoundaryIdentifier(neighbourTolerance=0.1)
+    with pytest.raises(ValueError, match='sphere 1 has radius -1 m'):
+        bi.identify()

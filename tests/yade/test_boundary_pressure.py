@@ -286,9 +286,7 @@ def test_thickness_in_millimetres_is_refused():
     bp.thickness = 9.9 * mean_r  # just under the bound: accepted
     with pytest.raises(ValueError, match='mean radii'):
         bp.thickness = 10.1 * mean_r
-    # a refused value stays set (YADE assigns before it checks): the next step refuses it again
-    with pytest.raises(ValueError, match='mean radii'):
-        O.step()
+    assert bp.thickness == 9.9 * mean_r  # the refused value was put back
     bp.thickness = 2 * mean_r
     O.step()
     assert bp.nLoaded == len(bi.boundary) > 0
@@ -398,3 +396,32 @@ def test_docs_scale_table_is_the_committed_benchmark():
     bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-2026-12-15.txt')).read().splitlines()
     rows = [l.strip() for l in bench if l.strip() and not l.startswith('#')]
     assert block == rows and len(rows) == 10  # two tables: a header and four sizes each
+
+
+def test_a_refused_value_is_put_back_and_a_partial_constructor_fails_at_the_first_step():
+    bp = BoundaryPressure(pressure=1e5)  # the thickness is missing: not refused until the engine runs
+    with pytest.raises(ValueError, match='thickness'):
+        bp.thickness = -1.0
+    assert bp.thickness == 0
+    with pytest.raises(ValueError, match='segments'):
+        bp.segments = ['all', 'left']
+    assert list(bp.segments) == ['all']
+    assert BoundaryPressure(thickness=1e-3, pressure=1e5).pressure == 1e5
+    O.bodies.append([utils.sphere((x, y, 0), 1.0) for x, y in ((0, 0), (2, 0), (1, 1.7))])
+    bi = BoundaryIdentifier(neighbourTolerance=0.1, initRun=True, iterPeriod=10)
+    bp.identifier = bi
+    O.engines = [ForceResetter(), bi, bp, NewtonIntegrator()]
+    with pytest.raises(ValueError, match='thickness: must be > 0'):
+        O.step()
+
+
+def test_a_load_before_the_resetter_or_the_contact_loop_is_refused():
+    O.bodies.append([utils.sphere((x, y, 0), 1.0) for x, y in ((0, 0), (2, 0), (1, 1.7))])
+    bi = BoundaryIdentifier(neighbourTolerance=0.1, initRun=True, iterPeriod=10)
+    for order, name in (('pressure first', 'ForceResetter'), ('before loop', 'InteractionLoop')):
+        bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)
+        loop = InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()])
+        O.engines = ([bi, bp, ForceResetter(), loop, NewtonIntegrator()] if name == 'ForceResetter'
+                     else [ForceResetter(), bi, bp, loop, NewtonIntegrator()])
+        with pytest.raises(RuntimeError, match='before ' + name):
+            O.step()

@@ -118,10 +118,30 @@ def test_save_load_round_trip_keeps_the_identifier_link(tmp_path):
 
 @pytest.mark.parametrize('attr,value', [('stiffness', -0.1), ('stiffness', float('inf')), ('stiffness', 0.3),
                                         ('maxStiffness', 0.0)])
-def test_bad_attribute_values_raise(attr, value):
+def test_bad_attribute_values_raise_and_the_previous_value_stays(attr, value):
     wp = WeakPeriodicEngine()
-    with pytest.raises(ValueError, match=attr if attr != 'maxStiffness' or True else ''):
+    before = getattr(wp, attr)
+    with pytest.raises(ValueError, match=attr):
         setattr(wp, attr, value)
+    assert getattr(wp, attr) == before
+
+
+def test_messages_print_small_numbers_as_they_are():
+    wp = WeakPeriodicEngine()
+    with pytest.raises(ValueError, match=r'got -1e-07$'):
+        wp.period = -1e-7
+
+
+def test_attributes_given_together_are_checked_together():
+    # stiffness 0.3 alone exceeds maxStiffness 0.25; with maxStiffness 0.5 it is fine, in either order
+    assert WeakPeriodicEngine(stiffness=0.3, maxStiffness=0.5).stiffness == 0.3
+    assert WeakPeriodicEngine(maxStiffness=0.5, stiffness=0.3).stiffness == 0.3
+    with pytest.raises(ValueError, match='exceeds maxStiffness'):
+        WeakPeriodicEngine(stiffness=0.3)
+    wp = WeakPeriodicEngine(coupling='contact')
+    with pytest.raises(ValueError, match='vertical'):
+        wp.vertical = True
+    assert not wp.vertical
 
 
 def test_bad_sides_raise_and_scene_stays_usable():

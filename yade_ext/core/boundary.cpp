@@ -1,4 +1,5 @@
 #include "boundary.hpp"
+#include "num_format.hpp"
 #include "contour.hpp"
 
 #include <algorithm>
@@ -263,7 +264,7 @@ void validate(const Disks& d, double neighbourTolerance)
 {
 	if (d.y.size() != d.x.size() || d.r.size() != d.x.size()) throw std::invalid_argument("x, y and r must have the same length");
 	if (!std::isfinite(neighbourTolerance) || neighbourTolerance < 0)
-		throw std::invalid_argument("neighbourTolerance must be finite and >= 0, got " + std::to_string(neighbourTolerance));
+		throw std::invalid_argument("neighbourTolerance must be finite and >= 0, got " + numfmt::g(neighbourTolerance));
 	for (size_t i = 0; i < d.size(); ++i) {
 		if (!std::isfinite(d.x[i]) || !std::isfinite(d.y[i]) || !std::isfinite(d.r[i]))
 			throw BadParticle(i, "has a non-finite position or radius");
@@ -302,7 +303,7 @@ NeighbourGraph buildNeighbourGraph(const Disks& d, double tol, std::size_t maxPa
 		if (maxPairs > 0 && pairs.size() > maxPairs)
 			throw TooManyPairs(
 			        "more than " + std::to_string(maxPairs) + " neighbour pairs among " + std::to_string(n) + " particles at neighbourTolerance "
-			        + std::to_string(tol) + " m: the tolerance is far too large for these particles (given in radii instead of metres?)");
+			        + numfmt::g(tol) + " m: the tolerance is far too large for these particles (given in radii instead of metres?)");
 	};
 	// half stencil: each pair of cells is visited once (same cell, then east, north-west, north, north-east)
 	static const int stencil[4][2] = { { 1, 0 }, { -1, 1 }, { 0, 1 }, { 1, 1 } };

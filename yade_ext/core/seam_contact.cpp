@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "num_format.hpp"
+
 namespace wpbc {
 
 namespace {
@@ -14,7 +16,7 @@ namespace {
 		const bool finite = std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.vx) && std::isfinite(d.vy) && std::isfinite(d.w);
 		if (!finite) throw std::invalid_argument(std::string(side) + " layer: disk " + std::to_string(d.id) + " has a non-finite position or velocity");
 		if (!(d.r > 0) || !std::isfinite(d.r))
-			throw std::invalid_argument(std::string(side) + " layer: disk " + std::to_string(d.id) + " has radius " + std::to_string(d.r) + " (> 0 needed)");
+			throw std::invalid_argument(std::string(side) + " layer: disk " + std::to_string(d.id) + " has radius " + numfmt::g(d.r) + " (> 0 needed)");
 		if (!(d.young > 0) || !std::isfinite(d.young) || !(d.poisson > 0) || !std::isfinite(d.poisson) || !(d.frictionAngle >= 0))
 			throw std::invalid_argument(
 			        std::string(side) + " layer: disk " + std::to_string(d.id)
@@ -56,8 +58,8 @@ double touchingPeriod(const std::vector<SeamDisk>& left, const std::vector<SeamD
 SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vector<SeamDisk>& right, double period, double dt,
                                std::vector<SeamForce>& fLeft, std::vector<SeamForce>& fRight)
 {
-	if (!(period > 0) || !std::isfinite(period)) throw std::invalid_argument("seam period must be finite and > 0 [m], got " + std::to_string(period));
-	if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be finite and > 0 [s], got " + std::to_string(dt));
+	if (!(period > 0) || !std::isfinite(period)) throw std::invalid_argument("seam period must be finite and > 0 [m], got " + numfmt::g(period));
+	if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be finite and > 0 [s], got " + numfmt::g(dt));
 	double rmax = 0;
 	for (const SeamDisk& d : left) {
 		checkDisk(d, "left");
@@ -68,7 +70,7 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 		rmax = std::max(rmax, d.r);
 	}
 	if (period <= 2 * rmax)
-		throw std::invalid_argument("seam period " + std::to_string(period) + " m is not larger than the largest diameter: a disk would touch its own image");
+		throw std::invalid_argument("seam period " + numfmt::g(period) + " m is not larger than the largest diameter: a disk would touch its own image");
 	fLeft.assign(left.size(), SeamForce());
 	fRight.assign(right.size(), SeamForce());
 	++stamp;
@@ -183,7 +185,7 @@ SeamSummary SeamContacts::step(const std::vector<SeamDisk>& left, const std::vec
 
 void SeamContacts::setSkin(double s)
 {
-	if (!(s >= 0) || !std::isfinite(s)) throw std::invalid_argument("seam skin must be finite and >= 0 [m], got " + std::to_string(s));
+	if (!(s >= 0) || !std::isfinite(s)) throw std::invalid_argument("seam skin must be finite and >= 0 [m], got " + numfmt::g(s));
 	skin_     = s;
 	listValid = false;
 }

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "num_format.hpp"
+
 namespace wpbc {
 
 namespace {
@@ -56,8 +58,8 @@ void seamLayers(const std::vector<LayerPoint>& candidates, const std::vector<Lay
 {
 	for (double v : { spec.period, spec.depth, spec.reach })
 		if (!(v >= 0) || !std::isfinite(v))
-			throw std::invalid_argument("seamLayers: period, depth and reach must be finite and >= 0 [m], got " + std::to_string(spec.period) + ", "
-			                            + std::to_string(spec.depth) + ", " + std::to_string(spec.reach));
+			throw std::invalid_argument("seamLayers: period, depth and reach must be finite and >= 0 [m], got " + numfmt::g(spec.period) + ", "
+			                            + numfmt::g(spec.depth) + ", " + numfmt::g(spec.reach));
 	checkFinite(candidates, "candidate");
 	checkFinite(left, "left side");
 	checkFinite(right, "right side");

@@ -29,15 +29,37 @@ void BoundaryIdentifier::checkSettings() const
 		        "BoundaryIdentifier.topMask, bottomMask: segmentMode 'drivenLayers' needs two non-zero, disjoint masks (the driven layers' groupMask bits), got "
 		        + std::to_string(topMask) + " and " + std::to_string(bottomMask));
 	if (!std::isfinite(neighbourTolerance) || neighbourTolerance < 0)
-		throw std::invalid_argument("BoundaryIdentifier.neighbourTolerance: must be finite and >= 0 [m], got " + std::to_string(neighbourTolerance));
+		throw std::invalid_argument("BoundaryIdentifier.neighbourTolerance: must be finite and >= 0 [m], got " + ext::g(neighbourTolerance));
 	if (!std::isnan(relativeTolerance) && (!std::isfinite(relativeTolerance) || relativeTolerance < 0))
-		throw std::invalid_argument("BoundaryIdentifier.relativeTolerance: must be finite and >= 0 [-] or NaN (unused), got " + std::to_string(relativeTolerance));
+		throw std::invalid_argument("BoundaryIdentifier.relativeTolerance: must be finite and >= 0 [-] or NaN (unused), got " + ext::g(relativeTolerance));
 	if (!std::isnan(relativeTolerance) && neighbourTolerance != 0)
 		throw std::invalid_argument(
 		        "BoundaryIdentifier: set neighbourTolerance (absolute, m) or relativeTolerance (x mean radius), not both (got "
-		        + std::to_string(neighbourTolerance) + " m and " + std::to_string(relativeTolerance) + ")");
+		        + ext::g(neighbourTolerance) + " m and " + ext::g(relativeTolerance) + ")");
 	if (maxPairsPerSphere < 1)
 		throw std::invalid_argument("BoundaryIdentifier.maxPairsPerSphere: must be >= 1, got " + std::to_string(maxPairsPerSphere));
+}
+
+BoundaryIdentifier::Settings BoundaryIdentifier::settings() const
+{
+	return Settings { method, fallback, segmentMode, topMask, bottomMask, neighbourTolerance, relativeTolerance, maxPairsPerSphere };
+}
+
+void BoundaryIdentifier::restore(const Settings& s)
+{
+	method = s.method, fallback = s.fallback, segmentMode = s.segmentMode, topMask = s.topMask, bottomMask = s.bottomMask;
+	neighbourTolerance = s.neighbourTolerance, relativeTolerance = s.relativeTolerance, maxPairsPerSphere = s.maxPairsPerSphere;
+}
+
+void BoundaryIdentifier::postLoad(BoundaryIdentifier&)
+{
+	try {
+		checkSettings();
+	} catch (...) {
+		restore(accepted);
+		throw;
+	}
+	accepted = settings();
 }
 
 bool BoundaryIdentifier::isActivated()
@@ -45,7 +67,7 @@ bool BoundaryIdentifier::isActivated()
 	if (iterPeriod < 0 || virtPeriod < 0 || realPeriod < 0)
 		throw std::invalid_argument(
 		        "BoundaryIdentifier: iterPeriod, virtPeriod and realPeriod must be >= 0 (got " + std::to_string(iterPeriod) + ", "
-		        + std::to_string(double(virtPeriod)) + ", " + std::to_string(double(realPeriod)) + ")");
+		        + ext::g(double(virtPeriod)) + ", " + ext::g(double(realPeriod)) + ")");
 	if (iterPeriod == 0 && virtPeriod == 0 && realPeriod == 0 && !initRun)
 		throw std::invalid_argument(
 		        "BoundaryIdentifier is in O.engines with no period (iterPeriod, virtPeriod and realPeriod all 0): it would never run. "
@@ -105,6 +127,9 @@ void BoundaryIdentifier::gather()
 		if (!b || !b->shape || (mask != 0 && !(b->groupMask & mask))) continue;
 		const Sphere* s = dynamic_cast<const Sphere*>(b->shape.get());
 		if (!s) continue;
+		if (!(s->radius > 0) || !std::isfinite(double(s->radius)))
+			throw std::invalid_argument("BoundaryIdentifier: sphere " + std::to_string(b->getId()) + " has radius " + ext::g(double(s->radius))
+			                            + " m; every sphere needs a finite radius > 0");
 		const Vector3r& p = b->state->pos;
 		disks.x.push_back(double(p[0]));
 		disks.y.push_back(double(p[1]));
@@ -117,8 +142,8 @@ void BoundaryIdentifier::gather()
 	// the walk uses x and y only: a scene spread in z would give a silently wrong boundary
 	if (disks.size() > 1 && zmax - zmin > 0.5 * rmin)
 		throw std::invalid_argument(
-		        "BoundaryIdentifier: the spheres are not in one x-y plane: z ranges over " + std::to_string(zmax - zmin)
-		        + " m, more than half the smallest radius (" + std::to_string(rmin) + " m); this engine is 2D (keep z fixed, e.g. blockedDOFs='zXY')");
+		        "BoundaryIdentifier: the spheres are not in one x-y plane: z ranges over " + ext::g(zmax - zmin)
+		        + " m, more than half the smallest radius (" + ext::g(rmin) + " m); this engine is 2D (keep z fixed, e.g. blockedDOFs='zXY')");
 }
 
 std::vector<int> BoundaryIdentifier::toIds(const std::vector<std::int32_t>& idx) const
@@ -149,8 +174,8 @@ void BoundaryIdentifier::identify()
 	// a tolerance in radii given as metres passes every check of the walk and returns the convex hull as ok
 	if (std::isfinite(meanR) && meanR > 0 && opt.neighbourTolerance > 10 * meanR)
 		throw std::invalid_argument(
-		        "BoundaryIdentifier: the neighbour tolerance " + std::to_string(opt.neighbourTolerance) + " m is "
-		        + std::to_string(opt.neighbourTolerance / meanR) + " mean radii (mean radius " + std::to_string(meanR)
+		        "BoundaryIdentifier: the neighbour tolerance " + ext::g(opt.neighbourTolerance) + " m is "
+		        + ext::g(opt.neighbourTolerance / meanR) + " mean radii (mean radius " + ext::g(meanR)
 		        + " m), more than 10: the contour would be close to the convex hull. neighbourTolerance is in metres; for a "
 		        "tolerance in radii set relativeTolerance (and neighbourTolerance=0)");
 	tolerance = opt.neighbourTolerance;

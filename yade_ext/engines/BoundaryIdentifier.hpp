@@ -2,6 +2,8 @@
 #pragma once
 
 #include <core/Scene.hpp>
+
+#include "Format.hpp"
 #include <pkg/common/PeriodicEngines.hpp>
 
 #include "../core/boundary.hpp"
@@ -28,7 +30,16 @@ public:
 	std::vector<char>   marks;            // buffer: what each contour entry touches
 	static std::vector<std::string> failureKindsPy() { return bnd::failureNames(); }
 	void                checkSettings() const; // throws std::invalid_argument naming the attribute
-	void                postLoad(BoundaryIdentifier&) { checkSettings(); }
+	void                postLoad(BoundaryIdentifier&); // checks the settings; a refused value is put back
+	struct Settings {
+		std::string method, fallback, segmentMode;
+		int         topMask, bottomMask;
+		Real        neighbourTolerance, relativeTolerance;
+		long        maxPairsPerSphere;
+	};
+	Settings            settings() const;
+	void                restore(const Settings& s);
+	Settings            accepted;
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(BoundaryIdentifier, PeriodicEngine,
@@ -94,7 +105,7 @@ public:
 		((long, nMoved, 0, Attr::readonly, "Cumulative number of excluded spheres moved by :yref:`moveExcluded` [-]."))
 		((long, nNeighbourPairs, 0, Attr::readonly, "Neighbour pairs in the last identification [-]."))
 		((std::vector<int>, failureCount, std::vector<int>(bnd::kFailureKinds, 0), Attr::readonly, "Cumulative count per outcome of the primary method, in the order of :yref:`failureKinds` (index 0 counts successes) [-]. :yref:`failureCounts` gives the same as a dict."))
-		, /*ctor*/
+		, /*ctor*/ accepted = settings();
 		, /*py*/
 		.def("identify", &BoundaryIdentifier::identifyPy, "Identify the boundary now, whatever the period.")
 		.add_property("failureLog", &BoundaryIdentifier::failureLogPy, "Every identification whose primary method failed, as a list of dicts {iter, primaryStatus, status, usedMethod, keptPrevious}: status 'ok' means the fallback took over; otherwise the previous boundary was kept (keptPrevious 1) or the segments were emptied.")

@@ -8,24 +8,46 @@
 
 namespace yade {
 
-namespace {
-	// a number as printf's %g prints it (std::to_string would give 6 fixed decimals: 0.000950 for 9.5e-4)
-	std::string g(double v)
-	{
-		char b[32];
-		std::snprintf(b, sizeof b, "%g", v);
-		return b;
-	}
-} // namespace
+using ext::g;
 
 YADE_PLUGIN((BoundaryPressure));
 CREATE_LOGGER(BoundaryPressure);
+
+std::set<std::string> BoundaryPressure::changedSettings() const
+{
+	auto                  same = [](Real a, Real b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+	std::set<std::string> c;
+	if (!same(pressure, acceptedPressure)) c.insert("pressure");
+	if (!same(thickness, acceptedThickness)) c.insert("thickness");
+	if (segments != acceptedSegments) c.insert("segments");
+	return c;
+}
+
+void BoundaryPressure::checkSettings(const std::set<std::string>* changed) const
+{
+	if (!changed) {
+		checkSettings();
+		return;
+	}
+	// each attribute's own rule; the whole set at the first step after a change
+	if (changed->count("pressure") && !std::isfinite(pressure))
+		throw std::invalid_argument("BoundaryPressure.pressure: must be finite [Pa], got " + g(double(pressure)));
+	if (changed->count("thickness") && (!std::isfinite(thickness) || thickness <= 0))
+		throw std::invalid_argument("BoundaryPressure.thickness: must be > 0 [m] (the out-of-plane thickness of the 2D assembly), got " + g(double(thickness)));
+	if (changed->count("thickness")) checkThickness();
+	if (changed->count("segments")) checkSegments();
+}
 
 void BoundaryPressure::checkSettings() const
 {
 	if (!std::isfinite(pressure)) throw std::invalid_argument("BoundaryPressure.pressure: must be finite [Pa], got " + g(double(pressure)));
 	if (!std::isfinite(thickness) || thickness <= 0)
 		throw std::invalid_argument("BoundaryPressure.thickness: must be > 0 [m] (the out-of-plane thickness of the 2D assembly), got " + g(double(thickness)));
+	checkSegments();
+}
+
+void BoundaryPressure::checkSegments() const
+{
 	if (segments.empty()) throw std::invalid_argument("BoundaryPressure.segments: empty; use ['all'] or any of 'left', 'bottom', 'right', 'top'");
 	for (const std::string& s : segments)
 		if (s != "all" && s != "left" && s != "bottom" && s != "right" && s != "top")
@@ -89,8 +111,15 @@ void BoundaryPressure::emptyPeriod(long steps, long iterPeriod)
 
 void BoundaryPressure::postLoad(BoundaryPressure&)
 {
-	checkSettings();
-	checkThickness();
+	// the rules of what changed (for a constructor, what it was given); a refused value is put back
+	const std::set<std::string> changed = changedSettings();
+	try {
+		checkSettings(&changed);
+	} catch (...) {
+		pressure = acceptedPressure, thickness = acceptedThickness, segments = acceptedSegments;
+		throw;
+	}
+	acceptedPressure = pressure, acceptedThickness = thickness, acceptedSegments = segments;
 }
 
 void BoundaryPressure::parseSegments()

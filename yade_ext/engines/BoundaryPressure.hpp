@@ -6,6 +6,9 @@
 
 #include "BoundaryIdentifier.hpp"
 #include "EngineOrder.hpp"
+#include "Format.hpp"
+
+#include <set>
 
 namespace yade {
 
@@ -25,7 +28,12 @@ class BoundaryPressure : public GlobalEngine {
 
 public:
 	void action() override;
-	void checkSettings() const;
+	void checkSettings() const; // the whole set
+	void checkSegments() const;
+	void checkSettings(const std::set<std::string>* changed) const; // the rules of the changed attributes (null: all)
+	std::set<std::string> changedSettings() const; // against the last accepted values
+	Real                     acceptedPressure = 0, acceptedThickness = 0; // the defaults until a value is accepted
+	std::vector<std::string> acceptedSegments { "all" };
 	void postLoad(BoundaryPressure&);
 	DECLARE_LOGGER;
 

@@ -13,29 +13,63 @@ namespace yade {
 YADE_PLUGIN((WeakPeriodicEngine));
 CREATE_LOGGER(WeakPeriodicEngine);
 
-void WeakPeriodicEngine::checkSettings() const
+WeakPeriodicEngine::Settings WeakPeriodicEngine::settings() const
 {
-	if (!std::isfinite(maxStiffness) || maxStiffness <= 0)
-		throw std::invalid_argument("WeakPeriodicEngine.maxStiffness: must be finite and > 0, got " + std::to_string(maxStiffness));
-	if (!std::isfinite(stiffness) || stiffness < 0)
-		throw std::invalid_argument("WeakPeriodicEngine.stiffness: must be finite and >= 0, got " + std::to_string(stiffness));
-	if (!std::isfinite(positionStiffness) || positionStiffness < 0 || positionStiffness > 0.25)
-		throw std::invalid_argument("WeakPeriodicEngine.positionStiffness: must be in [0, 0.25], got " + std::to_string(positionStiffness));
-	if (coupling != "velocity" && coupling != "contact" && coupling != "contact+velocity")
+	return Settings { stiffness, maxStiffness, positionStiffness, period, layerDepth, skin, coupling, vertical };
+}
+
+void WeakPeriodicEngine::restore(const Settings& s)
+{
+	stiffness = s.stiffness, maxStiffness = s.maxStiffness, positionStiffness = s.positionStiffness, period = s.period;
+	layerDepth = s.layerDepth, skin = s.skin, coupling = s.coupling, vertical = s.vertical;
+}
+
+std::set<std::string> WeakPeriodicEngine::Settings::changedFrom(const Settings& o) const
+{
+	auto                  same = [](Real a, Real b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+	std::set<std::string> c;
+	if (!same(stiffness, o.stiffness)) c.insert("stiffness");
+	if (!same(maxStiffness, o.maxStiffness)) c.insert("maxStiffness");
+	if (!same(positionStiffness, o.positionStiffness)) c.insert("positionStiffness");
+	if (!same(period, o.period)) c.insert("period");
+	if (!same(layerDepth, o.layerDepth)) c.insert("layerDepth");
+	if (!same(skin, o.skin)) c.insert("skin");
+	if (coupling != o.coupling) c.insert("coupling");
+	if (vertical != o.vertical) c.insert("vertical");
+	return c;
+}
+
+void WeakPeriodicEngine::checkSettings(const std::set<std::string>* changed) const
+{
+	using ext::g;
+	// a rule is checked when one of its attributes changed (all rules when `changed` is null)
+	auto involves = [&](std::initializer_list<const char*> names) {
+		if (!changed) return true;
+		for (const char* n : names)
+			if (changed->count(n)) return true;
+		return false;
+	};
+	if (involves({ "maxStiffness" }) && (!std::isfinite(maxStiffness) || maxStiffness <= 0))
+		throw std::invalid_argument("WeakPeriodicEngine.maxStiffness: must be finite and > 0, got " + g(maxStiffness));
+	if (involves({ "stiffness" }) && (!std::isfinite(stiffness) || stiffness < 0))
+		throw std::invalid_argument("WeakPeriodicEngine.stiffness: must be finite and >= 0, got " + g(stiffness));
+	if (involves({ "positionStiffness" }) && (!std::isfinite(positionStiffness) || positionStiffness < 0 || positionStiffness > 0.25))
+		throw std::invalid_argument("WeakPeriodicEngine.positionStiffness: must be in [0, 0.25], got " + g(positionStiffness));
+	if (involves({ "coupling" }) && coupling != "velocity" && coupling != "contact" && coupling != "contact+velocity")
 		throw std::invalid_argument("WeakPeriodicEngine.coupling: must be 'velocity', 'contact' or 'contact+velocity', got '" + coupling + "'");
-	if (!std::isnan(period) && (!std::isfinite(period) || period <= 0))
-		throw std::invalid_argument("WeakPeriodicEngine.period: must be > 0 [m] or NaN (computed from the layers), got " + std::to_string(period));
-	if (!std::isnan(layerDepth) && (!std::isfinite(layerDepth) || layerDepth < 0))
-		throw std::invalid_argument("WeakPeriodicEngine.layerDepth: must be >= 0 [m] or NaN (2 largest diameters), got " + std::to_string(layerDepth));
-	if (!std::isnan(skin) && (!std::isfinite(skin) || skin < 0))
-		throw std::invalid_argument("WeakPeriodicEngine.skin: must be >= 0 [m] or NaN (half the mean radius), got " + std::to_string(skin));
-	if (vertical && coupling == "contact")
+	if (involves({ "period" }) && !std::isnan(period) && (!std::isfinite(period) || period <= 0))
+		throw std::invalid_argument("WeakPeriodicEngine.period: must be > 0 [m] or NaN (computed from the layers), got " + g(period));
+	if (involves({ "layerDepth" }) && !std::isnan(layerDepth) && (!std::isfinite(layerDepth) || layerDepth < 0))
+		throw std::invalid_argument("WeakPeriodicEngine.layerDepth: must be >= 0 [m] or NaN (2 largest diameters), got " + g(layerDepth));
+	if (involves({ "skin" }) && !std::isnan(skin) && (!std::isfinite(skin) || skin < 0))
+		throw std::invalid_argument("WeakPeriodicEngine.skin: must be >= 0 [m] or NaN (half the mean radius), got " + g(skin));
+	if (involves({ "vertical", "coupling" }) && vertical && coupling == "contact")
 		throw std::invalid_argument(
 		        "WeakPeriodicEngine.vertical: applies to the velocity penalty, which coupling 'contact' does not have; use coupling "
 		        "'contact+velocity' or vertical=False");
-	if (stiffness > maxStiffness)
+	if (involves({ "stiffness", "maxStiffness" }) && stiffness > maxStiffness)
 		throw std::invalid_argument(
-		        "WeakPeriodicEngine.stiffness: " + std::to_string(stiffness) + " exceeds maxStiffness " + std::to_string(maxStiffness)
+		        "WeakPeriodicEngine.stiffness: " + g(stiffness) + " exceeds maxStiffness " + g(maxStiffness)
 		        + " (the measured stability limit of the explicit integrator)");
 }
 
@@ -76,7 +110,19 @@ void WeakPeriodicEngine::fillX(const std::vector<double>& xs, wpbc::Side& side, 
 
 void WeakPeriodicEngine::postLoad(WeakPeriodicEngine&)
 {
-	checkSettings();
+	// only the rules of what changed are checked here (for a constructor, what it was given), and a refused
+	// value is put back; the whole set is checked at the next step (an attribute may need another one that
+	// is not set yet; WeakPeriodicEngine(stiffness=0.3, maxStiffness=0.5) is checked as a whole)
+	const std::set<std::string> changed = settings().changedFrom(accepted);
+	try {
+		checkSettings(&changed);
+	} catch (...) {
+		restore(accepted);
+		throw;
+	}
+	accepted      = settings();
+	settingsFresh = false;
+	mode          = coupling == "contact" ? Mode::contact : coupling == "velocity" ? Mode::velocity : Mode::both;
 	if (!std::isnan(skin)) seam.setSkin(double(skin));
 	// a loaded scene: restore the seam contacts' history written by preSave (10 numbers per contact)
 	if (seamHistory.size() % 10 != 0)
@@ -311,7 +357,10 @@ namespace {
 
 void WeakPeriodicEngine::action()
 {
-	checkSettings();
+	if (!settingsFresh) { // the whole set, once after any change (and at the first step)
+		checkSettings(nullptr);
+		settingsFresh = true;
+	}
 	engineOrder.require(scene, this, "WeakPeriodicEngine");
 	// With an identifier, a re-identification may leave a side with fewer than 2 particles for a while
 	// (a deforming assembly): the sides of the last step are kept then, and counted in nKeptSides.

@@ -9,6 +9,10 @@
 #include "../core/weak_periodic.hpp"
 #include "BoundaryIdentifier.hpp"
 #include "EngineOrder.hpp"
+#include "Format.hpp"
+
+#include <set>
+#include <string>
 
 namespace yade {
 
@@ -32,15 +36,29 @@ class WeakPeriodicEngine : public GlobalEngine {
 	void                        layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out) const;
 	void                        checkBody(int id, const char* name) const;
 	void                        contactStep(bool sidesChanged, const std::vector<int>& L, const std::vector<int>& R);
-	bool                        velocityTerm() const { return coupling != "contact"; }
-	bool                        contactTerm() const { return coupling != "velocity"; }
+	// the coupling law, parsed from `coupling` when it is set
+	enum class Mode { velocity, contact, both };
+	Mode                        mode = Mode::velocity;
+	bool                        velocityTerm() const { return mode != Mode::contact; }
+	bool                        contactTerm() const { return mode != Mode::velocity; }
+	// the checked settings: the last accepted values (a refused value is put back to them)
+	struct Settings {
+		Real                  stiffness, maxStiffness, positionStiffness, period, layerDepth, skin;
+		std::string           coupling;
+		bool                  vertical;
+		std::set<std::string> changedFrom(const Settings& other) const;
+	};
+	Settings                    settings() const;
+	void                        restore(const Settings& s);
+	Settings                    accepted;
+	bool                        settingsFresh = false;
 	boost::python::list         seamContactsPy() const;
 	boost::python::list         seamStatePy() const;
 	void                        setSeamStatePy(const boost::python::list& pairs);
 
 public:
 	void action() override;
-	void checkSettings() const;
+	void checkSettings(const std::set<std::string>* changed) const;
 	void postLoad(WeakPeriodicEngine&);
 	void preSave(WeakPeriodicEngine&);
 	void postSave(WeakPeriodicEngine&) { seamHistory.clear(); }
@@ -83,7 +101,7 @@ public:
 		((std::vector<int>, rightIds, , , "Ids of the right boundary particles, used when :yref:`identifier` is None."))
 		((Real, stiffness, 0.05, Attr::triggerPostLoad, "Dimensionless penalty: K = stiffness * mean coupled mass / dt [-]; 0 <= stiffness <= maxStiffness."))
 		((Real, maxStiffness, 0.25, Attr::triggerPostLoad, "Largest accepted :yref:`stiffness` [-] (measured stability limit, see the class doc); raise it at your own risk."))
-		((bool, vertical, false, , "Also couple the vertical velocity component with the same rule (the paper couples the horizontal one only). Only with a velocity term (:yref:`coupling` ``'velocity'`` or ``'contact+velocity'``): with ``'contact'`` it is refused."))
+		((bool, vertical, false, Attr::triggerPostLoad, "Also couple the vertical velocity component with the same rule (the paper couples the horizontal one only). Only with a velocity term (:yref:`coupling` ``'velocity'`` or ``'contact+velocity'``): with ``'contact'`` it is refused."))
 		((Real, positionStiffness, 0, Attr::triggerPostLoad, "Optional width-holding term, off (0) by default so that the paper's formulation stays available: a spring E = 1/2 k (w - targetWidth)^2 on the mean width w (see :yref:`width`), k = positionStiffness * (sum of coupled masses) / dt^2 [N/m], its force distributed over the coupled particles by dw/dx (like a cell of fixed width). The velocity penalty holds the width only in rate, so a residual mismatch integrates into a drift; this term stops it. 0 <= positionStiffness <= 0.25 [-]."))
 		((Real, targetWidth, NaN, , "Width held by the position term [m]; NaN: taken from the geometry at the first step in which :yref:`positionStiffness` > 0. When the coupled sides change (re-identification) it is shifted by the jump of the measured width, so that the spring does not kick."))
 		((Real, width, 0, Attr::readonly, "Mean horizontal distance between the right and the left boundary lines at equal heights, last step [m] (computed whether or not the position term is on)."))
@@ -115,7 +133,7 @@ public:
 		((std::vector<int>, lastLeft, , Attr::hidden, "Left ids of the previous step (a change re-bases targetWidth); saved so that a resumed run continues exactly."))
 		((std::vector<int>, lastRight, , Attr::hidden, "Right ids of the previous step."))
 		((Real, lastWidth, NaN, Attr::hidden, "Width of the previous step [m]."))
-		, /*ctor*/
+		, /*ctor*/ accepted = settings();
 		, /*py*/
 		.def("seamState", &WeakPeriodicEngine::seamStatePy, "The seam contacts' whole state after the last step, a list of tuples (left id, right id, normal x, normal y, tangential force x [N], y [N], kn [N/m], ks [N/m], tan(friction angle) [-], overlap [m]) sorted by ids: the normal points from the left disk to the right disk's image, the tangential force is the one on that image (YADE's FrictPhys.shearForce convention for an interaction with id1 = left, id2 = right). With :yref:`setSeamState` a script can move pairs between the seam and direct contacts without losing their history (the shear box's re-cut).")
 		.def("setSeamState", &WeakPeriodicEngine::setSeamStatePy, (boost::python::arg("pairs")), "Replace the seam contacts by ``pairs`` (tuples as :yref:`seamState` gives). Each pair keeps its history only if its disks overlap across the seam at the next step; the layers are rebuilt at the next step and hold the pairs' disks. ValueError for a tuple of the wrong length, a body id that does not exist, a pair of a disk with itself, a non-finite value, or kn, ks <= 0.")
