@@ -87,7 +87,7 @@ if(YADE_SOURCE_DIR)
   endforeach()
   message(STATUS "YADE runtime ${YADE_RUNTIME_VERSION}; defines: ${YADE_DEFINES}; flags: ${YADE_FLAGS}")
 
-  set(_plugin_src engines/BoundaryIdentifier.cpp engines/WeakPeriodicEngine.cpp engines/BoundaryPressure.cpp)
+  set(_plugin_src engines/BoundaryIdentifier.cpp engines/WeakPeriodicEngine.cpp engines/BoundaryPressure.cpp engines/AbiCheck.cpp)
   # ABI shim: only when the headers declare what the runtime lacks
   file(STRINGS "${YADE_SOURCE_DIR}/core/Cell.hpp" _decl REGEX "bodyFluctuationVelPy")
   execute_process(COMMAND nm -DC --defined-only ${YADE_LIB_DIR}/libyade.so OUTPUT_VARIABLE _syms)

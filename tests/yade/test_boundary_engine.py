@@ -264,3 +264,13 @@ def test_a_negative_radius_is_named_as_such():
     bi = BoundaryIdentifier(neighbourTolerance=0.1)
     with pytest.raises(ValueError, match='sphere 1 has radius -1 m'):
         bi.identify()
+
+
+def test_the_layout_check_covers_every_member_the_engines_use():
+    """At the first step of any engine the plugin writes each member it uses through YADE's own accessors
+    and reads it back through its compiled layout; this build matches the runtime, so it passes."""
+    members = BoundaryIdentifier.abiMembers().split(', ')
+    for m in ('State.pos', 'State.vel', 'State.angVel', 'State.mass', 'Sphere.radius', 'ElastMat.young', 'ElastMat.poisson',
+              'FrictMat.frictionAngle', 'Body.state', 'Body.shape', 'Body.material', 'Body.groupMask', 'Interaction.geom',
+              'Interaction.phys', 'Scene.dt', 'Scene.iter', 'Scene.trackEnergy', 'Cell.hSize', 'EnergyTracker.add'):
+        assert m in members

@@ -1,5 +1,7 @@
 #include "BoundaryIdentifier.hpp"
 
+#include "AbiCheck.hpp"
+
 #include "../core/contour.hpp"
 
 #include <core/Omega.hpp>
@@ -50,6 +52,8 @@ void BoundaryIdentifier::restore(const Settings& s)
 	method = s.method, fallback = s.fallback, segmentMode = s.segmentMode, topMask = s.topMask, bottomMask = s.bottomMask;
 	neighbourTolerance = s.neighbourTolerance, relativeTolerance = s.relativeTolerance, maxPairsPerSphere = s.maxPairsPerSphere;
 }
+
+std::string BoundaryIdentifier::abiMembersPy() { return ext::abiCheckedMembers(); }
 
 void BoundaryIdentifier::postLoad(BoundaryIdentifier&)
 {
@@ -157,6 +161,7 @@ std::vector<int> BoundaryIdentifier::toIds(const std::vector<std::int32_t>& idx)
 
 void BoundaryIdentifier::identify()
 {
+	ext::checkAbi();
 	checkSettings();
 	if (!scene) throw std::runtime_error("BoundaryIdentifier.identify: no scene");
 	gather();

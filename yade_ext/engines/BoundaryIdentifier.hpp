@@ -30,6 +30,7 @@ public:
 	std::vector<char>   marks;            // buffer: what each contour entry touches
 	static std::vector<std::string> failureKindsPy() { return bnd::failureNames(); }
 	void                checkSettings() const; // throws std::invalid_argument naming the attribute
+	static std::string  abiMembersPy();
 	void                postLoad(BoundaryIdentifier&); // checks the settings; a refused value is put back
 	struct Settings {
 		std::string method, fallback, segmentMode;
@@ -108,6 +109,7 @@ public:
 		, /*ctor*/ accepted = settings();
 		, /*py*/
 		.def("identify", &BoundaryIdentifier::identifyPy, "Identify the boundary now, whatever the period.")
+		.def("abiMembers", &abiMembersPy, "The members of YADE's classes whose layout the plugin checks against the running YADE at the first step of any of its engines, as one string 'Class.member, ...'; runs the check (RuntimeError naming the members that differ).").staticmethod("abiMembers")
 		.add_property("failureLog", &BoundaryIdentifier::failureLogPy, "Every identification whose primary method failed, as a list of dicts {iter, primaryStatus, status, usedMethod, keptPrevious}: status 'ok' means the fallback took over; otherwise the previous boundary was kept (keptPrevious 1) or the segments were emptied.")
 		.add_property("failureCounts", &BoundaryIdentifier::failureCountsPy, "Cumulative outcomes of the primary method per kind, as a dict {kind: count} [-].")
 		.add_static_property("failureKinds", &BoundaryIdentifier::failureKindsPy)

@@ -1,6 +1,7 @@
 #include "BoundaryPressure.hpp"
 
 #include "../core/contour.hpp"
+#include "AbiCheck.hpp"
 #include "EngineOrder.hpp"
 
 #include <cmath>
@@ -138,6 +139,7 @@ void BoundaryPressure::parseSegments()
 
 void BoundaryPressure::action()
 {
+	ext::checkAbi();
 	if (!identifier) throw std::invalid_argument("BoundaryPressure.identifier: not set (a BoundaryIdentifier is required)");
 	engineOrder.require(scene, this, "BoundaryPressure");
 	const std::vector<int>& ids = identifier->boundary;

@@ -1,5 +1,6 @@
 #include "WeakPeriodicEngine.hpp"
 
+#include "AbiCheck.hpp"
 #include "EngineOrder.hpp"
 
 #include <pkg/common/ElastMat.hpp>
@@ -357,6 +358,7 @@ namespace {
 
 void WeakPeriodicEngine::action()
 {
+	ext::checkAbi();
 	if (!settingsFresh) { // the whole set, once after any change (and at the first step)
 		checkSettings(nullptr);
 		settingsFresh = true;
