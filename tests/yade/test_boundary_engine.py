@@ -274,3 +274,21 @@ def test_the_layout_check_covers_every_member_the_engines_use():
               'FrictMat.frictionAngle', 'Body.state', 'Body.shape', 'Body.material', 'Body.groupMask', 'Interaction.geom',
               'Interaction.phys', 'Scene.dt', 'Scene.iter', 'Scene.trackEnergy', 'Cell.hSize', 'EnergyTracker.add'):
         assert m in members
+
+
+def test_the_move_trigger_identifies_when_the_boundary_has_moved_and_only_then():
+    ids = lattice(5, 5)
+    bi = BoundaryIdentifier(neighbourTolerance=1.2, iterPeriod=10000, initRun=True, moveTrigger=0.1)
+    O.engines = [ForceResetter(), bi, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    O.dt = 1e-3
+    O.run(200, True)
+    assert bi.nIdentify == 1 and bi.nMoveTriggered == 0  # at rest: no identification beyond the first
+    corner = ids[0]  # a boundary disk drifts outwards at 1 m/s: 0.1 of its radius in 100 steps
+    assert corner in bi.boundary
+    O.bodies[corner].state.vel = (-1.0, 0, 0)
+    O.run(1000, True)
+    assert 9 <= bi.nMoveTriggered <= 11  # once per 0.1 m of its drift
+    assert bi.nIdentify == 1 + bi.nMoveTriggered
+    with pytest.raises(ValueError, match='moveTrigger'):
+        bi.moveTrigger = -1
+    assert bi.moveTrigger == 0.1

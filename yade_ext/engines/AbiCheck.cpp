@@ -7,6 +7,7 @@
 #include <core/Scene.hpp>
 #include <core/State.hpp>
 #include <lib/pyutil/gil.hpp>
+#include <pkg/common/PeriodicEngines.hpp>
 #include <pkg/common/ElastMat.hpp>
 #include <pkg/common/Sphere.hpp>
 
@@ -113,6 +114,19 @@ namespace ext {
 			Matrix3r               h;
 			h << 2.0, 0.25, 0, 0, 3.0, 0, 0, 0, 4.0;
 			p.same("Cell.hSize", C->hSize, h);
+
+			// PeriodicEngine::isActivated is compiled into this plugin (inline): its counters must be YADE's
+			py::object pr = w.attr("PyRunner")();
+			py::dict   pa;
+			pa["iterPeriod"] = 37, pa["iterLast"] = 1234, pa["nDo"] = 5, pa["initRun"] = true, pa["dead"] = true, pa["label"] = "abiProbe";
+			pr.attr("updateAttrs")(pa);
+			const shared_ptr<PeriodicEngine> pe = py::extract<shared_ptr<PeriodicEngine>>(pr);
+			p.same("PeriodicEngine.iterPeriod", long(pe->iterPeriod), 37L);
+			p.same("PeriodicEngine.iterLast", long(pe->iterLast), 1234L);
+			p.same("PeriodicEngine.nDo", long(pe->nDo), 5L);
+			p.same("PeriodicEngine.initRun", bool(pe->initRun), true);
+			p.same("Engine.dead", bool(pe->dead), true);
+			p.same("Engine.label", pe->label, std::string("abiProbe"));
 
 			// EnergyTracker::add is compiled into this plugin: what it adds must be what YADE reads
 			py::object et = w.attr("EnergyTracker")();

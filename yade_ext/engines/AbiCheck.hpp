@@ -3,7 +3,7 @@
 // The plugin is compiled against downloaded YADE headers and loaded into the installed YADE; a member at
 // another offset in the runtime would be read and written silently wrong. Once per process, at the first
 // step of any of the engines, every member the engines read or write (State, Body, Shape, Material,
-// Interaction, Scene, Cell, EnergyTracker) is written through YADE's own Python accessors, which are
+// Interaction, Scene, Cell, Engine, PeriodicEngine, EnergyTracker) is written through YADE's own Python accessors, which are
 // compiled into the runtime, and read back through this plugin's compiled layout. A mismatch throws
 // std::runtime_error naming the member, at that and every later step.
 #pragma once

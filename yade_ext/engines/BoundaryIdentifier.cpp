@@ -38,19 +38,22 @@ void BoundaryIdentifier::checkSettings() const
 		throw std::invalid_argument(
 		        "BoundaryIdentifier: set neighbourTolerance (absolute, m) or relativeTolerance (x mean radius), not both (got "
 		        + ext::g(neighbourTolerance) + " m and " + ext::g(relativeTolerance) + ")");
+	if (!std::isfinite(moveTrigger) || moveTrigger < 0)
+		throw std::invalid_argument("BoundaryIdentifier.moveTrigger: must be finite and >= 0 [-] (0: off), got " + ext::g(moveTrigger));
 	if (maxPairsPerSphere < 1)
 		throw std::invalid_argument("BoundaryIdentifier.maxPairsPerSphere: must be >= 1, got " + std::to_string(maxPairsPerSphere));
 }
 
 BoundaryIdentifier::Settings BoundaryIdentifier::settings() const
 {
-	return Settings { method, fallback, segmentMode, topMask, bottomMask, neighbourTolerance, relativeTolerance, maxPairsPerSphere };
+	return Settings { method, fallback, segmentMode, topMask, bottomMask, neighbourTolerance, relativeTolerance, maxPairsPerSphere, moveTrigger };
 }
 
 void BoundaryIdentifier::restore(const Settings& s)
 {
 	method = s.method, fallback = s.fallback, segmentMode = s.segmentMode, topMask = s.topMask, bottomMask = s.bottomMask;
 	neighbourTolerance = s.neighbourTolerance, relativeTolerance = s.relativeTolerance, maxPairsPerSphere = s.maxPairsPerSphere;
+	moveTrigger = s.moveTrigger;
 }
 
 std::string BoundaryIdentifier::abiMembersPy() { return ext::abiCheckedMembers(); }
@@ -72,11 +75,32 @@ bool BoundaryIdentifier::isActivated()
 		throw std::invalid_argument(
 		        "BoundaryIdentifier: iterPeriod, virtPeriod and realPeriod must be >= 0 (got " + std::to_string(iterPeriod) + ", "
 		        + ext::g(double(virtPeriod)) + ", " + ext::g(double(realPeriod)) + ")");
-	if (iterPeriod == 0 && virtPeriod == 0 && realPeriod == 0 && !initRun)
+	if (iterPeriod == 0 && virtPeriod == 0 && realPeriod == 0 && !initRun && moveTrigger == 0)
 		throw std::invalid_argument(
 		        "BoundaryIdentifier is in O.engines with no period (iterPeriod, virtPeriod and realPeriod all 0): it would never run. "
 		        "Set iterPeriod (e.g. 50 steps), or initRun=True to identify once at the first step, or take it out of O.engines and call identify()");
+	if (moveTrigger > 0 && boundaryMoved()) {
+		// identified now; the period restarts here, as if PeriodicEngine had fired
+		iterLast = scene->iter;
+		virtLast = scene->time;
+		realLast = getClock();
+		++nDone;
+		++nMoveTriggered;
+		return true;
+	}
 	return PeriodicEngine::isActivated();
+}
+
+bool BoundaryIdentifier::boundaryMoved() const
+{
+	if (trigger.empty()) return !boundary.empty(); // set after an identification made before the trigger was on
+	for (const TriggerPoint& t : trigger) {
+		if (!scene->bodies->exists(t.id)) return true;
+		const Vector3r& p  = (*scene->bodies)[t.id]->state->pos;
+		const double    dx = double(p[0]) - t.x, dy = double(p[1]) - t.y;
+		if (dx * dx + dy * dy > t.d2) return true;
+	}
+	return false;
 }
 
 double BoundaryIdentifier::effectiveTolerance(double meanRadius) const
@@ -239,6 +263,16 @@ void BoundaryIdentifier::identify()
 			top.clear();
 		}
 	}
+	// the positions the move trigger compares with
+	trigger.clear();
+	if (moveTrigger > 0)
+		for (int id : boundary)
+			if (scene->bodies->exists(id)) {
+				const Body&   b = *(*scene->bodies)[id];
+				const Sphere* s = dynamic_cast<const Sphere*>(b.shape.get());
+				const double  d = double(moveTrigger) * (s ? double(s->radius) : 0.);
+				trigger.push_back({ id, double(b.state->pos[0]), double(b.state->pos[1]), d * d });
+			}
 	if (logIt) {
 		logIter.push_back(int(scene->iter));
 		logPrimary.push_back(primaryStatus);

@@ -37,7 +37,15 @@ public:
 		int         topMask, bottomMask;
 		Real        neighbourTolerance, relativeTolerance;
 		long        maxPairsPerSphere;
+		Real        moveTrigger;
 	};
+	// the move trigger: each boundary sphere's position at the last identification and its allowed move squared
+	struct TriggerPoint {
+		int    id;
+		double x, y, d2;
+	};
+	std::vector<TriggerPoint> trigger;
+	bool                      boundaryMoved() const;
 	Settings            settings() const;
 	void                restore(const Settings& s);
 	Settings            accepted;
@@ -64,6 +72,8 @@ public:
 		"``blockedDOFs='zXY'``); if the centres' z differ by more than half the smallest radius, identify() raises ValueError. A PeriodicEngine: set ``iterPeriod`` to re-identify as the assembly deforms; "
 		"place it anywhere in O.engines (it only reads positions, unless :yref:`moveExcluded` is set, in which case "
 		"place it before NewtonIntegrator). :yref:`identify` runs it immediately.",
+		((Real, moveTrigger, 0, Attr::triggerPostLoad, "Re-identify as soon as a sphere of the boundary has moved more than moveTrigger times its radius since the last identification [-]; 0: off. The period (:yref:`iterPeriod`, virtPeriod, realPeriod) stays the longest interval between identifications, so a scene pays for identifications when its boundary moves, and a slow one can take a long period. The check reads the boundary's positions every step (O(boundary)). Identifications it caused are counted in :yref:`nMoveTriggered`."))
+		((long, nMoveTriggered, 0, Attr::readonly, "Identifications started by :yref:`moveTrigger` [-]."))
 		((std::string, method, "mostRight", Attr::triggerPostLoad, "Primary rule: ``'mostRight'`` or ``'smallestDeviation'``."))
 		((std::string, fallback, "", Attr::triggerPostLoad, "Secondary rule tried when the primary fails: ``''`` (none) or the other method."))
 		((Real, neighbourTolerance, 0, Attr::triggerPostLoad, "Two spheres are neighbours when their gap (centre distance minus both radii) is below this value [m]; >= 0. With 0 only overlapping (contacting) spheres are neighbours. An absolute length: for a tolerance in radii use :yref:`relativeTolerance`. A tolerance above 10 mean radii is refused (ValueError): the contour would be close to the convex hull, and such a value is almost always a relative one given here by mistake."))

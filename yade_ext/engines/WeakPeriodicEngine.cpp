@@ -364,9 +364,29 @@ void WeakPeriodicEngine::action()
 		settingsFresh = true;
 	}
 	engineOrder.require(scene, this, "WeakPeriodicEngine");
+	const bool              keep = keepPreviousSides();
+	const std::vector<int>& L    = keep ? lastLeft : identifier ? identifier->left : leftIds;
+	const std::vector<int>& R    = keep ? lastRight : identifier ? identifier->right : rightIds;
+	const bool              sidesChanged = L != lastLeft || R != lastRight;
+	const double            msum         = velocityPenalty(L, R, sidesChanged);
+	const bool              springOn     = widthSpring(L, R, sidesChanged, msum);
+	if (contactTerm()) contactStep(sidesChanged, L, R);
+	if (sidesChanged) {
+		lastLeft  = L;
+		lastRight = R;
+	}
+	lastWidth = width;
+	for (size_t i = 0; i < L.size(); ++i)
+		scene->forces.addForce(L[i], Vector3r(forceL[i] + (springOn ? forceLp[i] : 0.), vertical && velocityTerm() ? forceLy[i] : 0., 0.));
+	for (size_t i = 0; i < R.size(); ++i)
+		scene->forces.addForce(R[i], Vector3r(forceR[i] + (springOn ? forceRp[i] : 0.), vertical && velocityTerm() ? forceRy[i] : 0., 0.));
+	accountEnergy(L, R);
+}
+
+bool WeakPeriodicEngine::keepPreviousSides()
+{
 	// With an identifier, a re-identification may leave a side with fewer than 2 particles for a while
 	// (a deforming assembly): the sides of the last step are kept then, and counted in nKeptSides.
-	bool keep = false;
 	if (!identifier && (leftIds != lastLeft || rightIds != lastRight)) {
 		const int both = sharedId(leftIds, rightIds);
 		if (both >= 0)
@@ -397,12 +417,14 @@ void WeakPeriodicEngine::action()
 			        "WeakPeriodicEngine: the identifier's left/right segments have " + counts + " particles (segmentMode '"
 			        + identifier->segmentMode + "'); at least 2 each are needed");
 		}
-		keep = true;
 		++nKeptSides;
+		return true;
 	}
-	const std::vector<int>& L = keep ? lastLeft : identifier ? identifier->left : leftIds;
-	const std::vector<int>& R = keep ? lastRight : identifier ? identifier->right : rightIds;
-	const bool sidesChanged = L != lastLeft || R != lastRight;
+	return false;
+}
+
+double WeakPeriodicEngine::velocityPenalty(const std::vector<int>& L, const std::vector<int>& R, bool sidesChanged)
+{
 	gatherSide(L, "left", sideL, massL, xL, sidesChanged);
 	gatherSide(R, "right", sideR, massR, xR, sidesChanged);
 	double msum = 0;
@@ -433,6 +455,11 @@ void WeakPeriodicEngine::action()
 		work += ey.work;
 		mismatch = std::sqrt(ex.mismatch * ex.mismatch + ey.mismatch * ey.mismatch); // RMS of |v - v~| over both components
 	}
+	return msum;
+}
+
+bool WeakPeriodicEngine::widthSpring(const std::vector<int>& L, const std::vector<int>& R, bool sidesChanged, double msum)
+{
 	// Width between the boundary lines: with x positions as the coupled quantity, the residuals are
 	// r = -w on the left terms and r = +w on the right terms, so w = (mean r_right - mean r_left) / 2.
 	// The optional position term is a spring on that mean width, E = 1/2 k (w - W0)^2: one global mode,
@@ -459,16 +486,11 @@ void WeakPeriodicEngine::action()
 		springEnergy = 0.5 * kSpring * err * err;
 		if (scene->trackEnergy) scene->energy->add(springEnergy, "weakPeriodicSpring", springEnergyIndex, /*reset*/ true);
 	}
-	if (contactTerm()) contactStep(sidesChanged, L, R);
-	if (sidesChanged) {
-		lastLeft  = L;
-		lastRight = R;
-	}
-	lastWidth = width;
-	for (size_t i = 0; i < L.size(); ++i)
-		scene->forces.addForce(L[i], Vector3r(forceL[i] + (springOn ? forceLp[i] : 0.), vertical && velocityTerm() ? forceLy[i] : 0., 0.));
-	for (size_t i = 0; i < R.size(); ++i)
-		scene->forces.addForce(R[i], Vector3r(forceR[i] + (springOn ? forceRp[i] : 0.), vertical && velocityTerm() ? forceRy[i] : 0., 0.));
+	return springOn;
+}
+
+void WeakPeriodicEngine::accountEnergy(const std::vector<int>& L, const std::vector<int>& R)
+{
 	nLeft           = int(L.size());
 	nRight          = int(R.size());
 	// Energy the coupling forces remove over this step under YADE's leapfrog update v' = v + F dt / m:

@@ -35,6 +35,11 @@ class WeakPeriodicEngine : public GlobalEngine {
 	void                        buildLayers(const std::vector<int>& L, const std::vector<int>& R);
 	void                        layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out) const;
 	void                        checkBody(int id, const char* name) const;
+	// the parts of a step
+	bool   keepPreviousSides(); // the identifier's sides are unusable this step: couple the previous ones (nKeptSides)
+	double velocityPenalty(const std::vector<int>& L, const std::vector<int>& R, bool sidesChanged); // eq. (7); returns the coupled mass
+	bool   widthSpring(const std::vector<int>& L, const std::vector<int>& R, bool sidesChanged, double msum); // width; true if the spring is on
+	void   accountEnergy(const std::vector<int>& L, const std::vector<int>& R); // dissipated power and the stability warning
 	void                        contactStep(bool sidesChanged, const std::vector<int>& L, const std::vector<int>& R);
 	// the coupling law, parsed from `coupling` when it is set
 	enum class Mode { velocity, contact, both };
