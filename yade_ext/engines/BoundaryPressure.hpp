@@ -32,8 +32,8 @@ public:
 	void checkSegments() const;
 	void checkSettings(const std::set<std::string>* changed) const; // the rules of the changed attributes (null: all)
 	std::set<std::string> changedSettings() const; // against the last accepted values
-	Real                     acceptedPressure = 0, acceptedThickness = 0; // the defaults until a value is accepted
-	std::vector<std::string> acceptedSegments { "all" };
+	Real                     acceptedPressure = 0, acceptedThickness = 0; // the last accepted values (the defaults, set in the constructor)
+	std::vector<std::string> acceptedSegments;
 	void postLoad(BoundaryPressure&);
 	DECLARE_LOGGER;
 
@@ -78,7 +78,7 @@ public:
 		((long, stepsSinceIdentification, 0, Attr::hidden, "Steps of this engine since it saw the last identification (saved for an exact resume)."))
 		((long, unloadedRun, 0, Attr::hidden, "Consecutive steps with nothing loaded, since the last loaded step or counted empty period (saved for an exact resume)."))
 		((long, seenIdentify, -1, Attr::hidden, "The identifier's nIdentify when this engine last saw a new identification (saved, so that a resumed run does not take the current one for new)."))
-		, /*ctor*/
+		, /*ctor*/ acceptedPressure = pressure; acceptedThickness = thickness; acceptedSegments = segments;
 		, /*py*/
 	);
 	// clang-format on
