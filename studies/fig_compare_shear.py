@@ -1,4 +1,5 @@
-"""Figures of a shear comparison from the runs' CSV files only (series.csv, profile.csv, params.json).
+"""Figures of a shear comparison from the runs' CSV files only (series.csv, the velocity profile, params.json);
+the drawing is dem.comparison_plots.figures.
 
 Run:  python3.11 studies/fig_compare_shear.py [--from 2] [--to 5] --out DIR RUN_DIR [RUN_DIR ...]
   compare-series.png    stress ratio (5-frame running mean) and dilatancy against strain, one line per run,
@@ -9,50 +10,7 @@ import argparse
 import os
 import sys
 
-import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-
-from compare_shear import LABEL, group_of, load  # noqa: E402
-
-
-def figures(runs, out, lo, hi):
-    fig, axs = plt.subplots(1, 2, figsize=(11, 4))
-    fig2, ax2 = plt.subplots(figsize=(5, 5))
-    seen = []
-    for run in runs:
-        params, series, profile = load(run)
-        setup = group_of(params)
-        label = LABEL.get(setup, setup) if setup not in seen else None
-        if setup not in seen:
-            seen.append(setup)
-        color = 'C%d' % seen.index(setup)
-        axs[0].plot(series.strain, series.stressRatio.rolling(5, min_periods=1, center=True).mean(), color=color, label=label, lw=1)
-        axs[1].plot(series.strain, series.dilatancy, color=color, label=label, lw=1)
-        late = profile[(profile.strain >= lo) & (profile.strain <= hi)]
-        m = late.groupby('yOverH').vxOverV.agg(['mean', 'sem']).reset_index()
-        ax2.plot(m['mean'], m.yOverH, 'o-', color=color, label=label, ms=3, lw=1, alpha=0.8)
-    for ax in axs:
-        ax.axvspan(lo, hi, color='0.9', zorder=0)
-        ax.set_xlabel('shear strain [-]')
-        ax.grid(alpha=0.3)
-        ax.legend()
-    axs[0].set_ylabel('stress ratio tau/sigma [-] (5-frame running mean)')
-    axs[1].set_ylabel('dilatancy h/h0 - 1 [-]')
-    fig.suptitle('Shear set-ups compared (grey: averaging window)')
-    fig.tight_layout()
-    paths = [os.path.join(out, 'compare-series.png'), os.path.join(out, 'compare-profile.png')]
-    fig.savefig(paths[0], dpi=130)
-    ax2.plot([-1, 1], [0, 1], 'k--', lw=0.8, label='homogeneous shear')
-    ax2.set_xlabel('vx / V [-]')
-    ax2.set_ylabel('y / H [-]')
-    ax2.set_title('Mean velocity profile, strain %g-%g' % (lo, hi))
-    ax2.legend(fontsize=8)
-    fig2.tight_layout()
-    fig2.savefig(paths[1], dpi=130)
-    plt.close(fig)
-    plt.close(fig2)
-    return paths
+from dem import comparison_plots
 
 
 def main(argv=None):
@@ -63,7 +21,7 @@ def main(argv=None):
     ap.add_argument('--out', required=True)
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
-    return figures(a.runs, a.out, a.lo, a.hi)
+    return comparison_plots.figures(a.runs, a.out, a.lo, a.hi)
 
 
 if __name__ == '__main__':

@@ -3,7 +3,7 @@ rigid walls.
 
 Run:  python3.11 studies/shear_comparison.py [--quick] [--out DIR] [--jobs 2] [--backend local|dask]
 One sweep per (N, inertial number) through studies/dem/sweep.py (resumable: a rerun skips finished runs),
-then studies/compare_shear.py over two windows of the same runs, strain 0.2-0.6 (the transient) and
+then dem.comparison (studies/compare_shear.py's table) over two windows of the same runs, strain 0.2-0.6 (the transient) and
 2-10 (the steady state: about 5 units of strain give a mean to a few per cent at N = 400).
 Groups (the `variant` label of each run):
   periodicCell   YADE's periodic cell, the ground truth for periodicity
@@ -31,8 +31,7 @@ import time
 
 import pandas as pd
 
-import compare_shear
-from dem import sweep
+from dem import comparison, sweep
 
 # (group, setup, coupling, recutOverhang); weakContactNoRecut, the pure box whose seam tilts, only at N = 400
 GROUPS = [('periodicCell', "'periodicCell'", "'velocity'", 0.25), ('walls', "'walls'", "'velocity'", 0.25),
@@ -71,8 +70,8 @@ def packing_part(a, strain, windows, script, reference, no_run=False):
         runs = [os.path.join(folder, r) for r, _ in sweep.read_table(table) if r.startswith(name + '-')
                 and os.path.exists(os.path.join(folder, r, 'series.csv'))]
         for lo, hi in windows:
-            t = compare_shear.main(['--from', str(lo), '--to', str(hi), '--out', os.path.join(folder, name, 'window-%g-%g' % (lo, hi)),
-                                    '--skip-short'] + runs + cells)
+            t = comparison.write_comparison(runs + cells, lo, hi, os.path.join(folder, name, 'window-%g-%g' % (lo, hi)),
+                                            skip_short=True)
             t.insert(0, 'packing', name)
             t.insert(0, 'inertial', 1e-2)
             t.insert(0, 'nParticles', 400)
@@ -131,7 +130,7 @@ def main(argv=None):
                 if os.path.exists(os.path.join(folder, name, 'series.csv'))]
         for lo, hi in windows:
             out = os.path.join(folder, 'window-%g-%g' % (lo, hi))
-            t = compare_shear.main(['--from', str(lo), '--to', str(hi), '--out', out, '--skip-short'] + runs)
+            t = comparison.write_comparison(runs, lo, hi, out, skip_short=True)
             t.insert(0, 'packing', '')
             t.insert(0, 'inertial', inertial)
             t.insert(0, 'nParticles', n)

@@ -21,8 +21,7 @@ import sys
 import numpy as np
 import pandas as pd
 
-import compare_shear
-from dem import sweep
+from dem import comparison, sweep
 import fig_speed_accuracy
 
 DEFAULT = dict(setup='weakPeriodic', coupling='contact', vertical=1, iterPeriod=100, stiffness=0.05, nParticles=400)
@@ -75,7 +74,7 @@ def analyse(out, sets, rows):
     ref_name = max((n for n, knob, v, o in sets if n.startswith('cell-')), key=lambda n: int(n.split('N')[1]))
     if ref_name not in runs:
         raise SystemExit('speed-accuracy: the reference %s did not finish; see its log.txt under %s' % (ref_name, out))
-    table, _, _ = compare_shear.compare([r for v in runs.values() for r in v], 0.2, 0.6)
+    table, _, _ = comparison.compare([r for v in runs.values() for r in v], 0.2, 0.6)
     table['setup'] = table.setup.astype(str)
     ref = table[table.setup == ref_name].set_index('quantity')
     recs = []

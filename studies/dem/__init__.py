@@ -9,6 +9,7 @@ By concern:
   measure                   measurements without YADE: the material's frame, a band's solid fraction
   biaxial                   the 2D biaxial test with a membrane (BoundaryPressure) or rigid walls
   referee, vortices         analysis without YADE: the true boundary of a disk set; the vortex census
+  comparison, comparison_plots   shear runs compared over a strain window: run-folder readers, the groups' table, figures
   sweep, cli, snapshots     running tables of runs (resumable), command-line overrides, snapshot files
 The scripts beside this package (studies/*.py) are thin: one-run YADE scripts (run_*.py, boundary_*.py),
 study drivers (*_study.py, shear_comparison.py, ...), tables (comparison_table.py, compare_shear.py) and figure

@@ -32,12 +32,12 @@ def _run(out, setup, seed):
 
 @pytest.fixture(scope='module')
 def comparison(tmp_path_factory):
-    import compare_shear
+    from dem import comparison
     base = tmp_path_factory.mktemp('science')
     jobs = [(str(base / ('%s-%d' % (setup, seed))), setup, seed) for seed in SEEDS for setup in ('periodicCell', 'weakPeriodic')]
     with cf.ThreadPoolExecutor(2) as pool:
         runs = list(pool.map(lambda j: _run(*j), jobs))
-    table, _, _ = compare_shear.compare(runs, 0.3, 1.5)
+    table, _, _ = comparison.compare(runs, 0.3, 1.5)
     return {(r.quantity, str(r.setup)): r for _, r in table.iterrows()}, runs
 
 

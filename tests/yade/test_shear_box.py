@@ -123,6 +123,7 @@ def test_weak_periodic_mismatch_decays_and_width_is_held(tmp_path):
 
 def test_comparison_script_on_the_small_runs(small_runs, tmp_path):
     import compare_shear
+    from dem import comparison
     table = compare_shear.main(['--from', '0.05', '--to', '0.1', '--out', str(tmp_path)] + list(small_runs.values()))
     got = set(zip(table.quantity, table.setup.astype(str)))
     for q in ('stressRatio', 'dilatancy', 'solidFraction', 'shearRateRatio'):
@@ -140,7 +141,7 @@ def test_comparison_script_on_the_small_runs(small_runs, tmp_path):
     for f in ('compare-series.png', 'compare-profile.png', 'comparison.csv'):
         assert os.path.getsize(os.path.join(str(tmp_path), f)) > 1000
     with pytest.raises(ValueError, match='reaches strain'):
-        compare_shear.compare(list(small_runs.values()), 0.05, 1.0)
+        comparison.compare(list(small_runs.values()), 0.05, 1.0)
     with pytest.raises(SystemExit, match='reaches strain'):
         compare_shear.main(['--from', '0.05', '--to', '1.0', '--out', str(tmp_path)] + list(small_runs.values()))
 
@@ -164,13 +165,13 @@ def _fake_run(folder, setup, level, noise, rng, n=400):
 def test_comparison_statistics_on_runs_of_known_spread(tmp_path):
     """The mean and standard error of a group are taken across its runs (seeds)."""
     import numpy as np
-    import compare_shear
+    from dem import comparison
     rng = np.random.default_rng(5)
     truth = {}
     for setup, level in (('periodicCell', 0.30), ('weakContact', 0.33)):
         truth[setup] = [_fake_run(str(tmp_path / ('%s-%d' % (setup, k))), setup, level, 0.02, rng) for k in range(6)]
     runs = [str(tmp_path / name) for name in sorted(os.listdir(str(tmp_path)))]
-    table, _, _ = compare_shear.compare(runs, 0.2, 1.0)
+    table, _, _ = comparison.compare(runs, 0.2, 1.0)
     for setup, v in truth.items():
         row = table[(table.quantity == 'stressRatio') & (table.setup.astype(str) == setup)].iloc[0]
         assert row['mean'] == pytest.approx(np.mean(v), rel=1e-9)
