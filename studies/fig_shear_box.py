@@ -4,9 +4,10 @@ Run:  python3.11 studies/fig_shear_box.py OUT_DIR
 Writes into OUT_DIR:
   fig6a.png   the model with its boundary layer: driven top (+V) and bottom (-V) layers and the weakly
               periodic left and right sides coloured (paper Fig. 6a)
-  fig6b.png   fluctuating velocity (velocity minus the linear mean profile) as arrows over its
-              coarse-grained vorticity, the vortices found by studies/dem/vortices.py outlined (paper Fig. 6b)
-  vortices.png number and mean size of the vortices per frame (vortices.csv)
+  fig6b.png   fluctuating velocity of the final snapshot's free disks (velocity minus the mean of its height band,
+              vortices.remove_profile) as arrows over its coarse-grained vorticity, the vortices of the census
+              (vortices.frame_census, the one of the run's vortices.csv) outlined (paper Fig. 6b)
+  vortices.png number and mean size of the vortices per frame (series.csv's nVortices, vortexDiameter)
   series.png  stress ratio, normal stress, width and left/right mismatch against shear strain
   profile.png horizontal velocity profile averaged over the second half of the run
 """
@@ -17,6 +18,7 @@ import sys
 import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
@@ -27,9 +29,12 @@ ROLE_AS_SEGMENT = {'weakLeft': 'left', 'drivenBottom': 'bottom', 'weakRight': 'r
 
 
 def fluctuation_field(p, dmean):
-    """Vortex census of the snapshot's free disks (studies/dem/vortices.py): grid of about 2 mean diameters."""
-    window = (p.x.min(), p.x.max(), p.y.min(), p.y.max())
-    return vortices.detect(p.x.values, p.y.values, p.vx.values, p.vy.values, window, 2 * dmean)
+    """Vortex census of the snapshot's free disks p (columns x, y [m], vx, vy [m/s]) with mean diameter dmean [m]:
+    vortices.frame_census, as the run counts every frame. Returns (vortices, census grid or None, fluctuating vx,
+    vy [m/s])."""
+    found, field = vortices.frame_census(p.x.values, p.y.values, p.vx.values, p.vy.values, dmean)
+    fx, fy = vortices.remove_profile(p.y.values, p.vx.values, p.vy.values, 2 * dmean)
+    return found, field, fx, fy
 
 
 def main(out):
@@ -52,23 +57,27 @@ def main(out):
 
     driven = set(b[b.role.isin(['drivenTop', 'drivenBottom'])].id)
     free = p[~p.id.isin(driven)]
-    found, field = fluctuation_field(free, 2 * free.r.mean())
-    fx = vortices.fluctuation(free.y.values, free.vx.values)
+    dmean = 2 * free.r.mean()
+    found, field, fx, fy = fluctuation_field(free, dmean)
     fig, ax = plt.subplots(figsize=(8, 6))
-    vort, ex, ey = field['omega'], field['ex'], field['ey']
-    lim = np.nanmax(np.abs(vort)) if np.isfinite(vort).any() else 1.0
-    im = ax.pcolormesh(ex, ey, np.ma.masked_invalid(vort).T, cmap='RdBu_r', vmin=-lim, vmax=lim, shading='flat')
-    fig.colorbar(im, ax=ax, label='vorticity of the fluctuating velocity [1/s]')
-    speed = np.hypot(fx, free.vy).max()
-    ax.quiver(free.x, free.y, fx, free.vy, angles='xy', scale_units='xy', scale=speed / (2 * free.r.mean()) if speed else 1,
-              width=0.002)
-    if found:
-        cx, cy = 0.5 * (ex[1:] + ex[:-1]), 0.5 * (ey[1:] + ey[:-1])
-        ax.contour(cx, cy, (field['labels'] > 0).T.astype(float), levels=[0.5], colors='k', linewidths=1.5)
+    if field is not None:
+        vort = field['omega']
+        lim = np.nanmax(np.abs(vort)) if np.isfinite(vort).any() else 1.0
+        im = ax.pcolormesh(field['x'], field['y'], np.ma.masked_invalid(vort).T, cmap='RdBu_r', vmin=-lim, vmax=lim,
+                           shading='nearest')
+        fig.colorbar(im, ax=ax, label='vorticity of the fluctuating velocity [1/s]')
+        if (field['labels'] > 0).any():
+            ax.contour(field['x'], field['y'], (field['labels'] > 0).T.astype(float), levels=[0.5], colors='k', linewidths=1)
+    speed = np.hypot(fx, fy).max()
+    ax.quiver(free.x, free.y, fx, fy, angles='xy', scale_units='xy', scale=speed / dmean if speed else 1, width=0.002)
+    for v in found:  # the circle of the vortex diameter: red counter-clockwise, blue clockwise
+        ax.add_patch(Circle((v['x'], v['y']), v['diameter'] / 2, fill=False, lw=1.8,
+                            color='tab:red' if v['sign'] > 0 else 'tab:blue'))
     ax.set_aspect('equal')
     ax.set_xlabel('x [m]')
     ax.set_ylabel('y [m]')
-    ax.set_title('Fluctuating velocity at strain %.2f; %d vortices (Okubo-Weiss, outlined)' % (series.strain.iloc[-1], len(found)))
+    ax.set_title('Fluctuating velocity at strain %.2f; vortices (swirling strength, outlined): %d'
+                 % (series.strain.iloc[-1], len(found)))
     fig.tight_layout()
     written.append(os.path.join(out, 'fig6b.png'))
     fig.savefig(written[-1], dpi=150)
@@ -101,7 +110,7 @@ def main(out):
     axs[1].set_xlabel('shear strain [-]')
     for ax in axs:
         ax.grid(alpha=0.3)
-    axs[0].set_title('Vortices of the fluctuating velocity (Okubo-Weiss census)')
+    axs[0].set_title('Vortices of the fluctuating velocity (swirling-strength census)')
     fig.tight_layout()
     written.append(os.path.join(out, 'vortices.png'))
     fig.savefig(written[-1], dpi=130)

@@ -53,7 +53,9 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
                 Positions x are in the material's frame in the weak box (measure.material_frame: each height band
                 shifted back to the centre) and deskewed in the cell, so windows and nLost refer to a rectangle
   profile.csv   one row per frame and height bin: mean horizontal velocity [m/s] and over V
-  vortices.csv  one row per vortex per frame: centre [m], diameter [m] and over the mean diameter, sign
+  vortices.csv  one row per vortex per frame (vortices.frame_census: the census of the frame's velocity less its
+                mean profile): iter, strain, vortex, centre x, y [m], diameter [m], diameterOverD, sign (+1
+                counter-clockwise), circulation [m^2/s], area [m^2]
   sides.csv     weakPeriodic only: one row per frame and height bin: mean vx / V of the left and of the right
                 side's coupled disks in that bin (the left/right mismatch of the mean flow)
   events.csv    one row per boundary identification whose primary method failed (event 'identification': failure
@@ -238,20 +240,15 @@ def main(argv):
             row.update(work=NAN, mismatch=NAN, mismatchOverV=NAN, sideDifferenceOverV=NAN, nLeft=0, nRight=0, boundaryStatus='', usedMethod='',
                        nIdentify=0, nFallback=0, primaryFailures=0, keptPrevious=0, nSeamContacts=0, nLostContacts=0,
                        seamForceX=NAN, seamForceY=NAN)
-        # vortices of the fluctuating field on a grid of about 2 mean diameters, inside the layer
-        inside = (y > 0) & (y < height)
-        if not (np.isfinite(x).all() and np.isfinite(vx).all() and 0 < width < 2 * d.width and 0 < height < 2 * d.height0):
+        # vortices of the frame's velocity, less its mean profile, inside the layer (vortices.frame_census)
+        if not (all(np.isfinite(a).all() for a in (x, y, vx, vy)) and 0 < width < 2 * d.width and 0 < height < 2 * d.height0):
             raise RuntimeError('shear-box: the scene blew up at strain %.4g (non-finite positions or velocities, or the '
                                'width %g m / height %g m left (0, 2 x initial))' % (gamma, width, height))
-        try:  # too few disks inside means no vortex: the count never stops a run
-            found, _ = vortices.detect(x[inside], y[inside], vx[inside], vy[inside],
-                                       (xc - width / 2, xc + width / 2, 0, height), 2 * dmean)
-        except ValueError:
-            found = []
+        # too few disks inside gives an empty list, not an error: the count never stops a run
+        found, _ = vortices.frame_census(x, y, vx, vy, dmean, (xc - width / 2, xc + width / 2, 0, height))
         for k, v in enumerate(found):
-            vortex_rows.append(dict(iter=O.iter, strain=gamma, vortex=k, x=v['x'], y=v['y'], diameter=v['diameter'],
-                                    diameterOverD=v['diameter'] / dmean, cells=v['cells'], sign=v['sign']))
-        row.update(nVortices=len(found), vortexDiameter=float(np.mean([v['diameter'] for v in found]) / dmean) if found else NAN)
+            vortex_rows.append(dict(iter=O.iter, strain=gamma, vortex=k, **{c: v[c] for c in vortices.FRAME_COLUMNS}))
+        row.update(nVortices=len(found), vortexDiameter=float(np.mean([v['diameterOverD'] for v in found])) if found else NAN)
         series.append(row)
         monitor.check(row)
         if P.fieldFrom >= 0 and gamma >= P.fieldFrom:
@@ -301,8 +298,7 @@ def main(argv):
     write_csv(os.path.join(out, 'profile.csv'), profile, head)
     if weak:
         write_csv(os.path.join(out, 'sides.csv'), side_profile, head)
-    write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head,
-              keys=['iter', 'strain', 'vortex', 'x', 'y', 'diameter', 'diameterOverD', 'cells', 'sign'])
+    write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head, keys=['iter', 'strain', 'vortex'] + vortices.FRAME_COLUMNS)
     write_csv(os.path.join(out, 'events.csv'), d.events(), head,
               keys=['iter', 'strain', 'event', 'primaryStatus', 'status', 'usedMethod', 'action', 'keptPrevious', 'nMoved', 'movedIds'])
     if P.fieldFrom >= 0:

@@ -1,19 +1,22 @@
-"""Vortices of a 2D particle flow: the per-frame detector used while a shear run records, and the census.
+"""Vortices of a 2D particle flow: the census (swirling strength), its per-frame use in the shear runs, and a
+threshold-free size.
 
-census() (and its command line, scripts/vortices FIELD.csv) is the one to use on any field: Gaussian
-coarse-graining at a scale tied to the particle diameter, the swirling strength against the vorticity's noise
-scale, and per vortex its centre, diameter (from the azimuthal velocity profile), sign and circulation; it is
-tested on planted Lamb-Oseen vortices in noise and shear. detect() below is the simpler per-frame detector of
-the shear runs' vortices.csv and Fig. 6b:
-A vortex is a connected group of grid cells where the Okubo-Weiss parameter
-    Q = s_n^2 + s_s^2 - omega^2   (s_n = du/dx - dv/dy, s_s = dv/dx + du/dy, omega = dv/dx - du/dy)
-is below -threshold * std(Q) (cells with fewer than 2 disks, and their neighbours, are left out as
-outside the material): rotation dominates strain there (Okubo 1970, Weiss 1991; the 0.2 threshold
-is the one common in 2D-turbulence eddy censuses). Groups smaller than `min_cells` are ignored. Its size is
-the diameter of the circle of the same area. Units: lengths [m], velocities [m/s], vorticity [1/s].
+census() (command line: scripts/vortices FIELD.csv) coarse-grains the field with a Gaussian kernel at a scale tied
+to the particle diameter, finds the regions where the swirling strength exceeds a multiple of the RMS vorticity, and
+gives per vortex its centre, diameter (from the azimuthal velocity profile), sign, circulation and area; it is tested
+on planted Lamb-Oseen vortices in noise and shear. frame_census() is the census of one frame of a shear run
+(studies/run_shear_box.py: vortices.csv and series.csv's nVortices, vortexDiameter), with the conventions of the
+vortex study (diameter = the mean disk diameter, coarse-graining scale 2 mean diameters). correlation_size() sizes
+the swirls without a threshold. Units: lengths [m], velocities [m/s] (or displacements [m]), vorticity [1/s].
 """
 import numpy as np
-from scipy import ndimage
+
+MIN_POINTS = 10  # census's smallest field [points]
+FRAME_COLUMNS = ['x', 'y', 'diameter', 'diameterOverD', 'sign', 'circulation', 'area']  # frame_census's, vortices.csv's
+
+
+class TooFewPoints(ValueError):
+    """The field has fewer than MIN_POINTS points: too few for a census (a frame with so few disks has no vortex)."""
 
 
 def fluctuation(y, vx):
@@ -22,60 +25,6 @@ def fluctuation(y, vx):
         raise ValueError('need at least 3 disks, got %d' % len(y))
     slope, icpt = np.polyfit(y, vx, 1)
     return vx - (slope * y + icpt)
-
-
-def grid_field(x, y, ux, uy, x0, x1, y0, y1, cell, min_count=2):
-    """Mean of (ux, uy) per grid cell of about `cell` [m] on [x0, x1] x [y0, y1]; cells with fewer than
-    `min_count` disks are NaN (outside the material), and so are the gradients next to them.
-    Returns ux_grid, uy_grid (shape nx, ny), x edges, y edges."""
-    if not cell > 0 or not x1 > x0 or not y1 > y0:
-        raise ValueError('grid needs cell > 0 and a non-empty window')
-    nx, ny = max(3, int(round((x1 - x0) / cell))), max(3, int(round((y1 - y0) / cell)))
-    ex, ey = np.linspace(x0, x1, nx + 1), np.linspace(y0, y1, ny + 1)
-    cnt = np.histogram2d(x, y, [ex, ey])[0]
-    with np.errstate(invalid='ignore', divide='ignore'):
-        gx = np.histogram2d(x, y, [ex, ey], weights=ux)[0] / cnt
-        gy = np.histogram2d(x, y, [ex, ey], weights=uy)[0] / cnt
-    sparse = cnt < min_count
-    gx[sparse] = np.nan
-    gy[sparse] = np.nan
-    return gx, gy, ex, ey
-
-
-def okubo_weiss(gx, gy, dx, dy):
-    """(vorticity, Q) on the grid of grid_field [1/s, 1/s^2]."""
-    dux, duy = np.gradient(gx, dx, axis=0), np.gradient(gx, dy, axis=1)
-    dvx, dvy = np.gradient(gy, dx, axis=0), np.gradient(gy, dy, axis=1)
-    omega = dvx - duy
-    return omega, (dux - dvy) ** 2 + (dvx + duy) ** 2 - omega ** 2
-
-
-def detect(x, y, vx, vy, window, cell, threshold=0.2, min_cells=2):
-    """Vortices of one frame. x, y, vx, vy: disk centres [m] and velocities [m/s]; window (x0, x1, y0, y1)
-    [m]; cell: grid spacing [m]. Returns (vortices, field) with vortices a list of dicts
-    x, y (centre [m]), diameter [m], cells, sign (+1 counter-clockwise), and field a dict of the grid
-    (ux, uy, omega, q, ex, ey, labels)."""
-    ux = fluctuation(y, vx)
-    gx, gy, ex, ey = grid_field(x, y, ux, vy, *window, cell)
-    dx, dy = ex[1] - ex[0], ey[1] - ey[0]
-    omega, q = okubo_weiss(gx, gy, dx, dy)
-    sd = np.nanstd(q) if np.isfinite(q).any() else 0.0
-    with np.errstate(invalid='ignore'):
-        core = np.nan_to_num(q, nan=np.inf) < -threshold * sd
-    labels, n = ndimage.label(core) if sd > 0 else (np.zeros(q.shape, int), 0)
-    found = []
-    cx, cy = 0.5 * (ex[1:] + ex[:-1]), 0.5 * (ey[1:] + ey[:-1])
-    for k in range(1, n + 1):
-        where = labels == k
-        cells = int(where.sum())
-        if cells < min_cells:
-            labels[where] = 0
-            continue
-        ii, jj = np.nonzero(where)
-        found.append(dict(x=float(cx[ii].mean()), y=float(cy[jj].mean()), cells=cells,
-                          diameter=float(2 * np.sqrt(cells * dx * dy / np.pi)),
-                          sign=int(np.sign(np.nansum(omega[where])))))
-    return found, dict(ux=gx, uy=gy, omega=omega, q=q, ex=ex, ey=ey, labels=labels)
 
 
 # ---------------------------------------------------------------- the census (any field, scripts/vortices)
@@ -131,17 +80,23 @@ def census(x, y, ux, uy, diameter=None, cell=None, threshold=1.5, remove_shear=T
     1.12 rc), searched out to 3 times the region's equivalent radius; sign (+1 counter-clockwise); circulation
     [m^2/s, or m^2 for displacements], that of a circle of the vortex diameter; area [m^2] of the region. A
     smaller region of the same sign whose centre lies inside a larger vortex's diameter is a piece of it (noise
-    splits a core): it is merged. Vortices are sorted by x, then y.
+    splits a core): it is merged. Vortices are sorted by x, then y. Scaling the field by a constant changes no
+    vortex but its circulation (the threshold is relative to the field's own RMS vorticity): velocities and the
+    displacements over a short time give the same census.
     Returns (list of dicts, field dict with the grid: ux, uy, omega, swirl, x, y, labels, noise).
+    Raises TooFewPoints (a ValueError) for fewer than MIN_POINTS points, and ValueError for arrays of different
+    lengths, non-finite values, threshold <= 0, or diameter or cell <= 0.
     """
     from scipy import ndimage
     x, y, ux, uy = (np.asarray(a, float) for a in (x, y, ux, uy))
     if not (len(x) == len(y) == len(ux) == len(uy)):
         raise ValueError('x, y, ux, uy must have the same length')
-    if len(x) < 10:
-        raise ValueError('need at least 10 points, got %d' % len(x))
+    if len(x) < MIN_POINTS:
+        raise TooFewPoints('need at least %d points, got %d' % (MIN_POINTS, len(x)))
     if not np.isfinite(np.concatenate([x, y, ux, uy])).all():
         raise ValueError('x, y, ux, uy must be finite')
+    if not threshold > 0:
+        raise ValueError('threshold must be > 0 (a multiple of the RMS vorticity), got %r' % (threshold,))
     if diameter is None:
         diameter = np.sqrt((x.max() - x.min()) * (y.max() - y.min()) / len(x))
     if cell is None:
@@ -199,6 +154,52 @@ def census(x, y, ux, uy, diameter=None, cell=None, threshold=1.5, remove_shear=T
             host['area'] += v['area']
     kept.sort(key=lambda v: (v['x'], v['y']))
     return kept, dict(ux=gu, uy=gv, omega=omega, swirl=lam, x=gx, y=gy, labels=labels, noise=noise)
+
+
+def remove_profile(y, ux, uy, band):
+    """ux and uy minus the mean of their horizontal band, `band` [m] high, counted from the lowest point: the mean
+    flow profile of a sheared layer whatever its shape, and the bands' mean vertical motion (dilation) [units of
+    ux, uy]. A linear fit would leave a localised profile's curvature in the field, which raises the RMS vorticity
+    that census's threshold is measured against."""
+    y, ux, uy = (np.asarray(a, float) for a in (y, ux, uy))
+    if not band > 0:
+        raise ValueError('band must be > 0 [m], got %r' % (band,))
+    if len(y) == 0:
+        return ux.copy(), uy.copy()
+    k = np.floor((y - y.min()) / band).astype(int)
+    n = np.maximum(np.bincount(k), 1)
+    return ux - (np.bincount(k, weights=ux) / n)[k], uy - (np.bincount(k, weights=uy) / n)[k]
+
+
+def frame_census(x, y, vx, vy, dmean, window=None):
+    """Vortices of one frame of a shear run (studies/run_shear_box.py's vortices.csv and series.csv, and its Fig. 6b).
+
+    x, y: disk centres [m]; vx, vy: their velocities [m/s] (displacements [m] give the same vortices); dmean: the
+    mean disk diameter [m]; window (x0, x1, y0, y1) [m]: only the disks strictly inside it count (None: all). The
+    mean flow is removed band by band (remove_profile, bands 2 dmean high), then census(diameter=dmean,
+    cell=2 dmean) with its default threshold: the conventions of studies/vortex_study.py. Fewer than MIN_POINTS
+    disks in the window is a frame without a vortex: the result is empty, and the run goes on; any other bad input
+    raises ValueError. Returns (vortices, field): census's vortices (dicts x, y, diameter [m], sign, circulation,
+    area [m^2]), each with diameterOverD, its diameter over dmean; and census's grid (None for too few disks)."""
+    x, y, vx, vy = (np.asarray(a, float) for a in (x, y, vx, vy))
+    if not (len(x) == len(y) == len(vx) == len(vy)):
+        raise ValueError('x, y, vx, vy must have the same length')
+    if not dmean > 0:
+        raise ValueError('dmean must be > 0 [m], got %r' % (dmean,))
+    if not np.isfinite(np.concatenate([x, y, vx, vy])).all():
+        raise ValueError('x, y, vx, vy must be finite')
+    if window is not None:
+        x0, x1, y0, y1 = window
+        inside = (x > x0) & (x < x1) & (y > y0) & (y < y1)
+        x, y, vx, vy = x[inside], y[inside], vx[inside], vy[inside]
+    ux, uy = remove_profile(y, vx, vy, 2 * dmean)
+    try:
+        found, field = census(x, y, ux, uy, diameter=dmean, cell=2 * dmean)
+    except TooFewPoints:
+        return [], None
+    for v in found:
+        v['diameterOverD'] = v['diameter'] / dmean
+    return found, field
 
 
 def correlation_size(x, y, ux, uy, diameter=None, cell=None, remove_shear=True):
@@ -262,6 +263,8 @@ def main(argv=None):
     ap.add_argument('--cell', type=float, help='coarse-graining scale [m] (default: 2 diameters)')
     ap.add_argument('--threshold', type=float, default=1.5, help='swirling strength over the RMS vorticity (default 1.5)')
     a = ap.parse_args(argv)
+    if not a.threshold > 0:
+        ap.error('--threshold must be > 0 (a multiple of the RMS vorticity), got %g' % a.threshold)
     try:
         t = pd.read_csv(sys.stdin if a.field == '-' else a.field, comment='#')
     except (OSError, ValueError) as e:

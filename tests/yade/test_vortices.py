@@ -1,7 +1,9 @@
-"""The vortex census (studies/dem/vortices.py, scripts/vortices) on planted Lamb-Oseen vortices of known core radius."""
+"""The vortex census (studies/dem/vortices.py, scripts/vortices) on planted Lamb-Oseen vortices of known core radius,
+and its per-frame use in the shear runs (vortices.frame_census)."""
 import io
 import os
 import subprocess
+import sys
 
 import numpy as np
 import pandas as pd
@@ -24,12 +26,14 @@ def lamb_oseen(x, y, x0, y0, rc, peak):
     return -ut * dy / r, ut * dx / r
 
 
-def field(seed, vortices_on=True, noise=0.05, shear=2.0):
-    """N points uniform in L x H with a simple shear of amplitude `shear`, the planted vortices (peak 0.3 m/s)
-    and Gaussian noise of `noise` [m/s] on each component."""
+def field(seed, vortices_on=True, noise=0.05, shear=2.0, band=None):
+    """N points uniform in L x H with a simple shear of amplitude `shear` [m/s] (band: None, linear in y; a width
+    [m]: a shear band at 3/4 of the height, ux = shear / 2 tanh((y - 3H/4) / band)), the planted vortices (peak
+    0.3 m/s) and Gaussian noise of `noise` [m/s] on each component."""
     rng = np.random.default_rng(seed)
     x, y = rng.uniform(0, L, N), rng.uniform(0, H, N)
-    ux, uy = shear * (y - H / 2) / H, np.zeros(N)
+    ux = shear * (y - H / 2) / H if band is None else 0.5 * shear * np.tanh((y - 0.75 * H) / band)
+    uy = np.zeros(N)
     if vortices_on:
         for x0, y0, rc, sign in PLANTED:
             a, b = lamb_oseen(x, y, x0, y0, rc, sign * 0.3)
@@ -93,6 +97,105 @@ def test_command_line_writes_the_census_as_csv(tmp_path):
     bad.write_text('x,y,vx\n0,0,0\n')
     r = subprocess.run([tool, str(bad)], capture_output=True, text=True, timeout=120)
     assert r.returncode != 0 and 'no column ux, uy' in r.stderr
+
+
+@pytest.mark.parametrize('threshold', [0, -1, 0.0, float('nan')])
+def test_a_threshold_not_above_zero_is_refused(threshold):
+    with pytest.raises(ValueError, match=r'threshold must be > 0 .*got %s' % threshold):
+        vortices.census(*field(1), threshold=threshold)
+
+
+@pytest.mark.parametrize('threshold', ['0', '-1'])
+def test_command_line_refuses_a_threshold_not_above_zero(tmp_path, threshold):
+    x, y, ux, uy = field(2)
+    path = tmp_path / 'field.csv'
+    pd.DataFrame(dict(x=x, y=y, ux=ux, uy=uy)).to_csv(path, index=False)
+    r = subprocess.run([sys.executable, os.path.join(ROOT, 'studies', 'dem', 'vortices.py'), str(path),
+                        '--threshold', threshold], capture_output=True, text=True, timeout=120, env=os.environ.copy())
+    assert r.returncode == 2, (r.returncode, r.stdout, r.stderr)
+    assert r.stdout == '' and 'Traceback' not in r.stderr
+    errors = [line for line in r.stderr.splitlines() if line.startswith('vortices: error:')]
+    assert errors == ['vortices: error: --threshold must be > 0 (a multiple of the RMS vorticity), got %g'
+                      % float(threshold)], r.stderr
+    assert r.stderr.splitlines()[-1] == errors[0]  # argparse's usage line, then this one line
+
+
+@pytest.mark.parametrize('n', [0, 1, 2, vortices.MIN_POINTS - 1])
+def test_a_frame_with_too_few_disks_has_no_vortex(n):
+    rng = np.random.default_rng(n)
+    x, y, vx, vy = rng.uniform(0, 10 * D, (4, n))
+    found, grid = vortices.frame_census(x, y, vx, vy, D, (0, 10 * D, 0, 10 * D))
+    assert found == [] and grid is None
+    with pytest.raises(vortices.TooFewPoints):  # census itself refuses them: frame_census turns that into no vortex
+        vortices.census(x, y, vx, vy, diameter=D)
+
+
+def test_a_window_that_holds_too_few_disks_has_no_vortex_and_other_bad_input_still_raises():
+    x, y, ux, uy = field(1)
+    assert vortices.frame_census(x, y, ux, uy, D, (0, 2 * D, 0, 2 * D)) == ([], None)  # about 4 disks in it
+    assert len(vortices.frame_census(x, y, ux, uy, D)[0]) == 3  # and all of them: the planted vortices
+    ux[7] = np.nan
+    with pytest.raises(ValueError, match='finite'):
+        vortices.frame_census(x, y, ux, uy, D, (0, L, 0, H))
+    with pytest.raises(ValueError, match='same length'):
+        vortices.frame_census(x[:-1], y, ux, uy, D)
+    with pytest.raises(ValueError, match='dmean'):
+        vortices.frame_census(x, y, np.nan_to_num(ux), uy, 0.0)
+
+
+def planted_hits(found, tolerance):
+    """How many planted vortices have a found one of their sign within `tolerance` [m] of their centre."""
+    return sum(any(v['sign'] == sign and np.hypot(v['x'] - x0, v['y'] - y0) < tolerance for v in found)
+               for x0, y0, rc, sign in PLANTED)
+
+
+@pytest.mark.parametrize('seed', [1, 2, 3, 4, 5])
+def test_the_per_frame_census_finds_planted_vortices_in_a_shear_band(seed):
+    # a localised profile, as in the weak box at N = 400: a shear band 3 diameters wide at 3/4 of the height
+    x, y, ux, uy = field(seed, band=3 * D)
+    found, grid = vortices.frame_census(x, y, ux, uy, D, (0, L, 0, H))
+    assert len(found) == len(PLANTED) and planted_hits(found, 1.5 * D) == len(PLANTED), found
+    for (x0, y0, rc, sign), v in zip(sorted(PLANTED), found):
+        assert v['diameter'] == pytest.approx(2.2418 * rc, rel=0.3) and v['diameterOverD'] == v['diameter'] / D
+        assert set(v) == set(vortices.FRAME_COLUMNS)  # the columns of vortices.csv
+    assert grid['labels'].max() >= len(PLANTED)
+    # the same census after a linear fit only: the band's curvature stays in the field, raises the RMS vorticity
+    # the threshold is measured against, and hides some of them
+    plain, _ = vortices.census(x, y, ux, uy, diameter=D, cell=2 * D)
+    assert planted_hits(plain, 1.5 * D) < len(PLANTED)
+
+
+def test_the_per_frame_census_finds_no_vortex_in_shear_and_noise_alone():
+    found = sum(len(vortices.frame_census(*field(seed, vortices_on=False), D)[0]) for seed in range(1, 11))
+    assert found <= 2  # in 10 fields; with the planted vortices, 3 in every field
+
+
+def test_remove_profile_takes_out_any_profile_in_y():
+    rng = np.random.default_rng(4)
+    y = rng.uniform(0, H, 4000)
+    ux, uy = np.tanh((y - H / 2) / (3 * D)), 1e3 * y  # a shear band and a dilation
+    a, b = vortices.remove_profile(y, ux, uy, 2 * D)
+    # what is left is the profile's change within one band 2 D high: at most 2 D / (3 D) for the band, 2 m/s for uy
+    assert np.abs(a).max() < 0.67 and np.abs(b).max() < 0.6 * 2 * D * 1e3
+    assert np.sqrt(np.mean(a ** 2)) < 0.1 * np.sqrt(np.mean(ux ** 2))
+    assert np.sqrt(np.mean(b ** 2)) < 0.1 * np.sqrt(np.mean((uy - uy.mean()) ** 2))
+    with pytest.raises(ValueError, match='band'):
+        vortices.remove_profile(y, ux, uy, 0)
+
+
+def test_the_shear_run_writes_the_per_frame_census(tmp_path):
+    """A short 200-disk weak box: vortices.csv has frame_census's columns and one row per vortex counted in series.csv."""
+    out = str(tmp_path / 'run')
+    r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'),
+                        out, 'nParticles=200', 'strain=0.02', 'records=10'],
+                       capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
+    assert r.returncode == 0 and 'Traceback' not in r.stdout + r.stderr, r.stdout + r.stderr
+    v = pd.read_csv(os.path.join(out, 'vortices.csv'), comment='#')
+    s = pd.read_csv(os.path.join(out, 'series.csv'), comment='#')
+    assert list(v.columns) == ['iter', 'strain', 'vortex'] + vortices.FRAME_COLUMNS
+    counts = v.groupby('iter').size()
+    assert [int(counts.get(i, 0)) for i in s.iter] == list(s.nVortices)
+    assert s.vortexDiameter.isna().tolist() == (s.nVortices == 0).tolist()
 
 
 @pytest.mark.parametrize('side', [4, 6, 10])
