@@ -23,7 +23,7 @@ from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
                           Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
                           Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, FrictMat, PyRunner)
 
-from dem import measure, packing
+from dem import measure, packing, runners
 
 GRAVITY = 9.81         # [m/s2]
 ENERGY_RATIO = 1e-6    # settled: kinetic energy below this fraction of the potential energy scale
@@ -104,15 +104,13 @@ def settle(r, width_in_diameters=20.0, young=1e8, density=2600.0, friction=0.5, 
         if ctl['calm'] >= 3:
             packing.stop_after_this_step()
 
-    import __main__  # PyRunner commands run in __main__'s namespace
-    __main__._make_packings_check = check
     O.engines = [
         ForceResetter(),
         InsertionSortCollider([Bo1_Sphere_Aabb()]),
         InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
                         [Law2_ScGeom_FrictPhys_CundallStrack()]),
         NewtonIntegrator(damping=damping, gravity=(0, -GRAVITY, 0), label='newton'),
-        PyRunner(command='_make_packings_check()', iterPeriod=200, label='settled'),
+        PyRunner(command=runners.command(check), iterPeriod=200, label='settled'),
     ]
     O.dt = 0.5 * utils.PWaveTimeStep()
     packing.run_to_stop(max_steps)

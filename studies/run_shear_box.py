@@ -91,6 +91,7 @@ from dem import measure
 from dem import snapshots
 from dem import vortices
 from dem import health
+from dem import runners
 def write_csv(path, rows, header, keys=None):
     with open(path, 'w') as f:
         f.write(header)
@@ -100,13 +101,14 @@ def write_csv(path, rows, header, keys=None):
             f.write(','.join(('%.9g' % r[k]) if isinstance(r[k], float) else str(r[k]) for k in keys) + '\n')
 
 
+NBINS = 10  # height bins of the velocity profile and of the sides' profile
+NAN = float('nan')
 
 
-
-def main(argv):
-    """One shear run: parameters from argv (OUT_DIR KEY=VALUE ...), see the module docstring."""
-    import __main__
-
+def read_parameters(argv):
+    """The run's parameters (yade.params.table, from readParamsFromTable and the KEY=VALUE overrides of argv),
+    checked: ValueError naming the parameter; a packing of one's own is read and checked here too, before
+    anything runs."""
     readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, polydispersity=0.3, young=1e8, density=2600.0, strain=1.0, inertial=1e-2, pressure=1e5,
                         normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
                         iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
@@ -144,9 +146,13 @@ def main(argv):
             raise ValueError('packing=FILE needs setup=weakPeriodic or walls: a packing of its own is not periodic in height')
         packing.read_packing(P.packing, tolerance_in_radii=P.toleranceInRadii,  # a packing that cannot be used
                              layer_depth_in_radii=P.layerDepthInRadii)  # fails here, before anything runs
+    return P
 
-    out = cli.output_folder(argv, 'shear-box', O.tags)
-    t_start = time.time()
+
+def prepare(P, t_start):
+    """The packing (P.packing, or compacted in the periodic cell), the set-up built on it (shear_box.build) and
+    consolidated at P.pressure with no shear. Returns dict(comp, drive, consolidation, shearRate [1/s],
+    meanDiameter [m])."""
     radius = 1e-3
     if P.packing:
         comp = packing.load_packing(P.packing, young=P.young, friction=P.friction, density=P.density,
@@ -174,30 +180,73 @@ def main(argv):
                         coupling=P.coupling, recut_overhang=P.recutOverhang or None, move_trigger=P.moveTrigger)
     # consolidation: the same normal stress with no shear first, at the rate scale of I = 1e-2 at the least
     t_cons = time.time()
-    cons = shear_box.consolidate(P.pressure, max(gamma_dot, 1e-2 / (dmean * math.sqrt(density / P.pressure))))
+    cons = shear_box.consolidate(d, P.pressure, max(gamma_dot, 1e-2 / (dmean * math.sqrt(density / P.pressure))))
     print('shear-box [%s]: consolidated at %.4g Pa in %d steps (%.0f s): solid fraction %.4f, height %.4g m'
           % (P.setup, cons['normalStress'], cons['steps'], time.time() - t_cons, cons['solidFraction'], cons['height']), flush=True)
-    velocity = d.velocity
-    weak = P.setup == 'weakPeriodic'
-    bi = shear_box.engine('boundary') if weak else None
-    wp = shear_box.engine('weak') if weak else None
-    total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
-    record_every = max(1, total_steps // P.records)
-    series, profile, vortex_rows, side_profile, field_rows = [], [], [], [], []
-    side_sums = {'left': [0.0] * 10, 'right': [0.0] * 10}
-    side_counts = {'left': [0] * 10, 'right': [0] * 10}
-    NBINS = 10
-    NAN = float('nan')
-    monitor = health.RunHealth(len(d.free), pressure=P.pressure if P.normalControl == 'servo' else None)
-    seen_failures = [0]
+    return dict(comp=comp, drive=d, consolidation=cons, shearRate=gamma_dot, meanDiameter=dmean)
 
 
-    def record():
+class Recorder:
+    """The frames of a shear run (a PyRunner calls it through dem.runners): series, profile, sides, vortices and
+    (from P.fieldFrom) the particle field, with the run's health (dem.health) checked at every frame and progress
+    printed every tenth of the records."""
+
+    def __init__(self, P, d, dmean, total_steps):
+        self.P, self.d, self.dmean, self.total_steps = P, d, dmean, total_steps
+        self.weak = P.setup == 'weakPeriodic'
+        self.bi = shear_box.engine('boundary') if self.weak else None
+        self.wp = shear_box.engine('weak') if self.weak else None
+        self.series, self.profile, self.vortex_rows, self.side_profile, self.field_rows = [], [], [], [], []
+        self.side_sums = {'left': [0.0] * NBINS, 'right': [0.0] * NBINS}
+        self.side_counts = {'left': [0] * NBINS, 'right': [0] * NBINS}
+        self.monitor = health.RunHealth(len(d.free), pressure=P.pressure if P.normalControl == 'servo' else None)
+        self.seen_failures = 0
+        self.t_shear, self.iter0 = time.time(), O.iter
+
+    def start(self):
+        """The shear starts now (for the progress line)."""
+        self.t_shear, self.iter0 = time.time(), O.iter
+
+    def _weak_columns(self, row, yb, height, gamma):
+        P, bi, wp, velocity = self.P, self.bi, self.wp, self.d.velocity
+        log = bi.failureLog
+        for e in log[self.seen_failures:]:  # identifications whose primary failed, in order
+            self.monitor.identification(e['iter'], e['status'], P.iterPeriod)
+        if log and log[-1]['iter'] < O.iter - P.iterPeriod:
+            self.monitor.identification(O.iter, 'ok', P.iterPeriod)  # identifications since then were clean
+        self.seen_failures = len(log)
+        counts = bi.failureCounts
+        v_left = float(np.mean([O.bodies[i].state.vel[0] for i in bi.left])) if len(bi.left) else NAN
+        v_right = float(np.mean([O.bodies[i].state.vel[0] for i in bi.right])) if len(bi.right) else NAN
+        sums, cnt = self.side_sums, self.side_counts
+        for side, sid in (('left', bi.left), ('right', bi.right)):  # side velocity by height bin
+            for i in sid:
+                s_ = O.bodies[i].state
+                b_ = int((s_.pos[1] - yb) / height * NBINS)
+                if 0 <= b_ < NBINS:
+                    sums[side][b_] += s_.vel[0]
+                    cnt[side][b_] += 1
+        for b_ in range(NBINS):
+            nl, nr = cnt['left'][b_], cnt['right'][b_]
+            self.side_profile.append(dict(iter=O.iter, strain=gamma, bin=b_, yOverH=(b_ + 0.5) / NBINS,
+                                          vLeftOverV=sums['left'][b_] / nl / velocity if nl else NAN,
+                                          vRightOverV=sums['right'][b_] / nr / velocity if nr else NAN, nLeft=nl, nRight=nr))
+            sums['left'][b_] = sums['right'][b_] = 0.0
+            cnt['left'][b_] = cnt['right'][b_] = 0
+        row.update(work=wp.work, mismatch=wp.mismatch, mismatchOverV=wp.mismatch / velocity,
+                   sideDifferenceOverV=(v_left - v_right) / velocity, nLeft=wp.nLeft,
+                   nRight=wp.nRight, boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,
+                   nFallback=bi.nFallback, primaryFailures=bi.nIdentify - counts['ok'], keptPrevious=int(bi.keptPrevious),
+                   nSeamContacts=wp.nSeamContacts, nLostContacts=wp.nLostContacts, seamForceX=wp.seamForce[0],
+                   seamForceY=wp.seamForce[1])
+
+    def __call__(self):
+        P, d, dmean, weak = self.P, self.d, self.dmean, self.weak
         yb, yt = d.layer_lines()
         height = yt - yb
         width = d.current_width()
         tau, sigma = d.stresses()
-        x, y, r, vx, vy, m = shear_box.free_state()
+        x, y, r, vx, vy, m = shear_box.free_state(d)
         spins = np.array([O.bodies[i].state.angVel[2] for i in d.free])
         xc = d.xc  # free_state's x: the material's frame in the weak box, deskewed in the cell
         phi = measure.band_solid_fraction(y, r, height / 4, 3 * height / 4, width)
@@ -212,35 +261,7 @@ def main(argv):
                    kineticEnergy=float(0.5 * np.sum(m * (vx ** 2 + vy ** 2))), nDisks=len(d.free), nLost=lost,
                    layerWraps=d.wraps, nRecuts=len(d.recuts))
         if weak:
-            log = bi.failureLog
-            for e in log[seen_failures[0]:]:  # identifications whose primary failed, in order
-                monitor.identification(e['iter'], e['status'], P.iterPeriod)
-            if log and log[-1]['iter'] < O.iter - P.iterPeriod:
-                monitor.identification(O.iter, 'ok', P.iterPeriod)  # identifications since then were clean
-            seen_failures[0] = len(log)
-            counts = bi.failureCounts
-            v_left = float(np.mean([O.bodies[i].state.vel[0] for i in bi.left])) if len(bi.left) else NAN
-            v_right = float(np.mean([O.bodies[i].state.vel[0] for i in bi.right])) if len(bi.right) else NAN
-            for side, sid in (('left', bi.left), ('right', bi.right)):  # side velocity by height bin
-                for i in sid:
-                    s_ = O.bodies[i].state
-                    b_ = int((s_.pos[1] - yb) / height * NBINS)
-                    if 0 <= b_ < NBINS:
-                        side_sums[side][b_] += s_.vel[0]
-                        side_counts[side][b_] += 1
-            for b_ in range(NBINS):
-                nl, nr = side_counts['left'][b_], side_counts['right'][b_]
-                side_profile.append(dict(iter=O.iter, strain=gamma, bin=b_, yOverH=(b_ + 0.5) / NBINS,
-                                         vLeftOverV=side_sums['left'][b_] / nl / velocity if nl else NAN,
-                                         vRightOverV=side_sums['right'][b_] / nr / velocity if nr else NAN, nLeft=nl, nRight=nr))
-                side_sums['left'][b_] = side_sums['right'][b_] = 0.0
-                side_counts['left'][b_] = side_counts['right'][b_] = 0
-            row.update(work=wp.work, mismatch=wp.mismatch, mismatchOverV=wp.mismatch / velocity,
-                       sideDifferenceOverV=(v_left - v_right) / velocity, nLeft=wp.nLeft,
-                       nRight=wp.nRight, boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,
-                       nFallback=bi.nFallback, primaryFailures=bi.nIdentify - counts['ok'], keptPrevious=int(bi.keptPrevious),
-                       nSeamContacts=wp.nSeamContacts, nLostContacts=wp.nLostContacts, seamForceX=wp.seamForce[0],
-                       seamForceY=wp.seamForce[1])
+            self._weak_columns(row, yb, height, gamma)
         else:
             row.update(work=NAN, mismatch=NAN, mismatchOverV=NAN, sideDifferenceOverV=NAN, nLeft=0, nRight=0, boundaryStatus='', usedMethod='',
                        nIdentify=0, nFallback=0, primaryFailures=0, keptPrevious=0, nSeamContacts=0, nLostContacts=0,
@@ -252,85 +273,109 @@ def main(argv):
         # too few disks inside gives an empty list, not an error: the count never stops a run
         found, _ = vortices.frame_census(x, y, vx, vy, dmean, (xc - width / 2, xc + width / 2, 0, height))
         for k, v in enumerate(found):
-            vortex_rows.append(dict(iter=O.iter, strain=gamma, vortex=k, **{c: v[c] for c in vortices.FRAME_COLUMNS}))
+            self.vortex_rows.append(dict(iter=O.iter, strain=gamma, vortex=k, **{c: v[c] for c in vortices.FRAME_COLUMNS}))
         row.update(nVortices=len(found), vortexDiameter=float(np.mean([v['diameterOverD'] for v in found])) if found else NAN)
-        series.append(row)
-        monitor.check(row)
+        self.series.append(row)
+        self.monitor.check(row)
         if P.fieldFrom >= 0 and gamma >= P.fieldFrom:
-            frame = len(series) - 1
+            frame = len(self.series) - 1
             for k, i in enumerate(d.free):
                 p_ = O.bodies[i].state.pos
-                field_rows.append(dict(frame=frame, strain=gamma, id=i, x=float(p_[0]) - d.shifted.get(i, 0.0), y=float(p_[1]), xm=float(x[k]),
-                                       ym=float(y[k]), vx=float(vx[k]), vy=float(vy[k])))
+                self.field_rows.append(dict(frame=frame, strain=gamma, id=i, x=float(p_[0]) - d.shifted.get(i, 0.0), y=float(p_[1]),
+                                            xm=float(x[k]), ym=float(y[k]), vx=float(vx[k]), vy=float(vy[k])))
         k = np.clip((y / height * NBINS).astype(int), -1, NBINS)
         for b in range(NBINS):
             sel = k == b
             n = int(sel.sum())
             mean = float(vx[sel].mean()) if n else NAN
-            profile.append(dict(iter=O.iter, strain=gamma, bin=b, yOverH=(b + 0.5) / NBINS, vx=mean, vxOverV=mean / velocity,
-                                count=n))
-        if len(series) % max(1, P.records // 10) == 0:
-            el = time.time() - t_shear
-            frac = (O.iter - iter0) / total_steps
+            self.profile.append(dict(iter=O.iter, strain=gamma, bin=b, yOverH=(b + 0.5) / NBINS, vx=mean, vxOverV=mean / d.velocity,
+                                     count=n))
+        if len(self.series) % max(1, P.records // 10) == 0:
+            el = time.time() - self.t_shear
+            frac = (O.iter - self.iter0) / self.total_steps
             print('shear-box [%s]: strain %.3f of %.3f, stress ratio %.3f, sigma %.3g Pa, %.0f s elapsed, about %.0f s left'
                   % (P.setup, gamma, P.strain, row['stressRatio'], sigma, el, el * (1 - frac) / max(frac, 1e-9)), flush=True)
 
 
-    __main__._shear_record = record  # the PyRunner's command runs in __main__
+def shear(P, prep):
+    """Shears the consolidated set-up to P.strain, recording P.records frames. Returns dict(recorder, steps,
+    recordEvery, wallSeconds, cpuSeconds, failure ('' or the one-line cause of a breakdown), strainReached)."""
+    d, gamma_dot = prep['drive'], prep['shearRate']
+    total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
+    record_every = max(1, total_steps // P.records)
+    rec = Recorder(P, d, prep['meanDiameter'], total_steps)
     if P.sideKick:
         O.step()  # the first identification finds the sides
-        for i in bi.right:
-            O.bodies[i].state.vel += __import__('yade').Vector3(P.sideKick * velocity, 0, 0)
-    O.engines = O.engines + [PyRunner(command='_shear_record()', iterPeriod=record_every, label='recorder')]
+        for i in rec.bi.right:
+            O.bodies[i].state.vel += __import__('yade').Vector3(P.sideKick * d.velocity, 0, 0)
+    O.engines = O.engines + [PyRunner(command=runners.command(rec), iterPeriod=record_every, label='recorder')]
     print('shear-box [%s]: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
-          % (P.setup, velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
-    t_shear, iter0, cpu0 = time.time(), O.iter, time.process_time()
+          % (P.setup, d.velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
+    rec.start()
+    t0, cpu0 = time.time(), time.process_time()
     failure = ''
     try:
         O.run(total_steps, True)
     except RuntimeError as e:  # the set-up broke down: what was recorded up to then is written, then the run fails
         failure = str(e).strip().splitlines()[-1] if str(e).strip() else type(e).__name__
-        monitor.status = 'failed'
-    wall, cpu = time.time() - t_shear, time.process_time() - cpu0
-    if not failure and series[-1]['iter'] != O.iter:
-        record()  # the last frame is at the final strain
-    strain_done = series[-1]['strain'] if series else 0.0
+        rec.monitor.status = 'failed'
+    wall, cpu = time.time() - t0, time.process_time() - cpu0
+    if not failure and rec.series[-1]['iter'] != O.iter:
+        rec()  # the last frame is at the final strain
+    return dict(recorder=rec, steps=total_steps, recordEvery=record_every, wallSeconds=wall, cpuSeconds=cpu, failure=failure,
+                strainReached=rec.series[-1]['strain'] if rec.series else 0.0)
 
 
+def write_results(out, P, prep, run):
+    """The run's files (see the module docstring) into `out`."""
+    d, comp, rec, dmean = prep['drive'], prep['comp'], run['recorder'], prep['meanDiameter']
     head = ('# shear %s, N=%d, V=%.6g m/s, thickness t=%.6g m, mean diameter %.6g m, YADE %s\n'
-            % (P.setup, P.nParticles, velocity, comp['thickness'], dmean, yade.config.version))
-    write_csv(os.path.join(out, 'series.csv'), series, head)
-    write_csv(os.path.join(out, 'profile.csv'), profile, head)
-    if weak:
-        write_csv(os.path.join(out, 'sides.csv'), side_profile, head)
-    write_csv(os.path.join(out, 'vortices.csv'), vortex_rows, head, keys=['iter', 'strain', 'vortex'] + vortices.FRAME_COLUMNS)
+            % (P.setup, P.nParticles, d.velocity, comp['thickness'], dmean, yade.config.version))
+    write_csv(os.path.join(out, 'series.csv'), rec.series, head)
+    write_csv(os.path.join(out, 'profile.csv'), rec.profile, head)
+    if rec.weak:
+        write_csv(os.path.join(out, 'sides.csv'), rec.side_profile, head)
+    write_csv(os.path.join(out, 'vortices.csv'), rec.vortex_rows, head, keys=['iter', 'strain', 'vortex'] + vortices.FRAME_COLUMNS)
     write_csv(os.path.join(out, 'events.csv'), d.events(), head,
               keys=['iter', 'strain', 'event', 'primaryStatus', 'status', 'usedMethod', 'action', 'keptPrevious', 'nMoved', 'movedIds'])
     if P.fieldFrom >= 0:
-        write_csv(os.path.join(out, 'fields.csv'), field_rows, head, keys=['frame', 'strain', 'id', 'x', 'y', 'xm', 'ym', 'vx', 'vy'])
+        write_csv(os.path.join(out, 'fields.csv'), rec.field_rows, head, keys=['frame', 'strain', 'id', 'x', 'y', 'xm', 'ym', 'vx', 'vy'])
     roles = {'drivenTop': list(d.top), 'drivenBottom': list(d.bottom)}  # with the layers' images
-    if weak:
-        roles.update(weakLeft=list(bi.left), weakRight=list(bi.right))
+    if rec.weak:
+        roles.update(weakLeft=list(rec.bi.left), weakRight=list(rec.bi.right))
         if P.coupling != 'velocity':
-            roles.update(seamLeft=list(wp.leftLayer), seamRight=list(wp.rightLayer))
-    snapshots.write(out, d.free + roles['drivenTop'] + roles['drivenBottom'], {'final': bi} if weak else {},
+            roles.update(seamLeft=list(rec.wp.leftLayer), seamRight=list(rec.wp.rightLayer))
+    snapshots.write(out, d.free + roles['drivenTop'] + roles['drivenBottom'], {'final': rec.bi} if rec.weak else {},
                     extra_roles={'final': roles})
-
-
     params = {k: getattr(P, k) for k in sorted(vars(P)) if not k.startswith('_') and isinstance(getattr(P, k), (int, float, str))}
     with open(os.path.join(out, 'params.json'), 'w') as f:
-        json.dump(dict(params, velocity=velocity, effectiveServoGain=d.gain() if d.normalStress else 0.0, effectiveServoPeriod=d.servoPeriod, shearRate=gamma_dot, dt=O.dt, steps=total_steps, meanDiameter=dmean,
+        json.dump(dict(params, velocity=d.velocity, effectiveServoGain=d.gain() if d.normalStress else 0.0, effectiveServoPeriod=d.servoPeriod,
+                       shearRate=prep['shearRate'], dt=O.dt, steps=run['steps'], meanDiameter=dmean,
                        thickness=comp['thickness'], height0=d.height0, width0=d.width,
                        compaction={k: v for k, v in comp.items() if k != 'ids'},
-                       wallSeconds=wall, cpuSeconds=cpu, cpuSecondsPerStrain=cpu / max(strain_done, 1e-12), failure=failure,
-                       strainReached=strain_done, yadeVersion=yade.config.version, consolidation=cons,
-                       nRecuts=len(d.recuts), **monitor.summary(),
+                       wallSeconds=run['wallSeconds'], cpuSeconds=run['cpuSeconds'],
+                       cpuSecondsPerStrain=run['cpuSeconds'] / max(run['strainReached'], 1e-12), failure=run['failure'],
+                       strainReached=run['strainReached'], yadeVersion=yade.config.version, consolidation=prep['consolidation'],
+                       nRecuts=len(d.recuts), **rec.monitor.summary(),
                        commit=cli.git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
-    if failure:
-        print('shear-box [%s]: FAILED at strain %.4g: %s; what was recorded is in %s' % (P.setup, strain_done, failure, out), flush=True)
+
+
+def main(argv):
+    """One shear run: parameters from argv (OUT_DIR KEY=VALUE ...), see the module docstring. Its stages:
+    read_parameters, prepare (packing, build, consolidation), shear (with the Recorder), write_results."""
+    P = read_parameters(argv)
+    out = cli.output_folder(argv, 'shear-box', O.tags)
+    t_start = time.time()
+    prep = prepare(P, t_start)
+    result = shear(P, prep)
+    write_results(out, P, prep, result)
+    monitor = result['recorder'].monitor
+    if result['failure']:
+        print('shear-box [%s]: FAILED at strain %.4g: %s; what was recorded is in %s' % (P.setup, result['strainReached'], result['failure'], out),
+              flush=True)
         return 1
     print('shear-box [%s]: %s in %.0f s (shear %.0f s); results in %s' % (P.setup, 'done' if monitor.status == 'ok' else
-          'DEGRADED (%s)' % monitor.summary()['statusReason'], time.time() - t_start, wall, out), flush=True)
+          'DEGRADED (%s)' % monitor.summary()['statusReason'], time.time() - t_start, result["wallSeconds"], out), flush=True)
     return 0
 
 
@@ -345,7 +390,6 @@ def run(argv):
     except RuntimeError as e:  # the preparation could not reach its target (compaction, consolidation)
         print('shear-box: stopped: %s' % str(e).strip().splitlines()[-1], file=sys.stderr, flush=True)
         return 1
-
 
 
 if __name__ == '__main__':

@@ -41,6 +41,7 @@ from yade.wrapper import (Bo1_Sphere_Aabb, Bo1_Wall_Aabb, BoundaryIdentifier, Bo
 from dem import shear_box
 
 from dem import packing
+from dem import runners
 
 SETUPS = ('membrane', 'walls')
 
@@ -213,15 +214,13 @@ def build(setup, comp, inertial=1e-3, friction=0.5, damping=0.2, iter_period=20,
         + middle + [NewtonIntegrator(damping=damping, gravity=(0, 0, 0), label='newton')]
     test = Test(setup, ids, t, sigma3, rate, walls, bi, membrane)
     if setup == 'walls':
-        import __main__
         # the pistons' force follows the sample's height: the force whose Love-Weber share over the contour area is sigma3: sigma3 t A / (wall gap - d)
         def pistons():
             gap = O.bodies[walls['right']].state.pos[0] - O.bodies[walls['left']].state.pos[0] - 2 * test.mean_r
             f = sigma3 * t * test.bi.area / gap
             O.forces.setPermF(walls['left'], (f, 0, 0))
             O.forces.setPermF(walls['right'], (-f, 0, 0))
-        __main__._biaxial_pistons = pistons
         # from the first step on (the force container holds the new walls only once a step has run)
-        O.engines = O.engines + [PyRunner(command='_biaxial_pistons()', iterPeriod=10, initRun=True)]
+        O.engines = O.engines + [PyRunner(command=runners.command(pistons), iterPeriod=10, initRun=True)]
     bi.identify()
     return test

@@ -13,6 +13,8 @@ from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
                           Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
                           Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, FrictMat, PyRunner)
 
+from dem import runners
+
 FREE_DOFS = 'zXY'       # 2D: no z translation, no rotation about x or y
 
 
@@ -109,9 +111,7 @@ def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, fricti
         g = -fine_rate * max(-1.0, min(1.0, 1 - p / pressure))
         O.cell.velGrad = utils.Matrix3(g, 0, 0, 0, g, 0, 0, 0, 0)
 
-    import __main__
-    __main__._shear_box_compaction = control
-    O.engines = O.engines + [PyRunner(command='_shear_box_compaction()', iterPeriod=chunk, initRun=True)]
+    O.engines = O.engines + [PyRunner(command=runners.command(control), iterPeriod=chunk, initRun=True)]
     run_to_stop(400000)
     O.engines = O.engines[:-1]
     iters = O.iter

@@ -27,7 +27,6 @@ ratios and solid fractions do not depend on t.
 """
 import math
 import os
-import sys
 
 import numpy as np
 from yade import O, utils
@@ -38,7 +37,7 @@ from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
 
 from dem.measure import band_solid_fraction, material_frame  # noqa: F401  (the box's measurements)
 from dem.packing import FREE_DOFS, run_to_stop, stop_after_this_step  # noqa: F401  (run control)
-from dem import recut
+from dem import recut, runners
 
 DRIVEN_DOFS = 'xyzXYZ'  # driven disks: velocity imposed, no rotation (a rough, rigid boundary layer)
 SETUPS = ('weakPeriodic', 'periodicCell', 'walls')
@@ -74,7 +73,7 @@ def to_box(ids):
 
 
 class Drive:
-    """State shared by the PyRunners of a set-up (one per scene, module global `drive`).
+    """State shared by the PyRunners of a set-up (one per scene, returned by build()).
 
     setup: one of SETUPS; shearRate [1/s]; velocity V [m/s] (top +V, bottom -V; periodic cell: the
     equivalent V = shearRate * height0 / 2); width [m] (box: the periodic width the layers repeat with);
@@ -219,9 +218,6 @@ class Drive:
                 self.wraps += 1
 
 
-drive = None
-
-
 def engine(label):
     """The engine of O.engines with this label."""
     for e in O.engines:
@@ -265,8 +261,7 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     the vertical lines xc +- period/2 by more than this fraction of the period (checked every 1 % of shear
     strain), and its driven layers are re-wrapped around xc like the walls' box; None: never re-cut (the
     pure box, whose seam tilts with the layer); move_trigger [radii] (weakPeriodic): BoundaryIdentifier.moveTrigger,
-    0: off. Returns the Drive."""
-    global drive
+    0: off. Returns the Drive (the scene's PyRunners call its methods through dem.runners)."""
     if setup not in SETUPS:
         raise ValueError('setup must be one of %s, got %r' % (', '.join(SETUPS), setup))
     if not shear_rate > 0:
@@ -295,12 +290,12 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
         raise ValueError('servo_period must be an integer >= 1, or 0 for automatic, got %r' % servo_period)
     common = dict(setup=setup, shearRate=shear_rate, width=width, thickness=thickness, normalStress=normal_stress,
                   servoGain=servo_gain, servoPeriod=servo_period, xc=0.5 * width, walls=[])
-    import __main__  # PyRunner commands run in __main__'s namespace (yade's script or pytest)
-    __main__.shear_box = sys.modules[__name__]
     newton = NewtonIntegrator(damping=damping, gravity=(0, 0, 0), label='newton')
     loop = InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
                            [Law2_ScGeom_FrictPhys_CundallStrack()])
-    runner = PyRunner(command='shear_box.drive.step()', iterPeriod=servo_period, initRun=True, label='servo')
+
+    def servo(drive):
+        return PyRunner(command=runners.command(drive.step), iterPeriod=servo_period, initRun=True, label='servo')
     if setup == 'periodicCell':
         O.cell.trsf = utils.Matrix3.Identity
         O.cell.flipFlippable = True
@@ -308,7 +303,7 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
         drive = Drive(free=list(ids), top=[], bottom=[], velocity=0.5 * shear_rate * h0, height0=h0, **common)
         O.cell.velGrad = utils.Matrix3(0, shear_rate, 0, 0, 0, 0, 0, 0, 0)
         O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], allowBiggerThanPeriod=False),
-                     loop, runner, newton]
+                     loop, servo(drive), newton]
         drive.time0 = O.time
         return drive
     depth = layer_depth if layer_depth is not None else 3 * rmean
@@ -348,23 +343,22 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     layers = [TranslationEngine(ids=top, velocity=velocity, translationAxis=(1, 0, 0), label='topLayer'),
               TranslationEngine(ids=bottom, velocity=velocity, translationAxis=(-1, 0, 0), label='bottomLayer')]
     if setup == 'walls' or drive.recutOverhang is not None:
-        layers.append(PyRunner(command='shear_box.drive.wrap()', iterPeriod=50, label='wrap'))
+        layers.append(PyRunner(command=runners.command(drive.wrap), iterPeriod=50, label='wrap'))
     first = []
     if drive.recutOverhang is not None:  # between steps: moved disks and handed-over contacts enter the next step whole
-        first = [PyRunner(command='shear_box.drive.recut()', iterPeriod=max(1, int(0.01 / (shear_rate * O.dt))), label='recut')]
-    O.engines = first + engines + [runner] + layers + [newton]
+        first = [PyRunner(command=runners.command(drive.recut), iterPeriod=max(1, int(0.01 / (shear_rate * O.dt))), label='recut')]
+    O.engines = first + engines + [servo(drive)] + layers + [newton]
     drive.topEngine = layers[0]
     drive.weakEngine = wp if setup == 'weakPeriodic' else None
     drive.time0, drive.iter0 = O.time, O.iter
     return drive
 
 
-def free_state():
-    """Free disks as numpy arrays in the layer's frame: x (periodic cell: sheared back by the cell's skew;
+def free_state(d):
+    """Free disks of the set-up `d` (build()'s Drive) as numpy arrays in the layer's frame: x (periodic cell: sheared back by the cell's skew;
     weak-periodic box: in the material's frame, see material_frame),
     y from the bottom layer's line, radius, vx relative to the mean field's centre (box: absolute, since
     the layers move at +-V; cell: minus shearRate*height/2) and vy, mass. Lengths [m], velocities [m/s]."""
-    d = drive
     n = len(d.free)
     x, y, r, vx, vy, m = (np.empty(n) for _ in range(6))
     yb, yt = d.layer_lines()
@@ -390,22 +384,22 @@ def free_state():
     return x, y, r, vx, vy, m
 
 
-def free_kinetic_energy():
-    """Kinetic energy of the free disks [J] (translation, box frame; in the cell, of the velocity YADE holds)."""
-    return sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in drive.free)
+def free_kinetic_energy(d):
+    """Kinetic energy of the free disks of `d` [J] (translation, box frame; in the cell, of the velocity YADE holds)."""
+    return sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in d.free)
 
 
-def solid_fraction():
-    """Solid fraction of the central half of the height, over the layer's current width [-] (as series.csv)."""
-    x, y, r, vx, vy, m = free_state()
-    yb, yt = drive.layer_lines()
+def solid_fraction(d):
+    """Solid fraction of the central half of the height of `d`, over the layer's current width [-] (as series.csv)."""
+    x, y, r, vx, vy, m = free_state(d)
+    yb, yt = d.layer_lines()
     h = yt - yb
-    return band_solid_fraction(y, r, h / 4, 3 * h / 4, drive.current_width())
+    return band_solid_fraction(y, r, h / 4, 3 * h / 4, d.current_width())
 
 
-def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, max_strain=2.0, checks=5, chunk=200,
+def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, max_strain=2.0, checks=5, chunk=200,
                 verbose=True):
-    """Brings the built set-up (the module's `drive`) to the normal stress `pressure` [Pa] with no shear: the
+    """Brings the built set-up `d` (build()'s Drive) to the normal stress `pressure` [Pa] with no shear: the
     layers move only vertically, the top servoed (Drive.step) with the rate scale `rate` [1/s] (the servo's
     speed is capped at rate * height / 2; its gain is slow against the packing's elastic waves, see below),
     NewtonIntegrator's damping set to `damping` meanwhile. Settled when,
@@ -415,7 +409,6 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
     is not reached within max_strain / (r * dt) steps, r the smaller of `rate` and the servo's rate constant
     (the servo could change the height by about max_strain / 2).
     Returns dict(steps, normalStress, kineticEnergyRatio, solidFraction, height)."""
-    d = drive
     if not (pressure > 0 and rate > 0 and 0 < tolerance < 1 and energy_ratio > 0):
         raise ValueError('consolidate: pressure, rate, energy_ratio > 0 and 0 < tolerance < 1 needed')
     newton = engine('newton')
@@ -465,7 +458,7 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
                 wp.identifier, wp.layerMask, placeholder = engine('boundary'), 0, False
             yb, yt = d.layer_lines()
             sigma = d.normal_stress()
-            ratio = free_kinetic_energy() / (pressure * d.current_width() * (yt - yb) * d.thickness)
+            ratio = free_kinetic_energy(d) / (pressure * d.current_width() * (yt - yb) * d.thickness)
             ok = ok + 1 if abs(sigma / pressure - 1) < tolerance and ratio < energy_ratio else 0
             if verbose and (O.iter - start) % (50 * chunk) == 0:
                 print('consolidation: %d steps, normal stress %.4g Pa (target %.4g), kinetic/elastic scale %.2g'
@@ -488,4 +481,4 @@ def consolidate(pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, 
     yb, yt = d.layer_lines()
     d.height0 = yt - yb
     d.time0, d.iter0 = O.time, O.iter
-    return dict(steps=O.iter - start, normalStress=sigma, kineticEnergyRatio=ratio, solidFraction=solid_fraction(), height=yt - yb)
+    return dict(steps=O.iter - start, normalStress=sigma, kineticEnergyRatio=ratio, solidFraction=solid_fraction(d), height=yt - yb)

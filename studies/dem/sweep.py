@@ -1,13 +1,15 @@
 """Run a yade-batch parameter table as independent, resumable runs; locally, on Dask, or as a SLURM array.
 
     python3.11 studies/dem/sweep.py TABLE SCRIPT --out DIR [--jobs 2] [--backend local|dask|slurm]
-                               [--scheduler ADDRESS] [--timeout SECONDS] [--only INDEX]
+                               [--scheduler ADDRESS] [--timeout SECONDS] [--only INDEX] [--launcher PATH]
 
 TABLE is a yade-batch table (the same file runs under scripts/yade-ext-batch): a header line of parameter
 names, one line per run, values as Python literals (strings quoted), '#' comments, an optional
 `description` column naming the run. SCRIPT is a YADE script that takes `OUT_DIR KEY=VALUE ...` on its
 command line (studies/run_shear_box.py, studies/boundary_sweep.py) and reads its defaults with
 readParamsFromTable. Each run writes into DIR/<name>/ and gets a DONE marker when it exits with 0.
+Each run is started as `LAUNCHER -n -x SCRIPT DIR/<name> KEY=VALUE ...`; LAUNCHER is --launcher, else the
+environment variable YADE_EXT_LAUNCHER, else this repository's scripts/yade-ext.
 
 Resuming: a run whose DONE marker holds the same parameters is never repeated; any other folder of that
 name (killed, failed, or done with other parameters, e.g. at the --quick size) is wiped and run again.
@@ -34,8 +36,17 @@ import sys
 import tempfile
 import time
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
-YADE = os.path.join(ROOT, 'scripts', 'yade-ext')
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))  # the repository: its studies' scripts
+
+
+def launcher(path=None):
+    """The command that starts YADE with the extension loaded: `path` if given, else the environment variable
+    YADE_EXT_LAUNCHER, else this repository's scripts/yade-ext. It takes yade's arguments (-n -x SCRIPT ...).
+    FileNotFoundError if it is not an executable file."""
+    exe = path or os.environ.get('YADE_EXT_LAUNCHER') or os.path.join(ROOT, 'scripts', 'yade-ext')
+    if not (os.path.isfile(exe) and os.access(exe, os.X_OK)):
+        raise FileNotFoundError('YADE launcher %r is not an executable file (set YADE_EXT_LAUNCHER, or --launcher)' % exe)
+    return exe
 
 
 def _cells(raw):
@@ -105,17 +116,17 @@ def _write_marker(folder, kind, data):
     os.replace(tmp, os.path.join(folder, kind))  # atomic: a run is done (or failed) or it is not
 
 
-def run_one(script, out, name, params, timeout=None):
+def run_one(script, out, name, params, timeout=None, yade=None):
     """Run one table line (a YADE process, one OpenMP thread); returns (name, returncode, seconds).
     A run done with these parameters is not repeated; any other folder of that name (killed, failed,
     other parameters) is wiped first. DONE is written only on success, FAILED (with the return code)
-    otherwise."""
+    otherwise. yade: the launcher (see launcher())."""
     folder = os.path.join(out, name)
     if is_done(out, name, params):
         return name, 0, _marker(folder, 'DONE')['seconds']
     shutil.rmtree(folder, ignore_errors=True)
     os.makedirs(folder)
-    args = [YADE, '-n', '-x', script, folder] + ['%s=%r' % kv for kv in params.items()]
+    args = [launcher(yade), '-n', '-x', script, folder] + ['%s=%r' % kv for kv in params.items()]
     env = dict(os.environ, OMP_NUM_THREADS='1')
     t0 = time.time()
     with open(os.path.join(folder, 'log.txt'), 'w') as log:
@@ -161,7 +172,7 @@ def write_index(out, rows):
     os.replace(tmp, os.path.join(out, 'runs.csv'))
 
 
-def slurm_script(table, script, out, n, timeout):
+def slurm_script(table, script, out, n, timeout, yade):
     """DIR/slurm-array.sh: one array task per table line. Without `timeout` no --time is requested (the
     partition's default limit applies); with it, --time is the timeout plus a minute."""
     path = os.path.join(out, 'slurm-array.sh')
@@ -172,19 +183,21 @@ def slurm_script(table, script, out, n, timeout):
             f.write('#SBATCH --time=%d\n' % (int(timeout / 60) + 1))
         f.write('#SBATCH --output=%s\n' % shlex.quote(os.path.join(os.path.abspath(out), 'slurm-%a.log')))
         f.write('# one task per line of %s; resumable: finished lines are skipped\n' % table)
-        f.write('exec %s %s %s %s --out %s --only "${SLURM_ARRAY_TASK_ID:?not in a SLURM array}"%s\n'
-                % tuple([shlex.quote(sys.executable)] + args + [' --timeout %g' % timeout if timeout else '']))
+        f.write('exec %s %s %s %s --out %s --launcher %s --only "${SLURM_ARRAY_TASK_ID:?not in a SLURM array}"%s\n'
+                % tuple([shlex.quote(sys.executable)] + args + [shlex.quote(yade), ' --timeout %g' % timeout if timeout else '']))
     os.chmod(path, 0o755)
     return path
 
 
-def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=None, only=None, verbose=True):
-    """Run every line of `table` not yet done; returns {name: (returncode, seconds)} of this call's runs."""
+def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=None, only=None, verbose=True, yade=None):
+    """Run every line of `table` not yet done; returns {name: (returncode, seconds)} of this call's runs.
+    yade: the YADE launcher (default: launcher(), the environment's YADE_EXT_LAUNCHER or scripts/yade-ext)."""
+    yade = launcher(yade)  # a missing launcher stops here, before any run
     rows = read_table(table)
     os.makedirs(out, exist_ok=True)
     script = os.path.abspath(script)
     if backend == 'slurm':
-        path = slurm_script(table, script, out, len(rows), timeout)
+        path = slurm_script(table, script, out, len(rows), timeout, yade)
         write_index(out, rows)
         if verbose:
             print('sweep: wrote %s (%d tasks); submit it with: sbatch %s' % (path, len(rows), path), flush=True)
@@ -219,7 +232,7 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
     if backend == 'local':
         pool = cf.ThreadPoolExecutor(max_workers=jobs)  # threads only wait on YADE processes
         try:
-            futures = [pool.submit(run_one, script, out, n, p, timeout) for n, p in rows_to_run]
+            futures = [pool.submit(run_one, script, out, n, p, timeout, yade) for n, p in rows_to_run]
             for fut in cf.as_completed(futures):
                 finished(*fut.result())
         finally:  # on Ctrl-C, queued runs are dropped instead of started
@@ -230,7 +243,7 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
                                                       dashboard_address=None)
         try:
             with Client(scheduler or cluster) as client:
-                futures = [client.submit(run_one, script, out, n, p, timeout, key='run-' + n, pure=False)
+                futures = [client.submit(run_one, script, out, n, p, timeout, yade, key='run-' + n, pure=False)
                            for n, p in rows_to_run]
                 try:
                     for fut in as_completed(futures):
@@ -284,10 +297,12 @@ def main(argv=None):
     ap.add_argument('--scheduler', default=None, help='address of a running Dask scheduler (dask backend)')
     ap.add_argument('--timeout', type=float, default=None, help='seconds per run')
     ap.add_argument('--only', type=int, default=None, help='run only this table line (0-based; SLURM tasks)')
+    ap.add_argument('--launcher', default=None, help='the command that starts YADE with the extension (default: '
+                    '$YADE_EXT_LAUNCHER, else scripts/yade-ext of this repository)')
     a = ap.parse_args(argv)
     if a.jobs < 1:
         raise SystemExit('--jobs must be >= 1')
-    res = sweep(a.table, a.script, a.out, a.jobs, a.backend, a.scheduler, a.timeout, a.only)
+    res = sweep(a.table, a.script, a.out, a.jobs, a.backend, a.scheduler, a.timeout, a.only, yade=a.launcher)
     return 1 if any(rc != 0 for rc, _ in res.values()) else 0
 
 

@@ -24,8 +24,8 @@ def _loose_box(tmp_path, stretch=1.04):
 def test_a_packing_at_rest_is_brought_to_the_target_stress(tmp_path):
     d, rate = _loose_box(tmp_path)
     assert d.normal_stress() < 0.1e5  # at rest: the layers carry almost nothing
-    phi0 = shear_box.solid_fraction()
-    res = shear_box.consolidate(1e5, rate, verbose=False)
+    phi0 = shear_box.solid_fraction(d)
+    res = shear_box.consolidate(d, 1e5, rate, verbose=False)
     assert res['steps'] > 0 and abs(res['normalStress'] / 1e5 - 1) < 0.02 and res['kineticEnergyRatio'] < 1e-6
     assert res['solidFraction'] > phi0 + 0.01
     assert d.time0 == O.time and d.iter0 == O.iter and d.height0 == pytest.approx(res['height'])
@@ -36,5 +36,5 @@ def test_a_packing_at_rest_is_brought_to_the_target_stress(tmp_path):
 def test_consolidation_that_cannot_settle_in_its_bound_stops_with_an_error(tmp_path):
     d, rate = _loose_box(tmp_path)
     with pytest.raises(RuntimeError, match='consolidation did not settle at 1e\\+05 Pa within'):
-        shear_box.consolidate(1e5, rate, max_strain=0.002, verbose=False)
+        shear_box.consolidate(d, 1e5, rate, max_strain=0.002, verbose=False)
     assert d.shearing and shear_box.engine('newton').damping == 0.0
