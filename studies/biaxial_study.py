@@ -13,8 +13,9 @@ with standard errors across seeds (std of the run values / sqrt(seeds), the runs
                 sample), each with <name>Err, the standard error across seeds
   runs-summary.csv   the same per run (runs.csv is the sweep's index of the runs); <setup>-s<seed>/ the runs' own
                 outputs, plus local-strain.csv (x, y, r, localShearStrain per disk over the last half of the test)
-Figures by studies/fig_biaxial.py (reads only these CSV files): biaxial-curves.png, biaxial-localisation.png.
-`biaxial_study.py --table [SUMMARY_CSV]` prints the Markdown table of docs/boundary-pressure.md.
+Figures by dem.plots.biaxial (also studies/fig_biaxial.py; reads only these CSV files): biaxial-curves.png,
+biaxial-localisation.png. `biaxial_study.py --table [SUMMARY_CSV]` prints the Markdown table of
+docs/boundary-pressure.md (dem.tables.biaxial_table).
 Full size: N = 2000 disks, seeds 1-3, axial strain 0.2 at inertial number 1e-3. Quick (CI): N = 300, seeds 1-2,
 axial strain 0.06.
 """
@@ -27,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from dem import sweep
+from dem.tables import biaxial_table as markdown
 
 SETUPS = ('membrane', 'walls')
 
@@ -120,21 +122,6 @@ def summarise(runs):
     return pd.DataFrame(rows)
 
 
-def markdown(summary_csv):
-    """The summary as the Markdown table docs/boundary-pressure.md shows: mean +- standard error across seeds."""
-    t = pd.read_csv(summary_csv, comment='#')
-    cols = [('peakFriction', 'peak (s1−s3)/(s1+s3)', '%.3f'), ('strainAtPeak', 'axial strain at peak', '%.3f'),
-            ('residualFriction', 'residual (last quarter)', '%.3f'),
-            ('finalVolumetricStrain', 'final volumetric strain', '%+.4f'),
-            ('localisation', 'localisation index', '%.3f'), ('sideStraightness', 'side roughness [d]', '%.2f'),
-            ('escapedDisks', 'disks outside the sample', '%.1f')]
-    lines = ['| set-up | runs | ' + ' | '.join(c[1] for c in cols) + ' |', '|' + '---|' * (len(cols) + 2)]
-    for _, r in t.iterrows():
-        cells = [(f + ' ± ' + f.replace('+', '')) % (r[c], r[c + 'Err']) for c, _, f in cols]
-        lines.append('| %s | %d | %s |' % (r.setup, r.nRuns, ' | '.join(cells)))
-    return '\n'.join(lines) + '\n'
-
-
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     if sweep.table_option(argv, 'biaxial', markdown):  # the docs' table from a summary.csv
@@ -167,8 +154,8 @@ def main(argv=None):
                 'thread each); this invocation %.0f s\n' % (n, ','.join(map(str, seeds)), strain, run_seconds, time.time() - t0))
         summary.to_csv(f, index=False)
     print(summary.to_string(index=False), flush=True)
-    import fig_biaxial
-    fig_biaxial.main([a.out])
+    from dem.plots import biaxial as plots
+    plots.figures(a.out)
     print('biaxial study: done in %.0f s; results in %s' % (time.time() - t0, a.out), flush=True)
 
 

@@ -21,7 +21,7 @@ Writes into DIR:
                   identicalTo: the first run whose mechanics (shear and normal stress, height, kinetic energy,
                   spins, seam force, disks lost, at every frame) are the same to the last digit, or empty
   stability.png   kinetic energy, mismatch / V and disks lost against strain, failures marked as ticks
-                  (drawn by studies/fig_stability.py from these CSV files)
+                  (drawn by dem.plots.stability, also studies/fig_stability.py, from these CSV files)
 Full size: about 5 min on 2 cores; quick: about 1 min.
 """
 import hashlib
@@ -32,7 +32,7 @@ import sys
 import pandas as pd
 
 from dem import sweep
-import fig_stability
+from dem.plots import stability as plots
 
 SETTINGS = [('mostRight', 'none'), ('smallestDeviation', 'none'), ('mostRight', 'smallestDeviation'),
             ('smallestDeviation', 'mostRight')]
@@ -117,7 +117,7 @@ def main(argv=None):
                         'identicalTo'] if c in table]
     with pd.option_context('display.width', 220, 'display.max_colwidth', 90):
         print(table[cols].to_string(index=False, float_format=lambda v: '%.3g' % v))
-    print('wrote', fig_stability.main([a.out]))
+    print('wrote', plots.figures(a.out)[0])
     print('wrote', os.path.join(a.out, 'stability.csv'))
     return 0
 

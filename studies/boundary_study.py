@@ -11,7 +11,8 @@ Run:  python3.11 studies/boundary_study.py [--quick] [--out DIR] [--jobs 2] [--b
    DIR/boundary-summary.csv (per setting and tolerance: runs, failure rate, exact rate, mean missed and
    wrong disks per run, mean order score, failure kinds), printed;
 4. figures: failure-rate.png and accuracy.png against tolerance (one line per setting, one panel per scene
-   kind), fig3-large-tolerance.png and fig4-dangling.png (the paper's Fig. 3 and 4, drawn from real runs).
+   kind), fig3-large-tolerance.png and fig4-dangling.png (the paper's Fig. 3 and 4, drawn from real runs), by
+   dem.plots.boundary_study (studies/fig_boundary_study.py).
 Full size: about 3.5 min on 2 cores; quick: about 40 s.
 """
 import os
@@ -20,8 +21,7 @@ import sys
 import pandas as pd
 
 from dem import sweep
-import fig_boundary_study
-
+from dem.plots import boundary_study as plots
 
 
 def levels(quick):
@@ -96,7 +96,7 @@ def main(argv=None):
     with pd.option_context('display.width', 200, 'display.max_columns', 20):
         print(summary.drop(columns=['failureKinds']).to_string(index=False, float_format=lambda v: '%.3g' % v))
         print(by_scene.to_string(index=False, float_format=lambda v: '%.3g' % v))
-    for p in fig_boundary_study.main([a.out]):
+    for p in plots.figures(a.out):
         print('wrote', p)
     print('boundary-study: done; tables in %s (boundary-sweep.csv, boundary-summary.csv, boundary-by-scene.csv)' % a.out)
     return 0 if not any(rc != 0 for rc, _ in res.values()) else 1

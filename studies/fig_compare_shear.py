@@ -1,5 +1,5 @@
 """Figures of a shear comparison from the runs' CSV files only (series.csv, the velocity profile, params.json);
-the drawing is dem.comparison_plots.figures.
+the drawing is dem.plots.compare_shear.figures.
 
 Run:  python3.11 studies/fig_compare_shear.py [--from 2] [--to 5] --out DIR RUN_DIR [RUN_DIR ...]
   compare-series.png    stress ratio (5-frame running mean) and dilatancy against strain, one line per run,
@@ -10,7 +10,7 @@ import argparse
 import os
 import sys
 
-from dem import comparison_plots
+from dem.plots import compare_shear as plots
 
 
 def main(argv=None):
@@ -21,7 +21,7 @@ def main(argv=None):
     ap.add_argument('--out', required=True)
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
-    return comparison_plots.figures(a.runs, a.out, a.lo, a.hi)
+    return plots.figures(a.runs, a.out, a.lo, a.hi)
 
 
 if __name__ == '__main__':

@@ -62,22 +62,19 @@ FIGURES = {'shear-box': [PY, os.path.join(ROOT, 'studies', 'fig_shear_box.py'), 
 
 
 def docs_tables():
-    """(file, marker, function returning the block) for every generated table in README.md and docs/."""
+    """(file, marker, function returning the block) for every generated table in README.md and docs/ (dem.tables)."""
     sys.path.insert(0, os.path.join(ROOT, 'studies'))
-    import biaxial_study
-    import comparison_table
-    import speed_accuracy
-    import vortex_study
+    from dem import tables
     return [
-        ('README.md', 'brief-comparison', lambda: comparison_table.main(['--brief'])),
-        (os.path.join('docs', 'shear-box.md'), 'comparison-table', lambda: comparison_table.main([])),
-        (os.path.join('docs', 'shear-box.md'), 'packing-table', lambda: comparison_table.main(['--packings'])),
+        ('README.md', 'brief-comparison', lambda: tables.brief_comparison(tables.COMPARISON_SUMMARY)),
+        (os.path.join('docs', 'shear-box.md'), 'comparison-table', lambda: tables.comparison_table(tables.COMPARISON_SUMMARY)),
+        (os.path.join('docs', 'shear-box.md'), 'packing-table', lambda: tables.packing_table(tables.COMPARISON_SUMMARY)),
         (os.path.join('docs', 'studies.md'), 'speed-accuracy-table',
-         lambda: speed_accuracy.markdown(os.path.join(RESULTS, 'speed-accuracy', 'speed-accuracy.csv'))),
+         lambda: tables.speed_accuracy_table(os.path.join(RESULTS, 'speed-accuracy', 'speed-accuracy.csv'))),
         (os.path.join('docs', 'boundary-pressure.md'), 'biaxial-table',
-         lambda: biaxial_study.markdown(os.path.join(RESULTS, 'biaxial', 'summary.csv'))),
+         lambda: tables.biaxial_table(os.path.join(RESULTS, 'biaxial', 'summary.csv'))),
         (os.path.join('docs', 'vortices.md'), 'vortex-table',
-         lambda: vortex_study.markdown(os.path.join(RESULTS, 'vortex-study', 'summary.csv'))),
+         lambda: tables.vortex_table(os.path.join(RESULTS, 'vortex-study', 'summary.csv'))),
     ]
 
 

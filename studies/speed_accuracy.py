@@ -13,7 +13,7 @@ dilatancy of its relative error against the reference [%]; the standard errors o
 are taken across the seeds (independent runs). Cost: CPU seconds of the shear
 phase per unit strain, measured in this one sweep on this machine (two runs at a time on 2 cores).
 Writes DIR/speed-accuracy.csv (setting, knob, value, cost, its spread, errors, Pareto flag) and
-DIR/speed-accuracy.png. Full size: about 3 min on 2 cores; quick: about 1 min.
+DIR/speed-accuracy.png (dem.plots.speed_accuracy). Full size: about 3 min on 2 cores; quick: about 1 min.
 """
 import json
 import os
@@ -23,7 +23,8 @@ import numpy as np
 import pandas as pd
 
 from dem import comparison, sweep
-import fig_speed_accuracy
+from dem.plots import speed_accuracy as plots
+from dem.tables import speed_accuracy_table as markdown  # noqa: F401  (the table of docs/studies.md)
 
 DEFAULT = dict(setup='weakPeriodic', coupling='contact', vertical=1, iterPeriod=100, moveTrigger=0, stiffness=0.05, nParticles=400)
 
@@ -107,36 +108,6 @@ def analyse(out, sets, rows):
     return res
 
 
-def label(setting):
-    """A setting's name in words."""
-    fixed = {'weak-default': 'weak box, contacts, N = 400, iterPeriod 100 (default)', 'cell-N800': 'periodic cell, N = 800 (reference)'}
-    if setting in fixed:
-        return fixed[setting]
-    kind, _, knob = setting.partition('-')
-    words = {'weak': 'weak box, contacts', 'weakVelocity': 'weak box, velocity coupling (v_x, v_y)', 'cell': 'periodic cell',
-             'walls': 'rigid walls'}[kind]
-    for key, text in (('iterPeriod', 'iterPeriod '), ('stiffness', 'stiffness '), ('N', 'N = ')):
-        if knob.startswith(key):
-            return '%s, %s%s' % (words, text, knob[len(key):])
-    return words
-
-
-def markdown(csv_path):
-    """The table of docs/studies.md of a speed-accuracy.csv: cost, error and its parts (+- one standard error across
-    the seeds), Pareto flag."""
-    res = pd.read_csv(csv_path)
-    lines = ['| setting | CPU s / strain | error [%] | stress ratio err. [%] | dilatancy err. [%] | Pareto |', '|---|---|---|---|---|---|']
-    for _, r in res.iterrows():
-        name = label(r.setting)
-        if r.outcome != 'completed':
-            lines.append('| %s | – | – | unstable (a run blew up) | | |' % name)
-            continue
-        lines.append('| %s | %.2g ± %.1g | %.3g | %.2g ± %.2g | %.2g ± %.2g | %s |' % (
-            name, r.cpuSecondsPerStrain, r.cpuSpread, r.errorPercent, r.stressRatioErrorPercent, r.stressRatioErrorStderr,
-            r.dilatancyErrorPercent, r.dilatancyErrorStderr, 'yes' if r.pareto else ''))
-    return '\n'.join(lines) + '\n'
-
-
 def main(argv=None):
     a = sweep.study_arguments(__doc__, os.path.join('out', 'speed-accuracy'), argv)
     sets = settings(a.quick)
@@ -146,7 +117,7 @@ def main(argv=None):
         print('speed-accuracy: some runs failed (reported as unstable), see %s/runs.csv' % a.out)
     out = analyse(a.out, sets, sweep.read_table(table_path))
     print(out.drop(columns=['reference']).to_string(index=False, float_format=lambda v: '%.3g' % v))
-    print('wrote', fig_speed_accuracy.main([a.out]))
+    print('wrote', plots.figures(a.out)[0])
     print('wrote', os.path.join(a.out, 'speed-accuracy.csv'))
     return 0
 

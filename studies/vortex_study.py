@@ -19,11 +19,11 @@ at 2 mean diameters; positions in the material's frame). Writes into DIR:
                 understate the uncertainty; one seed per setting)
   fig6b-field.csv, fig6b-vortices.csv   the field and vortices of one increment (weak box, smallest I,
                 dgamma 0.05) for the redrawn Fig. 6b
-`vortex_study.py --table [SUMMARY_CSV]` prints the Markdown table of docs/vortices.md.
-Figures by studies/fig_vortices.py (reads only these files): vortex-sizes.png (size distributions per inertial
-number, both set-ups), vortex-scaling.png (mean size against I with the d I^(-1/2) scaling and the count per
-area; and against dgamma), fig6b-vortices.png. Quick (CI): N = 400, inertial numbers 1e-2 and 3e-3, strain
-0.5, fields from 0.2.
+`vortex_study.py --table [SUMMARY_CSV]` prints the Markdown table of docs/vortices.md (dem.tables.vortex_table).
+Figures by dem.plots.vortices (also studies/fig_vortices.py; reads only these files): vortex-sizes.png (size
+distributions per inertial number, both set-ups), vortex-scaling.png (mean size against I with the d I^(-1/2)
+scaling and the count per area; and against dgamma), fig6b-vortices.png. Quick (CI): N = 400, inertial numbers
+1e-2 and 3e-3, strain 0.5, fields from 0.2.
 """
 import json
 import os
@@ -35,10 +35,12 @@ import pandas as pd
 
 from dem import sweep
 from dem import vortices
+from dem import tables
+from dem.tables import vortex_table as markdown
 
 SETUPS = [('weakContact', "'weakPeriodic'", "'contact'"), ('periodicCell', "'periodicCell'", "'velocity'")]
 DGAMMAS = [0.01, 0.02, 0.05, 0.1, 0.2]
-FIG_DGAMMA = 0.05
+FIG_DGAMMA = tables.VORTEX_DGAMMA
 
 
 def write_table(path, n, inertials, strain, field_from, records, seeds):
@@ -124,21 +126,6 @@ def summarise(census, corr, areas, dmean):
     return pd.DataFrame(out)
 
 
-def markdown(summary_csv, dgamma=FIG_DGAMMA):
-    """The docs' table (docs/vortices.md) from a summary.csv, at the strain increment `dgamma`."""
-    t = pd.read_csv(summary_csv, comment='#')
-    t = t[np.isclose(t.dgamma, dgamma)].sort_values(['setup', 'inertial'], ascending=[False, True])
-    lines = ['| set-up | I | increments | correlation size / d | census: vortices per 1000 d² | census: mean diameter / d |',
-             '|---|---|---|---|---|---|']
-    for _, r in t.iterrows():
-        size = '%.1f ± %.1f' % (r.correlationSizeOverD, r.correlationSizeErr) if np.isfinite(r.correlationSizeErr) else (
-            '%.1f' % r.correlationSizeOverD if np.isfinite(r.correlationSizeOverD) else '—')
-        diam = '%.1f' % r.meanDiameterOverD if np.isfinite(r.meanDiameterOverD) else '—'
-        lines.append('| %s | %g | %d | %s | %.2f | %s |' % (r.setup, r.inertial, r.increments, size,
-                                                         1000 * r.perAreaTimesD2, diam))
-    return '\n'.join(lines) + '\n'
-
-
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     if sweep.table_option(argv, 'vortex-study', markdown):  # the docs' table from a summary.csv
@@ -193,8 +180,8 @@ def main(argv=None):
         fig_extra['field'].to_csv(os.path.join(a.out, 'fig6b-field.csv'), index=False)
         fig_extra['vortices'].to_csv(os.path.join(a.out, 'fig6b-vortices.csv'), index=False)
     print(summary.to_string(index=False), flush=True)
-    import fig_vortices
-    fig_vortices.main([a.out])
+    from dem.plots import vortices as plots
+    plots.figures(a.out)
     print('vortex study: done in %.0f s; results in %s' % (time.time() - t0, a.out), flush=True)
     return 0
 

@@ -9,9 +9,15 @@ By concern:
   measure                   measurements without YADE: the material's frame, a band's solid fraction
   biaxial                   the 2D biaxial test with a membrane (BoundaryPressure) or rigid walls
   referee, vortices         analysis without YADE: the true boundary of a disk set; the vortex census
-  comparison, comparison_plots   shear runs compared over a strain window: run-folder readers, the groups' table, figures
+  comparison                shear runs compared over a strain window: run-folder readers, the groups' table, written
+                            with its figures (plots.compare_shear)
+  tables                    the docs' generated Markdown tables, each from a study's CSV file
+  plots                     the figures, from CSV files only: one module per figure script (plots.<name> behind
+                            studies/fig_<name>.py): biaxial, boundary, boundary_study, compare_shear, shear_box,
+                            speed_accuracy, stability, vortices
   sweep, cli, snapshots     running tables of runs (resumable), command-line overrides, snapshot files
 The scripts beside this package (studies/*.py) are thin: one-run YADE scripts (run_*.py, boundary_*.py),
 study drivers (*_study.py, shear_comparison.py, ...), tables (comparison_table.py, compare_shear.py) and figure
-scripts (fig_*.py, which read only CSV).
+scripts (fig_*.py, which read only CSV). No script imports another, and this package imports no script: what two
+scripts share is here (tests/yade/test_layering.py checks it).
 """

@@ -226,7 +226,7 @@ def text_table(table, info, lo, hi):
 
 def write_comparison(runs, lo, hi, out, skip_short=False, verbose=True):
     """compare() over [lo, hi] written into `out`: comparison.csv, sides.csv, comparison.txt and the figures
-    (dem.comparison_plots); each run folder also gets its averaged profiles (keep_means). Returns the table."""
+    (dem.plots.compare_shear); each run folder also gets its averaged profiles (keep_means). Returns the table."""
     os.makedirs(out, exist_ok=True)
     for run in runs:
         keep_means(run)
@@ -235,8 +235,8 @@ def write_comparison(runs, lo, hi, out, skip_short=False, verbose=True):
     sides.to_csv(os.path.join(out, 'sides.csv'), index=False)
     text = text_table(table, info, lo, hi)
     open(os.path.join(out, 'comparison.txt'), 'w').write(text)
-    from dem import comparison_plots
-    paths = comparison_plots.figures(runs, out, lo, hi)
+    from dem.plots import compare_shear
+    paths = compare_shear.figures(runs, out, lo, hi)
     if verbose:
         print(text, end='')
         for p in paths + [os.path.join(out, 'comparison.csv'), os.path.join(out, 'comparison.txt')]:
