@@ -1,16 +1,20 @@
 """Rebuild every committed result: each study's runs, aggregation and figures, then the docs' generated tables.
 
-Run:  scripts/reproduce [--quick] [--out ROOT] [--jobs 2] [--list] [--docs-only] [STUDY ...]
+Run:  scripts/reproduce [--quick] [--out ROOT] [--jobs N] [--list] [--status] [--docs-only] [STUDY ...]
   STUDY ...     only these (default: all, in the order of --list)
   --quick       the small sizes CI runs, into out/reproduce-quick/<study>/ (never over the committed results)
   --out ROOT    results into ROOT/<study>/ (default: studies/results, or out/reproduce-quick with --quick)
-  --list        name each study with its command, run time, figures and tables, and exit
+  --jobs N      YADE runs at a time in the studies that run tables of runs (default 2; one thread each)
+  --list        name each study with its run time at full size, its outputs, and exit
+  --status      for each committed result: the commit its provenance.json names, and whether the code it
+                depends on (the engines, the library, the run scripts, its driver: DEPENDS) changed since
   --docs-only   only rewrite the docs' generated tables from the committed results
 Each study runs its table through studies/dem/sweep.py, which skips runs already done with the same parameters: a
-rerun after an interruption repeats only what had not finished. Each study folder gets provenance.json (commit and
-whether the tree had uncommitted changes, command, date, machine, run time). At full size, with the committed
-results' folder as ROOT, the tables between <!-- name --> markers in README.md and docs/*.md are rewritten from
-the new results (tests check that they match).
+rerun after an interruption repeats only what had not finished. Each study folder gets provenance.json, written
+here: the commit and whether the tree had uncommitted changes, the `scripts/reproduce ...` invocation, the
+commands it ran, date, machine and wall time. At full size, with the committed results' folder as ROOT, the
+tables between <!-- name --> markers in README.md and docs/*.md are rewritten from the new results (tests check
+that they match).
 """
 import argparse
 import json
@@ -59,6 +63,21 @@ STUDIES = {
 }
 # after a study: figure steps that read only its CSV
 FIGURES = {'shear-box': [PY, os.path.join(ROOT, 'studies', 'fig_shear_box.py'), 'OUT']}
+# the studies whose command takes --jobs (they run tables of runs through studies/dem/sweep.py)
+TAKES_JOBS = {'boundary-study', 'boundary-stability', 'speed-accuracy', 'biaxial', 'vortex-study', 'shear-comparison'}
+# the code a study's results depend on, besides the engines and the library (COMMON): its driver and run scripts
+COMMON = ['yade_ext', 'studies/dem']
+DEPENDS = {
+    'boundary-study': ['studies/boundary_study.py', 'studies/boundary_sweep.py', 'studies/run_shear_box.py'],
+    'boundary-stability': ['studies/boundary_stability.py', 'studies/run_shear_box.py'],
+    'weak-periodic-stability': ['studies/weak_periodic_stability.py'],
+    'width-drift': ['studies/width_drift.py'],
+    'shear-box': ['studies/run_shear_box.py', 'studies/fig_shear_box.py'],
+    'speed-accuracy': ['studies/speed_accuracy.py', 'studies/run_shear_box.py'],
+    'biaxial': ['studies/biaxial_study.py', 'studies/run_biaxial.py'],
+    'vortex-study': ['studies/vortex_study.py', 'studies/run_shear_box.py'],
+    'shear-comparison': ['studies/shear_comparison.py', 'studies/run_shear_box.py', 'studies/make_packings.py'],
+}
 
 
 def docs_tables():
@@ -115,39 +134,89 @@ def git(*args):
         return ''
 
 
-def command(name, out, quick):
+def command(name, out, quick, jobs=2):
     full, quick_args, _, _ = STUDIES[name]
     cmd = [c.replace('OUT', out) for c in full]
+    if name in TAKES_JOBS:
+        cmd += ['--jobs', str(jobs)]
     return cmd + quick_args if quick and quick_args else cmd  # later KEY=VALUE overrides win
 
 
-def run_study(name, out, quick):
+def _rel(cmd):
+    return ' '.join(cmd).replace(ROOT + os.sep, '')
+
+
+def run_study(name, out, quick, jobs=2, invocation=''):
     os.makedirs(out, exist_ok=True)
-    cmd = command(name, out, quick)
+    cmd = command(name, out, quick, jobs)
+    commands = [cmd] + ([[c.replace('OUT', out) for c in FIGURES[name]]] if name in FIGURES else [])
     t0 = time.time()
     print('reproduce: %s: %s' % (name, ' '.join(cmd)), flush=True)
     rc = subprocess.run(cmd, cwd=ROOT, stdin=subprocess.DEVNULL).returncode
     if rc == 0 and name in FIGURES:
-        rc = subprocess.run([c.replace('OUT', out) for c in FIGURES[name]], cwd=os.path.join(ROOT, 'studies'),
-                            stdin=subprocess.DEVNULL).returncode
+        rc = subprocess.run(commands[1], cwd=os.path.join(ROOT, 'studies'), stdin=subprocess.DEVNULL).returncode
     seconds = time.time() - t0
     with open(os.path.join(out, 'provenance.json'), 'w') as f:
-        json.dump(dict(study=name, command=' '.join(cmd).replace(ROOT + os.sep, ''), quick=quick, returncode=rc,
-                       commit=git('rev-parse', 'HEAD'), uncommittedChanges=bool(git('status', '--porcelain', '--untracked-files=no')),
+        json.dump(dict(study=name, invocation=invocation, command=_rel(cmd), commands=[_rel(c) for c in commands], quick=quick,
+                       jobs=jobs if name in TAKES_JOBS else 1, returncode=rc, commit=git('rev-parse', 'HEAD'),
+                       uncommittedChanges=bool(git('status', '--porcelain', '--untracked-files=no')),
                        date=time.strftime('%Y-%m-%d %H:%M:%S %Z'), machine=machine(), wallSeconds=round(seconds, 1)),
                   f, indent=1)
     print('reproduce: %s %s in %.0f s -> %s' % (name, 'done' if rc == 0 else 'FAILED (rc %d)' % rc, seconds, out), flush=True)
     return rc
 
 
+def status_rows(results=RESULTS):
+    """Per study: the commits its provenance.json names, whether that file was written by this tool (it holds
+    `invocation`), and the files of its code (COMMON + DEPENDS) that changed between each commit and HEAD."""
+    rows = []
+    for name in STUDIES:
+        path = os.path.join(results, name, 'provenance.json')
+        if not os.path.exists(path):
+            rows.append(dict(study=name, commits='', byReproduce=False, changed=None, state='no result'))
+            continue
+        prov = json.load(open(path))
+        commits = prov.get('commit') or []
+        commits = [commits] if isinstance(commits, str) else list(commits)
+        changed = set()
+        for c in commits:
+            if not git('cat-file', '-t', c):  # a commit this clone does not have
+                changed.add('(commit %s unknown here)' % c[:7])
+                continue
+            out = git('diff', '--name-only', c, 'HEAD', '--', *(COMMON + DEPENDS[name]))
+            changed.update(l for l in out.splitlines() if l)
+        written = 'invocation' in prov
+        state = 'current' if commits and not changed and written and not prov.get('uncommittedChanges') else 'stale'
+        rows.append(dict(study=name, commits=','.join(c[:7] for c in commits), byReproduce=written, changed=sorted(changed),
+                         state=state))
+    return rows
+
+
+def print_status(rows):
+    print('%-24s %-8s %-26s %-12s %s' % ('study', 'state', 'commit(s)', 'by reproduce', 'code changed since'))
+    for r in rows:
+        ch = r['changed']
+        print('%-24s %-8s %-26s %-12s %s' % (r['study'], r['state'], r['commits'] or '-', 'yes' if r['byReproduce'] else 'no',
+                                            '-' if ch is None else ('none' if not ch else '%d files: %s' % (
+                                                len(ch), ', '.join(ch[:4]) + (', ...' if len(ch) > 4 else '')))))
+
+
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    ap.add_argument('studies', nargs='*')
-    ap.add_argument('--quick', action='store_true')
-    ap.add_argument('--out')
-    ap.add_argument('--list', action='store_true')
-    ap.add_argument('--docs-only', action='store_true')
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0], formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 epilog='Studies: %s.' % ', '.join(STUDIES))
+    ap.add_argument('studies', nargs='*', metavar='STUDY', help='only these studies (default: all, in the order of --list)')
+    ap.add_argument('--quick', action='store_true', help='the small sizes CI runs, into out/reproduce-quick/<study>/')
+    ap.add_argument('--out', metavar='ROOT', help='results into ROOT/<study>/ (default: studies/results, or '
+                    'out/reproduce-quick with --quick)')
+    ap.add_argument('--jobs', type=int, default=2, metavar='N', help='YADE runs at a time in the studies that run '
+                    'tables of runs (default 2, one thread each)')
+    ap.add_argument('--list', action='store_true', help='name each study with its run time at full size and its outputs')
+    ap.add_argument('--status', action='store_true', help='for each committed result: its commit and whether the code '
+                    'it depends on changed since')
+    ap.add_argument('--docs-only', action='store_true', help="only rewrite the docs' generated tables from the committed results")
     a = ap.parse_args(argv)
+    if a.jobs < 1:
+        ap.error('--jobs must be >= 1, got %d' % a.jobs)
     unknown = [s for s in a.studies if s not in STUDIES]
     if unknown:
         ap.error('unknown study %s (known: %s)' % (', '.join(unknown), ', '.join(STUDIES)))
@@ -155,11 +224,16 @@ def main(argv=None):
         for name, (_, quick, minutes, outputs) in STUDIES.items():
             print('%-24s %-8s %s%s' % (name, minutes, ' '.join(outputs), '' if quick else '  (no quick size: full size)'))
         return 0
+    if a.status:
+        print_status([r for r in status_rows() if not a.studies or r['study'] in a.studies])
+        return 0
     if a.docs_only:
         update_docs()
         return 0
     root = a.out or (os.path.join(ROOT, 'out', 'reproduce-quick') if a.quick else RESULTS)
-    failed = [n for n in (a.studies or list(STUDIES)) if run_study(n, os.path.join(os.path.abspath(root), n), a.quick)]
+    invocation = 'scripts/reproduce ' + ' '.join(sys.argv[1:] if argv is None else argv)
+    failed = [n for n in (a.studies or list(STUDIES))
+              if run_study(n, os.path.join(os.path.abspath(root), n), a.quick, a.jobs, invocation.strip())]
     if not a.quick and os.path.abspath(root) == RESULTS and not failed:
         update_docs()
     if failed:
