@@ -1,6 +1,11 @@
 """YADE tests run under Debian's python3.11 with the overlay prefix (scripts/test sets
-YADE_PREFIX and PYTHONPATH); ``import yade`` boots YADE with the yade_ext plugin loaded."""
+YADE_PREFIX and PYTHONPATH); ``import yade`` boots YADE with the yade_ext plugin loaded.
+
+Two tiers: the tests named in STUDY_TESTS carry the marker ``study`` (registered in pytest.ini); they run
+whole studies, long shear runs or scripts/reproduce, a minute or more each on 2 cores.
+``scripts/test --fast`` deselects them (``-m "not study"``); ``scripts/test`` runs both tiers."""
 import os
+import struct
 import sys
 
 import pytest
@@ -15,9 +20,68 @@ if not hasattr(yade.wrapper, 'BoundaryIdentifier'):
     raise RuntimeError('yade_ext is not loaded: run the tests through scripts/test (YADE_PREFIX=%s)'
                        % os.environ.get('YADE_PREFIX'))
 
+# file in tests/yade -> its tests in the study tier (None: every test of the file)
+STUDY_TESTS = {
+    'test_studies.py': ['test_boundary_study_quick', 'test_stability_study_quick', 'test_speed_accuracy_quick',
+                        'test_shear_comparison_quick', 'test_reproduce_quick_rebuilds_a_study_from_an_empty_folder'],
+    'test_biaxial.py': ['test_biaxial_study_quick'],
+    'test_vortices.py': ['test_vortex_study_quick'],
+    'test_recut.py': ['test_small_box_to_strain_ten_keeps_its_material_and_sides'],
+    # its module fixture runs six 200-disk layers to strain 1.5, which all three tests read
+    'test_contact_coupling_science.py': None,
+}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        file = os.path.basename(str(item.fspath))
+        if file in STUDY_TESTS and (STUDY_TESTS[file] is None or item.originalname in STUDY_TESTS[file]):
+            item.add_marker(pytest.mark.study)
+
 
 @pytest.fixture(autouse=True)
 def fresh_scene():
     O.reset()
     yield
     O.reset()
+
+
+class Drawn(dict):
+    """Saved figures by absolute path; a bare file name finds the one figure saved under that name."""
+
+    def __missing__(self, name):
+        hits = [fig for path, fig in self.items() if os.path.basename(path) == name]
+        assert len(hits) == 1, '%d figures saved as %s (of %s)' % (len(hits), name, sorted(self))
+        return hits[0]
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The figures saved during the test: {absolute path: matplotlib Figure}, also found by file name alone.
+    The figure scripts close each figure after saving it; the Figure keeps its axes and what was drawn on them."""
+    import matplotlib.figure
+    figures = Drawn()
+    save = matplotlib.figure.Figure.savefig
+
+    def record(fig, fname, *args, **kwargs):
+        figures[os.path.abspath(str(fname))] = fig
+        fig.saved_dpi = kwargs.get('dpi', fig.dpi)
+        return save(fig, fname, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, 'savefig', record)
+    return figures
+
+
+def png_size(path):
+    """(width, height) in pixels from a PNG file's header; raises AssertionError if it is not a PNG."""
+    with open(path, 'rb') as f:
+        head = f.read(24)
+    assert head[:8] == b'\x89PNG\r\n\x1a\n' and head[12:16] == b'IHDR', path
+    return struct.unpack('>II', head[16:24])
+
+
+def assert_saved_as_drawn(path, fig):
+    """The PNG at `path` is `fig` (recorded by the fixture `drawn`) at the dpi it was saved with: the figure
+    scripts save without bbox_inches, so its size in pixels is the figure's size in inches times that dpi."""
+    w, h = png_size(path)
+    assert (w, h) == pytest.approx((fig.get_figwidth() * fig.saved_dpi, fig.get_figheight() * fig.saved_dpi), abs=1), path
