@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, assert_saved_as_drawn
 import biaxial_study
 
 
@@ -47,7 +47,7 @@ def test_summary_error_is_the_standard_error_across_seeds():
     assert t.loc['walls', 'peakFrictionErr'] == 0 and t.loc['walls', 'nRuns'] == 2
 
 
-def test_biaxial_study_quick(tmp_path):
+def test_biaxial_study_quick(tmp_path, drawn):
     out = str(tmp_path)
     biaxial_study.main(['--quick', '--out', out])
     s = pd.read_csv(os.path.join(out, 'summary.csv'), comment='#').set_index('setup')
@@ -64,7 +64,24 @@ def test_biaxial_study_quick(tmp_path):
         assert (series.boundaryStatus == 'ok').all()
         assert series.axialStrain.iloc[-1] == pytest.approx(0.06, abs=0.005)
     for f in ('biaxial-curves.png', 'biaxial-localisation.png'):
-        assert os.path.getsize(os.path.join(out, f)) > 20000, f
+        assert_saved_as_drawn(os.path.join(out, f), drawn[f])
+    # the curves: every run's mobilised friction and volumetric strain against axial strain, from its series.csv
+    runs = pd.read_csv(os.path.join(out, 'runs-summary.csv'))
+    strength, volume = drawn['biaxial-curves.png'].axes
+    assert len(strength.get_lines()) == len(volume.get_lines()) == len(runs) == 4
+    for name, f, v in zip(runs['name'], strength.get_lines(), volume.get_lines()):
+        series = pd.read_csv(os.path.join(out, name, 'series.csv'))
+        assert np.array_equal(f.get_xdata(), series.axialStrain) and np.array_equal(f.get_ydata(), series.mobilisedFriction)
+        assert np.array_equal(v.get_ydata(), series.volumetricStrain), name
+    # the localisation maps: seed 1 of each set-up, every disk of its local-strain.csv coloured by its strain
+    first = runs[runs.seed == runs.seed.min()]
+    maps = [ax for ax in drawn['biaxial-localisation.png'].axes if ax.get_title()]  # not the colour bar
+    assert len(maps) == len(first) == 2
+    for ax, (_, r) in zip(maps, first.iterrows()):
+        d = pd.read_csv(os.path.join(out, r['name'], 'local-strain.csv'))
+        disks = ax.collections[0]
+        assert len(disks.get_paths()) == len(d) and np.allclose(disks.get_array(), np.nan_to_num(d.localShearStrain))
+        assert ax.get_title().endswith('localisation %.2f' % r.localisation)
     table = biaxial_study.markdown(os.path.join(out, 'summary.csv'))
     assert table.count('\n') == 4 and '| membrane | 2 |' in table
 

@@ -8,7 +8,7 @@ import pytest
 from yade import O, utils
 from yade.wrapper import WeakPeriodicEngine, ForceResetter, NewtonIntegrator, PyRunner
 
-from conftest import ROOT
+from conftest import ROOT, assert_saved_as_drawn
 from dem.scenes import two_columns
 from dem import shear_box
 from dem import packing
@@ -121,7 +121,7 @@ def test_weak_periodic_mismatch_decays_and_width_is_held(tmp_path):
     assert max(abs(x / w[0] - 1) for x in w) < 0.01  # positionStiffness on: width within 1 %
 
 
-def test_comparison_script_on_the_small_runs(small_runs, tmp_path):
+def test_comparison_script_on_the_small_runs(small_runs, tmp_path, drawn):
     import compare_shear
     from dem import comparison
     table = compare_shear.main(['--from', '0.05', '--to', '0.1', '--out', str(tmp_path)] + list(small_runs.values()))
@@ -138,8 +138,17 @@ def test_comparison_script_on_the_small_runs(small_runs, tmp_path):
     assert (table.runs == 1).all() and table.stderr.isna().all()  # one run per group: no error across seeds
     text = open(os.path.join(str(tmp_path), 'comparison.txt')).read()
     assert 'N = 200' in text and 'strain 0.05-0.1' in text
-    for f in ('compare-series.png', 'compare-profile.png', 'comparison.csv'):
-        assert os.path.getsize(os.path.join(str(tmp_path), f)) > 1000
+    for f in ('compare-series.png', 'compare-profile.png'):
+        assert_saved_as_drawn(os.path.join(str(tmp_path), f), drawn[f])
+    import numpy as np
+    import pandas as pd
+    ratio, dilatancy = drawn['compare-series.png'].axes[:2]
+    assert len(dilatancy.get_lines()) == len(small_runs)
+    for out, line in zip(small_runs.values(), dilatancy.get_lines()):  # one curve per run, its recorded dilatancy
+        series = pd.read_csv(os.path.join(out, 'series.csv'), comment='#')
+        assert np.array_equal(line.get_xdata(), series.strain) and np.array_equal(line.get_ydata(), series.dilatancy), out
+    written = pd.read_csv(os.path.join(str(tmp_path), 'comparison.csv'))
+    assert list(written.columns) == list(table.columns) and len(written) == len(table)
     with pytest.raises(ValueError, match='reaches strain'):
         comparison.compare(list(small_runs.values()), 0.05, 1.0)
     with pytest.raises(SystemExit, match='reaches strain'):
@@ -182,11 +191,29 @@ def test_comparison_statistics_on_runs_of_known_spread(tmp_path):
     assert weak.diffToCellPercent == pytest.approx(100 * (m1 - m0) / m0, rel=1e-9)
 
 
-def test_figures_from_recorded_data(small_run):
+def test_figures_from_recorded_data(small_run, drawn):
+    import numpy as np
+    import pandas as pd
     import fig_shear_box
     written = fig_shear_box.main(small_run)
     assert {os.path.basename(p) for p in written} >= {'fig6a.png', 'fig6b.png', 'series.png', 'vortices.png', 'profile.png'}
-    assert all(os.path.getsize(p) > 10000 for p in written)
+    for p in written:
+        assert_saved_as_drawn(p, drawn[p])
+    # what the figures show is what the run recorded: series.csv against strain, the late velocity profile
+    series = pd.read_csv(os.path.join(small_run, 'series.csv'), comment='#')
+    ratio, normal, dilatancy, mismatch = drawn['series.png'].axes
+    for ax, col in ((ratio, 'stressRatio'), (normal, 'normalStress'), (dilatancy, 'dilatancy'), (mismatch, 'mismatchOverV')):
+        (line,) = ax.get_lines()
+        assert np.array_equal(line.get_xdata(), series.strain) and np.array_equal(line.get_ydata(), series[col]), col
+    assert mismatch.get_yscale() == 'log'
+    count = drawn['vortices.png'].axes[0].get_lines()[0]
+    assert np.array_equal(count.get_ydata(), series.nVortices)
+    profile = pd.read_csv(os.path.join(small_run, 'profile.csv'), comment='#')
+    late = profile[profile.strain >= 0.5 * profile.strain.max()].groupby('yOverH').vxOverV.mean()
+    measured = drawn['profile.png'].axes[0].get_lines()[0]
+    x, y = (np.asarray(v, float) for v in measured.get_data())  # errorbar keeps its data as objects
+    assert np.allclose(x, late.values) and np.allclose(y, late.index)
+    assert late.iloc[0] < 0 < late.iloc[-1]  # the bottom layer moves at -V, the top one at +V
 
 
 def test_bad_parameters_raise_clear_errors(tmp_path):

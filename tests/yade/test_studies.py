@@ -1,6 +1,8 @@
 """The studies: the referee, the sweep runner (resume, Dask, SLURM) and each study at its quick size."""
+import fnmatch
 import math
 import os
+import re
 import signal
 import subprocess
 import time
@@ -9,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, assert_saved_as_drawn
 from dem import referee
 from dem import sweep
 
@@ -168,8 +170,9 @@ def test_boundary_sweep_script_agrees_with_the_referee_on_a_dense_packing(tmp_pa
     assert {'referee', 'mostRight'} <= set(c.setting)
 
 
-def test_boundary_study_quick(tmp_path):
+def test_boundary_study_quick(tmp_path, drawn):
     import boundary_study
+    from dem.plots.boundary_study import SETTING_ORDER
     assert boundary_study.main(['--quick', '--out', str(tmp_path)]) == 0
     summary = pd.read_csv(os.path.join(str(tmp_path), 'boundary-summary.csv'))
     assert {'setting', 'tolInRadii', 'failureRate', 'exactRate', 'missedPerRun', 'wrongPerRun', 'order'} <= set(summary)
@@ -179,13 +182,48 @@ def test_boundary_study_quick(tmp_path):
     table = pd.read_csv(os.path.join(str(tmp_path), 'boundary-sweep.csv'))
     assert set(table.scene) == {'dense', 'loose', 'eroded', 'dangling', 'sheared'}
     for f in ('failure-rate.png', 'accuracy.png', 'fig3-large-tolerance.png', 'fig4-dangling.png'):
-        assert os.path.getsize(os.path.join(str(tmp_path), f)) > 20000, f
+        assert_saved_as_drawn(os.path.join(str(tmp_path), f), drawn[f])
+    # the charts: one panel per scene, one line per setting, drawn from boundary-sweep.csv
+    for f, col in (('failure-rate.png', 'ok'), ('accuracy.png', 'exact')):
+        panels = [ax for ax in drawn[f].axes if ax.get_title()]
+        assert [ax.get_title() for ax in panels] == sorted(table.scene.unique()), f
+        for ax in panels:
+            lines = {l.get_label(): l for l in ax.get_lines()}
+            assert set(lines) == set(SETTING_ORDER), (f, ax.get_title())
+            for setting, line in lines.items():
+                want = table[(table.scene == ax.get_title()) & (table.setting == setting)].groupby('tolInRadii')[col].mean()
+                assert np.allclose(line.get_xdata(), want.index), (f, setting)
+                assert np.allclose(line.get_ydata(), 1 - want.values if col == 'ok' else want.values), (f, setting)
+    # Fig. 4: the failed walk on a dangling scene beside the pair that recovers, each over the referee's contour
+    left, right = [ax for ax in drawn['fig4-dangling.png'].axes if ax.get_title()]
+    assert left.get_title().startswith('Fig. 4 reproduced: dangling-') and right.get_title().startswith('same scene, ')
+    assert 'mostRight+smallestDeviation' in right.get_title() or 'smallestDeviation+mostRight' in right.get_title()
+    for ax in (left, right, drawn['fig3-large-tolerance.png'].axes[0]):
+        referee = [l for l in ax.get_lines() if l.get_label().startswith('referee (')]
+        assert len(referee) == 1, ax.get_title()
+        x, y = referee[0].get_xdata(), referee[0].get_ydata()
+        n = int(referee[0].get_label().split('(')[1].split()[0])
+        assert n >= 3 and len(x) >= n + 1 and (x[0], y[0]) == (x[-1], y[-1]), ax.get_title()  # closed, through every disk
 
 
-def test_stability_study_quick(tmp_path):
-    import boundary_stability
-    assert boundary_stability.main(['--quick', '--out', str(tmp_path)]) == 0
-    t = pd.read_csv(os.path.join(str(tmp_path), 'stability.csv')).fillna({'identicalTo': ''}).set_index('run')
+REPRODUCE = os.path.join(ROOT, 'scripts', 'reproduce')
+
+
+@pytest.fixture(scope='module')
+def stability_quick(tmp_path_factory):
+    """The boundary-stability study at its quick size, rebuilt once by scripts/reproduce into an empty folder:
+    (the finished process, the study's folder). Its own test and reproduce's test read the same run."""
+    out = tmp_path_factory.mktemp('reproduce') / 'results'
+    r = subprocess.run([REPRODUCE, '--quick', '--out', str(out), 'boundary-stability'], capture_output=True,
+                       text=True, timeout=900, stdin=subprocess.DEVNULL)
+    return r, out / 'boundary-stability'
+
+
+def test_stability_study_quick(stability_quick, drawn):
+    from dem.plots import stability
+    r, folder = stability_quick
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    t = pd.read_csv(str(folder / 'stability.csv')).fillna({'identicalTo': ''}).set_index('run')
     assert len(t) == 15
     done = t[t.outcome == 'completed']
     assert len(done) >= 4 and (done.maxLost == 0).all()
@@ -206,10 +244,25 @@ def test_stability_study_quick(tmp_path):
     assert t.loc['velocity-t0.3-p100'].outcome == 'completed'
     assert t.loc['velocity-t0.3-p1600'].identicalTo == ''
     assert t.loc['velocity-t0.3-p100'].identicalTo == ''
-    assert os.path.getsize(os.path.join(str(tmp_path), 'stability.png')) > 20000
+    # the figure, drawn again from the CSV files: every completed run's series, in the table's order
+    stability.figures(str(folder))
+    fig = drawn['stability.png']
+    assert_saved_as_drawn(str(folder / 'stability.png'), fig)
+    energy, mismatch, lost, failures = fig.axes
+    assert [l.get_label() for l in energy.get_lines()] == list(done.index)
+    for run, e, m, n in zip(done.index, energy.get_lines(), mismatch.get_lines(), lost.get_lines()):
+        series = pd.read_csv(str(folder / run / 'series.csv'), comment='#')
+        assert np.array_equal(e.get_xdata(), series.strain) and np.array_equal(e.get_ydata(), series.kineticEnergy), run
+        assert np.array_equal(m.get_ydata(), series.mismatchOverV, equal_nan=True), run
+        assert np.array_equal(n.get_ydata(), series.nLost) and max(n.get_ydata()) == 0, run
+    assert [tick.get_text() for tick in failures.get_yticklabels()] == list(done.index)
+    fallbacks = sum(len(l.get_xdata()) for l in failures.get_lines() if l.get_marker() == '|')
+    assert fallbacks == sum((pd.read_csv(str(folder / run / 'events.csv'), comment='#').action == 'fallback').sum()
+                            for run in done.index)
+    assert any('aborted at start: ' in text.get_text() for text in fig.texts)  # the title names the runs that never started
 
 
-def test_speed_accuracy_quick(tmp_path):
+def test_speed_accuracy_quick(tmp_path, drawn):
     import speed_accuracy
     assert speed_accuracy.main(['--quick', '--out', str(tmp_path)]) == 0
     t = pd.read_csv(os.path.join(str(tmp_path), 'speed-accuracy.csv'))
@@ -219,13 +272,26 @@ def test_speed_accuracy_quick(tmp_path):
     assert (done.cpuSecondsPerStrain > 0).all() and done.pareto.any()
     s = done.set_index('setting')  # the cell at N = 400 beats the default box on both axes (what the study found)
     assert s.loc['cell-N400', 'errorPercent'] < s.loc['weak-default', 'errorPercent']
-    assert os.path.getsize(os.path.join(str(tmp_path), 'speed-accuracy.png')) > 20000
+    fig = drawn['speed-accuracy.png']
+    assert_saved_as_drawn(os.path.join(str(tmp_path), 'speed-accuracy.png'), fig)
+    ax = fig.axes[0]
+    # one labelled point per completed setting, where the CSV puts it, and the Pareto front through its points
+    points = {a.get_text(): a.xy for a in ax.texts}
+    assert set(points) == set(done.setting)
+    for setting, (x, y) in points.items():
+        assert (x, y) == pytest.approx((s.loc[setting, 'cpuSecondsPerStrain'], s.loc[setting, 'errorPercent'])), setting
+    front = next(l for l in ax.get_lines() if l.get_label().startswith('Pareto front'))
+    want = t[t.pareto].sort_values('cpuSecondsPerStrain')
+    assert np.allclose(front.get_xdata(), want.cpuSecondsPerStrain) and np.allclose(front.get_ydata(), want.errorPercent)
+    assert ax.get_xscale() == 'log'
 
 
-def test_shear_comparison_quick(tmp_path):
+def test_shear_comparison_quick(tmp_path, drawn):
     import shear_comparison
     assert shear_comparison.main(['--quick', '--out', str(tmp_path)]) == 0
     folder = os.path.join(str(tmp_path), 'N200-I0.01')
+    runs = [name for name, _ in sweep.read_table(os.path.join(folder, 'runs.table'))]
+    assert len(runs) >= 8 and all(os.path.exists(os.path.join(folder, r, 'series.csv')) for r in runs)
     for window in ('window-0.2-0.6', 'window-0.6-1.2'):
         t = pd.read_csv(os.path.join(folder, window, 'comparison.csv'))
         assert {'weakContact', 'weakVelocity', 'periodicCell', 'walls'} <= set(t.setup)
@@ -239,6 +305,20 @@ def test_shear_comparison_quick(tmp_path):
         assert q['walls'] > 25, q                     # rigid walls over-constrain the layer
         lost = t[t.quantity == 'maxLost'].set_index('setup')['mean']
         assert lost['weakContact'] == 0, lost
+        # the figure: every run's stress ratio (5-frame running mean) and dilatancy, the window shaded
+        path = os.path.join(folder, window, 'compare-series.png')
+        fig = drawn[path]
+        assert_saved_as_drawn(path, fig)
+        ratio, dilatancy = fig.axes[:2]
+        assert len(ratio.get_lines()) == len(dilatancy.get_lines()) == len(runs)
+        for run, r, d in zip(runs, ratio.get_lines(), dilatancy.get_lines()):
+            s = pd.read_csv(os.path.join(folder, run, 'series.csv'), comment='#')
+            assert np.allclose(d.get_xdata(), s.strain) and np.allclose(d.get_ydata(), s.dilatancy), run
+            assert np.allclose(r.get_ydata(), s.stressRatio.rolling(5, min_periods=1, center=True).mean()), run
+        lo, hi = (float(v) for v in window.split('-')[1:])
+        shade = ratio.patches[0]
+        extent = shade.get_path().get_extents(shade.get_patch_transform())
+        assert (extent.x0, extent.x1) == pytest.approx((lo, hi))
     summary = pd.read_csv(os.path.join(str(tmp_path), 'summary.csv'), comment='#')
     assert set(summary.strainFrom) == {0.2, 0.6} and set(summary.nParticles) == {200}
 
@@ -280,27 +360,86 @@ def test_the_docs_speed_accuracy_table_is_generated_from_the_committed_results()
 
 
 # ---------------------------------------------------------------- scripts/reproduce
-REPRODUCE = os.path.join(ROOT, 'scripts', 'reproduce')
 
 
-def test_reproduce_lists_every_study_with_its_outputs():
+def _committed(*paths):
+    r = subprocess.run(['git', 'ls-files', '-z', '--'] + list(paths), cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return [p for p in r.stdout.split('\0') if p]
+
+
+def _matches(rel, pattern):
+    """A rule's output pattern (reproduce.STUDIES, relative to the study's folder) matches a path: * stays within
+    one folder level."""
+    a, b = rel.split('/'), pattern.split('/')
+    return len(a) == len(b) and all(fnmatch.fnmatchcase(x, y) for x, y in zip(a, b))
+
+
+# What the rules cover: every figure (.png) under studies/results/, and every table (.csv, .txt) at the top of a
+# study's folder, except these, which are not results of a study:
+NOT_RESULTS = {
+    '*/runs.csv': "the sweep runner's record of a study's runs (studies/dem/sweep.py)",
+    'packings/*': 'the packings the shear comparison starts from (studies/make_packings.py)',
+    'shear-comparison/about.txt': 'the provenance of runs made before scripts/reproduce (docs/studies.md)',
+}
+# committed results that no rule lists: each needs a rule (an output of reproduce.STUDIES) or a reason above
+WITHOUT_RULE = {
+    'shear-comparison/packings/*/window-*/compare-*.png': "drawn by the comparison's full size (--combos packings)",
+    'vortex-study/fig6b-field.csv': 'written by studies/vortex_study.py, drawn as fig6b-vortices.png',
+    'vortex-study/fig6b-vortices.csv': 'written by studies/vortex_study.py, drawn as fig6b-vortices.png',
+    'width-drift/width-drift-*.txt': 'a dated table beside width-drift.csv',
+}
+# outputs a rule lists that are not committed
+NOT_COMMITTED = {'shear-box/profile.png': 'drawn by studies/fig_shear_box.py'}
+# marked blocks of README.md and docs/ that are not tables made from studies/results/
+OTHER_BLOCKS = {'example*': 'code that tests run as printed',
+                'scale-table': 'the timing table of studies/benchmarks/ (checked in test_boundary_pressure.py)'}
+
+
+def test_reproduce_list_names_a_rule_for_every_committed_result_and_each_rules_outputs_are_committed():
     import reproduce
     r = subprocess.run([REPRODUCE, '--list'], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
-    listed = [l.split()[0] for l in r.stdout.splitlines() if l.strip()]
-    assert listed == list(reproduce.STUDIES)
-    assert 'biaxial-localisation.png' in r.stdout and 'stability.png' in r.stdout
+    lines = {l.split()[0]: l for l in r.stdout.splitlines() if l.strip()}
+    assert list(lines) == list(reproduce.STUDIES)
+    results = 'studies/results/'
+    files = [f[len(results):] for f in _committed(results)]
+    studies = {f.split('/')[0] for f in files}
+    for name, (_, _, _, outputs) in reproduce.STUDIES.items():
+        assert all(o in lines[name].split() for o in outputs), lines[name]
+        for o in outputs:  # every output of a rule is a committed file
+            found = any(f.startswith(name + '/') and _matches(f[len(name) + 1:], o) for f in files)
+            assert found != (name + '/' + o in NOT_COMMITTED), '%s: %s%s' % (name, o, ' is committed: drop it from NOT_COMMITTED'
+                                                                            if found else ' is not committed')
+    assert studies - set(reproduce.STUDIES) == {'packings'}  # every other folder of results is a study's
+    # every committed figure and top-level table has a rule
+    covered = [f for f in files if f.endswith('.png') or (f.count('/') == 1 and f.endswith(('.csv', '.txt')))]
+    assert len(covered) > 40
+    unruled = [f for f in covered if not any(_matches(f, p) for p in NOT_RESULTS)
+               and not any(_matches(f, f.split('/')[0] + '/' + o) for o in reproduce.STUDIES.get(f.split('/')[0], (0, 0, 0, []))[3])]
+    assert {p for p in WITHOUT_RULE if any(_matches(f, p) for f in unruled)} == set(WITHOUT_RULE), 'rules now cover some of WITHOUT_RULE'
+    assert [f for f in unruled if not any(_matches(f, p) for p in WITHOUT_RULE)] == [], 'committed results without a rule'
+    # the docs: each marked table has a rule (reproduce.docs_tables) and each rule's block is there
+    rules = {(os.path.normpath(f), marker) for f, marker, _ in reproduce.docs_tables()}
+    blocks = set()
+    for doc in ['README.md'] + _committed('docs/*.md'):
+        text = open(os.path.join(ROOT, doc)).read()
+        for marker in re.findall(r'<!-- ([\w-]+) -->\n.*?<!-- /\1 -->', text, re.S):
+            if not any(fnmatch.fnmatchcase(marker, p) for p in OTHER_BLOCKS):
+                blocks.add((os.path.normpath(doc), marker))
+        # every committed result a doc shows is a file of the repository
+        for link in re.findall(r'\]\(\.\./(studies/results/[^)]+)\)', text):
+            assert link in _committed(link), (doc, link)
+    assert blocks == rules and len(rules) >= 6
     bad = subprocess.run([REPRODUCE, 'no-such-study'], capture_output=True, text=True, timeout=60)
     assert bad.returncode != 0 and 'unknown study' in bad.stderr
 
 
-def test_reproduce_quick_rebuilds_a_study_from_an_empty_folder(tmp_path):
+def test_reproduce_quick_rebuilds_a_study_from_an_empty_folder(stability_quick):
     import json
-    out = tmp_path / 'results'
-    r = subprocess.run([REPRODUCE, '--quick', '--out', str(out), 'boundary-stability'], capture_output=True,
-                       text=True, timeout=900, stdin=subprocess.DEVNULL)
+    r, folder = stability_quick
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
-    folder = out / 'boundary-stability'
+    assert sorted(p.name for p in folder.parent.iterdir()) == ['boundary-stability']  # only the study asked for
     for f in ('stability.csv', 'stability.png', 'provenance.json'):
         assert (folder / f).exists(), f
     prov = json.loads((folder / 'provenance.json').read_text())
@@ -316,3 +455,13 @@ def test_reproduce_rewrites_only_the_marked_block(tmp_path):
     assert p.read_text() == 'before\n<!-- t -->\nnew\nlines\n<!-- /t -->\nafter\n'
     with pytest.raises(ValueError, match='no block'):
         reproduce.rewrite_block(str(p), 'absent', 'x')
+
+
+def test_the_study_tier_names_tests_that_exist():
+    """conftest.STUDY_TESTS marks tests by name: a renamed test would fall into the fast tier unnoticed."""
+    from conftest import STUDY_TESTS
+    assert sum(len(names or []) for names in STUDY_TESTS.values()) >= 8
+    for file, names in STUDY_TESTS.items():
+        text = open(os.path.join(ROOT, 'tests', 'yade', file)).read()
+        for name in names or []:
+            assert re.search(r'^def %s\(' % name, text, re.M), (file, name)
