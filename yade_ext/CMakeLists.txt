@@ -89,20 +89,50 @@ if(YADE_SOURCE_DIR)
 
   set(_plugin_src engines/BoundaryIdentifier.cpp engines/WeakPeriodicEngine.cpp engines/BoundaryPressure.cpp engines/AbiCheck.cpp)
   # ABI shim: only when the headers declare what the runtime lacks
+  set(_shim_src "")
   file(STRINGS "${YADE_SOURCE_DIR}/core/Cell.hpp" _decl REGEX "bodyFluctuationVelPy")
   execute_process(COMMAND nm -DC --defined-only ${YADE_LIB_DIR}/libyade.so OUTPUT_VARIABLE _syms)
   string(FIND "${_syms}" "Cell::bodyFluctuationVelPy" _has)
   if(_decl AND _has EQUAL -1)
     message(STATUS "Headers newer than runtime: compiling engines/CellShim.cpp")
-    list(APPEND _plugin_src engines/CellShim.cpp)
+    set(_shim_src engines/CellShim.cpp)
+    list(APPEND _plugin_src ${_shim_src})
   endif()
 
-  add_library(yade_ext SHARED ${_plugin_src})
+  # Include paths of what YADE's headers include, found on this machine rather than written in: Eigen, the
+  # Python that runs YADE (YADE_PYTHON), and MPI when the runtime was built with it (YADE_MPI: Scene.hpp
+  # then includes mpi.h). Nothing the engines include needs VTK's headers.
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  execute_process(COMMAND ${YADE_PYTHON} -c "import sysconfig; print(sysconfig.get_paths()['include'])"
+                  OUTPUT_VARIABLE YADE_PYTHON_INCLUDE OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
+  if(NOT _rc EQUAL 0 OR NOT EXISTS "${YADE_PYTHON_INCLUDE}/Python.h")
+    message(FATAL_ERROR "No Python.h for ${YADE_PYTHON} (got '${YADE_PYTHON_INCLUDE}'): install its development headers")
+  endif()
+  set(_yade_includes ${YADE_SOURCE_DIR} ${YADE_PYTHON_INCLUDE})
+  if("YADE_MPI" IN_LIST YADE_DEFINES)
+    find_package(MPI REQUIRED COMPONENTS CXX)
+    list(APPEND _yade_includes ${MPI_CXX_INCLUDE_DIRS})
+  endif()
+  # the headers' version, from the source tree's folder name (trunk-<version>) when it has one
+  string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+[a-z]*" YADE_HEADERS_VERSION "${YADE_SOURCE_DIR}")
+  message(STATUS "YADE headers ${YADE_HEADERS_VERSION} (${YADE_SOURCE_DIR}), runtime ${YADE_RUNTIME_VERSION} "
+                 "(${YADE_LIB_DIR}); includes: ${_yade_includes}")
+
+  # one YADE plugin: the same defines, flags and include paths as the runtime, YADE's symbols resolved at load
+  # time against what YADE has loaded (RTLD_GLOBAL)
+  function(yade_plugin target)
+    add_library(${target} SHARED ${ARGN})
+    target_compile_definitions(${target} PRIVATE ${YADE_DEFINES})
+    target_compile_options(${target} PRIVATE ${YADE_FLAGS} -Wno-deprecated-declarations)
+    target_include_directories(${target} SYSTEM PRIVATE ${_yade_includes})
+    target_link_libraries(${target} PRIVATE Eigen3::Eigen)
+  endfunction()
+
+  yade_plugin(yade_ext ${_plugin_src})
   target_link_libraries(yade_ext PRIVATE bnd_core)
-  target_compile_definitions(yade_ext PRIVATE ${YADE_DEFINES})
-  target_compile_options(yade_ext PRIVATE ${YADE_FLAGS} -Wno-deprecated-declarations)
-  target_include_directories(yade_ext SYSTEM PRIVATE ${YADE_SOURCE_DIR} /usr/include/eigen3 /usr/include/python3.11
-                             /usr/lib/x86_64-linux-gnu/openmpi/include /usr/include/vtk-9.1)
-  # undefined YADE/Boost symbols resolve at load time against what YADE has loaded (RTLD_GLOBAL)
-  set_target_properties(yade_ext PROPERTIES OUTPUT_NAME yade_ext)
+  # test-only: the ABI probe engine, loaded by the tests' prefix (scripts/setup: build/prefix-tests) only
+  option(YADE_EXT_TEST_PLUGIN "Build libyade_ext_probe.so, the tests' ABI probe plugin" ON)
+  if(YADE_EXT_TEST_PLUGIN)
+    yade_plugin(yade_ext_probe ${CMAKE_CURRENT_SOURCE_DIR}/../tests/plugin/ExtAbiProbe.cpp ${_shim_src})
+  endif()
 endif()

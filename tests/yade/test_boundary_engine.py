@@ -292,3 +292,27 @@ def test_the_move_trigger_identifies_when_the_boundary_has_moved_and_only_then()
     with pytest.raises(ValueError, match='moveTrigger'):
         bi.moveTrigger = -1
     assert bi.moveTrigger == 0.1
+
+
+def test_the_move_trigger_resumes_from_a_saved_scene():
+    """The trigger's reference positions are saved with the scene: a loaded scene at rest identifies no more."""
+    lattice(5, 5)
+    O.engines = [ForceResetter(), BoundaryIdentifier(neighbourTolerance=1.2, iterPeriod=10000, initRun=True, moveTrigger=0.1),
+                 NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    O.dt = 1e-3
+    O.run(50, True)
+    assert O.engines[1].nIdentify == 1
+    O.saveTmp('trigger')
+    O.loadTmp('trigger')
+    bi = O.engines[1]
+    O.run(200, True)
+    assert bi.nIdentify == 1 and bi.nMoveTriggered == 0
+
+
+def test_the_abi_probe_is_not_in_the_product_plugin(tmp_path):
+    """ExtAbiProbe is a test-only plugin: scripts/yade-ext (the product prefix) does not load it."""
+    script = tmp_path / 'probe.py'
+    script.write_text("from yade import wrapper\nprint('classes:', hasattr(wrapper, 'BoundaryIdentifier'), hasattr(wrapper, 'ExtAbiProbe'))\n")
+    r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', str(script)], capture_output=True, text=True,
+                       timeout=300, stdin=subprocess.DEVNULL)
+    assert 'classes: True False' in r.stdout, r.stdout[-2000:] + r.stderr[-2000:]

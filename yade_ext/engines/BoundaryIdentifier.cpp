@@ -13,7 +13,7 @@
 
 namespace yade {
 
-YADE_PLUGIN((BoundaryIdentifier)(ExtAbiProbe));
+YADE_PLUGIN((BoundaryIdentifier));
 
 void BoundaryIdentifier::checkSettings() const
 {
@@ -67,6 +67,15 @@ void BoundaryIdentifier::postLoad(BoundaryIdentifier&)
 		throw;
 	}
 	accepted = settings();
+	parseModes();
+}
+
+void BoundaryIdentifier::parseModes()
+{
+	modes.method       = bnd::parseMethod(method);
+	modes.useFallback  = !fallback.empty();
+	modes.fallback     = modes.useFallback ? bnd::parseMethod(fallback) : modes.method;
+	modes.drivenLayers = segmentMode == "drivenLayers";
 }
 
 bool BoundaryIdentifier::isActivated()
@@ -93,12 +102,14 @@ bool BoundaryIdentifier::isActivated()
 
 bool BoundaryIdentifier::boundaryMoved() const
 {
-	if (trigger.empty()) return !boundary.empty(); // set after an identification made before the trigger was on
-	for (const TriggerPoint& t : trigger) {
-		if (!scene->bodies->exists(t.id)) return true;
-		const Vector3r& p  = (*scene->bodies)[t.id]->state->pos;
-		const double    dx = double(p[0]) - t.x, dy = double(p[1]) - t.y;
-		if (dx * dx + dy * dy > t.d2) return true;
+	if (triggerIds.empty() || triggerIds.size() != triggerPoints.size())
+		return !boundary.empty(); // an identification made before the trigger was on (or a mangled save): identify
+	for (size_t k = 0; k < triggerIds.size(); ++k) {
+		if (!scene->bodies->exists(triggerIds[k])) return true;
+		const Vector3r& p  = (*scene->bodies)[triggerIds[k]]->state->pos;
+		const Vector3r& t  = triggerPoints[k];
+		const double    dx = double(p[0] - t[0]), dy = double(p[1] - t[1]);
+		if (dx * dx + dy * dy > double(t[2])) return true;
 	}
 	return false;
 }
@@ -186,13 +197,12 @@ std::vector<int> BoundaryIdentifier::toIds(const std::vector<std::int32_t>& idx)
 void BoundaryIdentifier::identify()
 {
 	ext::checkAbi();
-	checkSettings();
 	if (!scene) throw std::runtime_error("BoundaryIdentifier.identify: no scene");
 	gather();
-	bnd::Options opt;
-	opt.method             = bnd::parseMethod(method);
-	opt.useFallback        = !fallback.empty();
-	opt.fallback           = opt.useFallback ? bnd::parseMethod(fallback) : opt.method;
+	bnd::Options opt;  // the settings were checked and parsed when they were set (postLoad)
+	opt.method             = modes.method;
+	opt.useFallback        = modes.useFallback;
+	opt.fallback           = modes.fallback;
 	double meanR = 0;
 	for (double r : disks.r)
 		meanR += r;
@@ -248,7 +258,7 @@ void BoundaryIdentifier::identify()
 				p[1]        = disks.y[size_t(i)];
 			}
 		}
-		if (segmentMode == "drivenLayers") drivenSegments(res.contour);
+		if (modes.drivenLayers) drivenSegments(res.contour);
 		else
 			updateGeometry(res.contour, res.segments.code);
 	} else {
@@ -264,14 +274,16 @@ void BoundaryIdentifier::identify()
 		}
 	}
 	// the positions the move trigger compares with
-	trigger.clear();
+	triggerIds.clear();
+	triggerPoints.clear();
 	if (moveTrigger > 0)
 		for (int id : boundary)
 			if (scene->bodies->exists(id)) {
 				const Body&   b = *(*scene->bodies)[id];
 				const Sphere* s = dynamic_cast<const Sphere*>(b.shape.get());
-				const double  d = double(moveTrigger) * (s ? double(s->radius) : 0.);
-				trigger.push_back({ id, double(b.state->pos[0]), double(b.state->pos[1]), d * d });
+				const Real    d = moveTrigger * (s ? s->radius : Real(0));
+				triggerIds.push_back(id);
+				triggerPoints.push_back(Vector3r(b.state->pos[0], b.state->pos[1], d * d));
 			}
 	if (logIt) {
 		logIter.push_back(int(scene->iter));
@@ -339,20 +351,6 @@ boost::python::list BoundaryIdentifier::failureLogPy() const
 		out.append(d);
 	}
 	return out;
-}
-
-void ExtAbiProbe::action()
-{
-	if (!scene->bodies->exists(id)) throw std::invalid_argument("ExtAbiProbe.id: no body " + std::to_string(id));
-	const shared_ptr<Body>& b = (*scene->bodies)[id];
-	readPos                   = b->state->pos;
-	readVel                   = b->state->vel;
-	readMass                  = b->state->mass;
-	const Sphere* s           = dynamic_cast<const Sphere*>(b->shape.get());
-	readRadius                = s ? s->radius : std::numeric_limits<Real>::quiet_NaN();
-	readIter                  = scene->iter;
-	readDt                    = scene->dt;
-	scene->forces.addForce(id, force);
 }
 
 } // namespace yade

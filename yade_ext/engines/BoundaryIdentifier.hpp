@@ -39,16 +39,17 @@ public:
 		long        maxPairsPerSphere;
 		Real        moveTrigger;
 	};
-	// the move trigger: each boundary sphere's position at the last identification and its allowed move squared
-	struct TriggerPoint {
-		int    id;
-		double x, y, d2;
-	};
-	std::vector<TriggerPoint> trigger;
 	bool                      boundaryMoved() const;
 	Settings            settings() const;
 	void                restore(const Settings& s);
 	Settings            accepted;
+	// the modes of the accepted settings, parsed once (constructor and postLoad), read by identify()
+	struct Modes {
+		bnd::Method method = bnd::Method::mostRight, fallback = bnd::Method::smallestDeviation;
+		bool        useFallback = false, drivenLayers = false;
+	};
+	Modes modes;
+	void  parseModes();
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(BoundaryIdentifier, PeriodicEngine,
@@ -106,6 +107,8 @@ public:
 		((std::vector<std::string>, logStatus, , Attr::hidden, "Final status of each logged identification."))
 		((std::vector<std::string>, logMethod, , Attr::hidden, "Method used in each logged identification."))
 		((std::vector<int>, logKept, , Attr::hidden, "keptPrevious of each logged identification."))
+		((std::vector<int>, triggerIds, , Attr::hidden, "The move trigger's spheres: the boundary at the last identification (saved with the scene, so a loaded scene resumes the trigger)."))
+		((std::vector<Vector3r>, triggerPoints, , Attr::hidden, "Per :yref:`triggerIds` entry: x and y at the last identification [m] and the allowed move squared [m^2]."))
 		((std::vector<int>, failedContour, , Attr::readonly, "Ids visited by the last walk that failed (for diagnosis); empty after a success."))
 		((std::string, status, "notRun", Attr::readonly, "Outcome of the last identification: ``'ok'`` or the failure kind (see :yref:`failureKinds`); ``'notRun'`` before the first."))
 		((std::string, primaryStatus, "notRun", Attr::readonly, "Outcome of the primary method in the last identification (differs from :yref:`status` when the fallback ran)."))
@@ -116,7 +119,7 @@ public:
 		((long, nMoved, 0, Attr::readonly, "Cumulative number of excluded spheres moved by :yref:`moveExcluded` [-]."))
 		((long, nNeighbourPairs, 0, Attr::readonly, "Neighbour pairs in the last identification [-]."))
 		((std::vector<int>, failureCount, std::vector<int>(bnd::kFailureKinds, 0), Attr::readonly, "Cumulative count per outcome of the primary method, in the order of :yref:`failureKinds` (index 0 counts successes) [-]. :yref:`failureCounts` gives the same as a dict."))
-		, /*ctor*/ accepted = settings();
+		, /*ctor*/ accepted = settings(); parseModes();
 		, /*py*/
 		.def("identify", &BoundaryIdentifier::identifyPy, "Identify the boundary now, whatever the period.")
 		.def("abiMembers", &abiMembersPy, "The members of YADE's classes whose layout the plugin checks against the running YADE at the first step of any of its engines, as one string 'Class.member, ...'; runs the check (RuntimeError naming the members that differ).").staticmethod("abiMembers")
@@ -127,26 +130,5 @@ public:
 	// clang-format on
 };
 REGISTER_SERIALIZABLE(BoundaryIdentifier);
-
-// Diagnostic engine for the ABI check of the build: reads one body's state as this plugin's compiled
-// layout sees it and adds a known force. A wrong compile define shifts members and shows up here.
-class ExtAbiProbe : public GlobalEngine {
-public:
-	void action() override;
-	// clang-format off
-	YADE_CLASS_BASE_DOC_ATTRS(ExtAbiProbe, GlobalEngine,
-		"ABI check of the yade_ext plugin: each step, reads body :yref:`ExtAbiProbe.id` as compiled here and adds :yref:`ExtAbiProbe.force` to it. Tests compare what it read with what Python set.",
-		((int, id, 0, , "Body id to read [-]."))
-		((Vector3r, force, Vector3r::Zero(), , "Force added to the body each step [N]."))
-		((Vector3r, readPos, Vector3r::Zero(), Attr::readonly, "Position read [m]."))
-		((Vector3r, readVel, Vector3r::Zero(), Attr::readonly, "Velocity read [m/s]."))
-		((Real, readMass, 0, Attr::readonly, "Mass read [kg]."))
-		((Real, readRadius, 0, Attr::readonly, "Sphere radius read [m] (NaN if not a sphere)."))
-		((long, readIter, -1, Attr::readonly, "Scene iteration read [-]."))
-		((Real, readDt, 0, Attr::readonly, "Scene time step read [s]."))
-	);
-	// clang-format on
-};
-REGISTER_SERIALIZABLE(ExtAbiProbe);
 
 } // namespace yade
