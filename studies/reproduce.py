@@ -56,10 +56,11 @@ STUDIES = {
                 ['biaxial-curves.png', 'biaxial-localisation.png', 'summary.csv', 'runs-summary.csv']),
     'vortex-study': (_py('vortex_study.py') + ['--out', 'OUT'], ['--quick'], '50 min',
                      ['vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png', 'summary.csv', 'census.csv',
-                      'correlation.csv']),
+                      'correlation.csv', 'fig6b-field.csv', 'fig6b-vortices.csv']),
     'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '10 h',
                          ['summary.csv', 'N*-I*/window-*/comparison.txt', 'N*-I*/window-*/compare-series.png',
-                          'N*-I*/window-*/compare-profile.png']),
+                          'N*-I*/window-*/compare-profile.png', 'packings/*/window-*/compare-series.png',
+                          'packings/*/window-*/compare-profile.png']),
 }
 # after a study: figure steps that read only its CSV
 FIGURES = {'shear-box': [PY, os.path.join(ROOT, 'studies', 'fig_shear_box.py'), 'OUT']}

@@ -383,12 +383,7 @@ NOT_RESULTS = {
     'shear-comparison/about.txt': 'the provenance of runs made before scripts/reproduce (docs/studies.md)',
 }
 # committed results that no rule lists: each needs a rule (an output of reproduce.STUDIES) or a reason above
-WITHOUT_RULE = {
-    'shear-comparison/packings/*/window-*/compare-*.png': "drawn by the comparison's full size (--combos packings)",
-    'vortex-study/fig6b-field.csv': 'written by studies/vortex_study.py, drawn as fig6b-vortices.png',
-    'vortex-study/fig6b-vortices.csv': 'written by studies/vortex_study.py, drawn as fig6b-vortices.png',
-    'width-drift/width-drift-*.txt': 'a dated table beside width-drift.csv',
-}
+WITHOUT_RULE = {}
 # outputs a rule lists that are not committed
 NOT_COMMITTED = {'shear-box/profile.png': 'drawn by studies/fig_shear_box.py'}
 # marked blocks of README.md and docs/ that are not tables made from studies/results/
