@@ -2,15 +2,8 @@
 dem.plots.shear_box.
 
 Run:  python3.11 studies/fig_shear_box.py OUT_DIR
-Writes into OUT_DIR:
-  fig6a.png   the model with its boundary layer: driven top (+V) and bottom (-V) layers and the weakly
-              periodic left and right sides coloured (paper Fig. 6a)
-  fig6b.png   fluctuating velocity of the final snapshot's free disks (velocity minus the mean of its height band,
-              vortices.remove_profile) as arrows over its coarse-grained vorticity, the vortices of the census
-              (vortices.frame_census, the one of the run's vortices.csv) outlined (paper Fig. 6b)
-  vortices.png number and mean size of the vortices per frame (series.csv's nVortices, vortexDiameter)
-  series.png  stress ratio, normal stress, width and left/right mismatch against shear strain
-  profile.png horizontal velocity profile averaged over the second half of the run
+Writes into OUT_DIR fig6a.png, fig6b.png, vortices.png, series.png and profile.png (what each shows: the
+docstring of dem.plots.shear_box).
 """
 import os
 import sys
