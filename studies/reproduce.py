@@ -11,7 +11,7 @@ Run:  scripts/reproduce [--quick] [--out ROOT] [--jobs N] [--list] [--status] [-
   --docs-only   only rewrite the docs' generated tables from the committed results
 Each study runs its table through studies/dem/sweep.py, which skips runs already done with the same parameters: a
 rerun after an interruption repeats only what had not finished. Each study folder gets provenance.json, written
-here: the commit and whether the tree had uncommitted changes, the `scripts/reproduce ...` invocation, the
+here: the commit and whether the tree had uncommitted changes when the study started, the `scripts/reproduce ...` invocation, the
 commands it ran, date, machine and wall time. At full size, with the committed results' folder as ROOT, the
 tables between <!-- name --> markers in README.md and docs/*.md are rewritten from the new results (tests check
 that they match).
@@ -151,6 +151,8 @@ def run_study(name, out, quick, jobs=2, invocation=''):
     os.makedirs(out, exist_ok=True)
     cmd = command(name, out, quick, jobs)
     commands = [cmd] + ([[c.replace('OUT', out) for c in FIGURES[name]]] if name in FIGURES else [])
+    # the tree before the study runs (a rebuild in place rewrites committed files); the commit likewise
+    commit, dirty = git('rev-parse', 'HEAD'), bool(git('status', '--porcelain', '--untracked-files=no'))
     t0 = time.time()
     print('reproduce: %s: %s' % (name, ' '.join(cmd)), flush=True)
     rc = subprocess.run(cmd, cwd=ROOT, stdin=subprocess.DEVNULL).returncode
@@ -159,8 +161,7 @@ def run_study(name, out, quick, jobs=2, invocation=''):
     seconds = time.time() - t0
     with open(os.path.join(out, 'provenance.json'), 'w') as f:
         json.dump(dict(study=name, invocation=invocation, command=_rel(cmd), commands=[_rel(c) for c in commands], quick=quick,
-                       jobs=jobs if name in TAKES_JOBS else 1, returncode=rc, commit=git('rev-parse', 'HEAD'),
-                       uncommittedChanges=bool(git('status', '--porcelain', '--untracked-files=no')),
+                       jobs=jobs if name in TAKES_JOBS else 1, returncode=rc, commit=commit, uncommittedChanges=dirty,
                        date=time.strftime('%Y-%m-%d %H:%M:%S %Z'), machine=machine(), wallSeconds=round(seconds, 1)),
                   f, indent=1)
     print('reproduce: %s %s in %.0f s -> %s' % (name, 'done' if rc == 0 else 'FAILED (rc %d)' % rc, seconds, out), flush=True)
