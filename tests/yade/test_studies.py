@@ -385,7 +385,7 @@ NOT_RESULTS = {
 # committed results that no rule lists: each needs a rule (an output of reproduce.STUDIES) or a reason above
 WITHOUT_RULE = {}
 # outputs a rule lists that are not committed
-NOT_COMMITTED = {'shear-box/profile.png': 'drawn by studies/fig_shear_box.py'}
+NOT_COMMITTED = {}
 # marked blocks of README.md and docs/ that are not tables made from studies/results/
 OTHER_BLOCKS = {'example*': 'code that tests run as printed',
                 'scale-table': 'the timing table of studies/benchmarks/ (checked in test_boundary_pressure.py)'}
