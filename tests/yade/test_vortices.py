@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, assert_saved_as_drawn
 from dem import vortices
 
 D = 1e-3  # particle diameter [m]
@@ -218,7 +218,7 @@ def test_noise_alone_has_no_marked_anticorrelation():
     assert np.nanmin(c) > -0.1  # against below -0.2 for the vortex lattices
 
 
-def test_vortex_study_quick(tmp_path):
+def test_vortex_study_quick(tmp_path, drawn):
     import vortex_study
     out = str(tmp_path)
     assert vortex_study.main(['--quick', '--out', out]) == 0
@@ -231,7 +231,25 @@ def test_vortex_study_quick(tmp_path):
     corr = pd.read_csv(os.path.join(out, 'correlation.csv'))
     assert len(corr) == s.increments.sum()
     for f in ('vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png'):
-        assert os.path.getsize(os.path.join(out, f)) > 20000, f
+        assert_saved_as_drawn(os.path.join(out, f), drawn[f])
+    # the scaling figure's first panel: each set-up's correlation size against I, as in summary.csv
+    size = drawn['vortex-scaling.png'].axes[0]
+    ref = s[np.isclose(s.dgamma, 0.05)]
+    lines = {ln.get_label(): ln for ln in size.get_lines()}
+    for setup, label in (('weakContact', 'weak box (contacts)'), ('periodicCell', 'periodic cell')):
+        g = ref[ref.setup == setup].sort_values('inertial')
+        shown = [ln for ln in size.containers if ln.get_label().startswith(label + ': correlation')][0].lines[0]
+        f64 = lambda a: np.asarray(a, dtype=float)  # noqa: E731  (pandas-backed line data)
+        assert np.allclose(f64(shown.get_xdata()), f64(g.inertial))
+        assert np.allclose(f64(shown.get_ydata()), f64(g.correlationSizeOverD), equal_nan=True)
+        census_line = lines[label + ': census diameter']
+        assert np.allclose(f64(census_line.get_ydata()), f64(g.meanDiameterOverD), equal_nan=True)
+    # Fig. 6b redrawn: one circle per vortex of fig6b-vortices.csv, at its centre
+    v = pd.read_csv(os.path.join(out, 'fig6b-vortices.csv')) if os.path.getsize(os.path.join(out, 'fig6b-vortices.csv')) > 1 else pd.DataFrame()
+    circles = drawn['fig6b-vortices.png'].axes[0].patches
+    assert len(circles) == len(v)
+    for c, (_, r) in zip(circles, v.iterrows()):
+        assert np.allclose(c.center, (r.x, r.y)) and np.isclose(c.radius, r.diameter / 2)
 
 
 def test_the_docs_vortex_table_is_generated_from_the_committed_results():
