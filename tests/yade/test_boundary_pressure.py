@@ -243,7 +243,7 @@ def test_geometry_of_a_dangling_chain():
     del ids
 
 
-# ---------------------------------------------------------------- pitfalls that used to pass silently
+# ---------------------------------------------------------------- pitfalls a user meets: each refused or named
 def mm_disks(n=400):
     rng = random.Random(3)
     for k in range(n):

@@ -87,7 +87,7 @@ public:
 		"logged once when it exceeds 2 (the bound is conservative: runs with bounds up to 2.9 stayed stable). For two "
 		"columns of equal masses at equal heights the exact limit is stiffness = 0.5. Measured over 1e5 steps on "
 		"contact-free polydisperse columns (5, 20 and 60 disks per side, masses differing up to 2.9x, "
-		"studies/weak_periodic_stability.py, results in studies/results/weak-periodic-stability.csv) the largest stable "
+		"studies/weak_periodic_stability.py, results in studies/results/weak-periodic-stability/weak-periodic-stability.csv) the largest stable "
 		"stiffness was 0.30 to 0.40, 0.30 in the worst case; values above :yref:`maxStiffness` (0.25) are rejected, and "
 		"the default 0.05 keeps a factor 6 from the worst measured limit while damping a left/right mismatch within "
 		"a few tens of steps.\n\n"
