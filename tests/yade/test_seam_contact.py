@@ -149,7 +149,7 @@ def test_the_layers_are_deep_enough_that_no_disk_slips_through(overhang):
     assert d.strain() > 0.5
 
 
-def _box_run(skin, layer_depth, strain=0.8):
+def _box_run(skin, layer_depth, strain=0.8, diagnostic_period=None):
     comp = packing.compact_periodic(150, seed=6, verbose=False)
     O.dt = 0.5 * utils.PWaveTimeStep()
     rate = 1e-2 / (2e-3 * math.sqrt(2600 / 1e5))
@@ -159,6 +159,8 @@ def _box_run(skin, layer_depth, strain=0.8):
         wp.skin = skin
     if layer_depth is not None:
         wp.layerDepth = layer_depth
+    if diagnostic_period is not None:
+        wp.diagnosticPeriod = diagnostic_period
     steps = int(strain / (rate * O.dt))
     packing.run_to_stop(steps)
     pos = np.array([tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.vel) for i in d.free])
@@ -175,3 +177,25 @@ def test_the_seam_neighbour_list_and_the_seam_layers_change_nothing():
     assert disks < 0.6 * disks_ref  # the default layers are a band along the seam
     assert recuts >= 1
     assert np.array_equal(ref, got)
+
+
+def test_measuring_the_mismatch_every_few_steps_changes_nothing_but_when_it_is_measured():
+    """With contacts only, the velocity mismatch and the width are measured every diagnosticPeriod steps:
+    the run is bit for bit the one that measures every step, and a measurement at a given step gives the same value."""
+    ref, *_ = _box_run(None, None, strain=0.3, diagnostic_period=1)
+    wp = shear_box.engine('weak')
+    assert wp.diagnosticIter == O.iter - 1
+    O.step()
+    measured_every_step = (wp.mismatch, wp.width, wp.nLeft, wp.nRight)
+    got, *_ = _box_run(None, None, strain=0.3)
+    wp = shear_box.engine('weak')
+    assert wp.diagnosticPeriod == 10 and 0 <= O.iter - 1 - wp.diagnosticIter < 10
+    assert np.array_equal(ref, got)
+    wp.diagnosticPeriod = 1
+    O.step()
+    assert wp.diagnosticIter == O.iter - 1
+    assert (wp.mismatch, wp.width, wp.nLeft, wp.nRight) == measured_every_step
+    assert wp.mismatch > 0
+    with pytest.raises(ValueError, match='diagnosticPeriod'):
+        wp.diagnosticPeriod = 0
+    assert wp.diagnosticPeriod == 1

@@ -16,13 +16,13 @@ CREATE_LOGGER(WeakPeriodicEngine);
 
 WeakPeriodicEngine::Settings WeakPeriodicEngine::settings() const
 {
-	return Settings { stiffness, maxStiffness, positionStiffness, period, layerDepth, skin, coupling, vertical };
+	return Settings { stiffness, maxStiffness, positionStiffness, period, layerDepth, skin, coupling, vertical, diagnosticPeriod };
 }
 
 void WeakPeriodicEngine::restore(const Settings& s)
 {
 	stiffness = s.stiffness, maxStiffness = s.maxStiffness, positionStiffness = s.positionStiffness, period = s.period;
-	layerDepth = s.layerDepth, skin = s.skin, coupling = s.coupling, vertical = s.vertical;
+	layerDepth = s.layerDepth, skin = s.skin, coupling = s.coupling, vertical = s.vertical, diagnosticPeriod = s.diagnosticPeriod;
 }
 
 std::set<std::string> WeakPeriodicEngine::Settings::changedFrom(const Settings& o) const
@@ -37,6 +37,7 @@ std::set<std::string> WeakPeriodicEngine::Settings::changedFrom(const Settings& 
 	if (!same(skin, o.skin)) c.insert("skin");
 	if (coupling != o.coupling) c.insert("coupling");
 	if (vertical != o.vertical) c.insert("vertical");
+	if (diagnosticPeriod != o.diagnosticPeriod) c.insert("diagnosticPeriod");
 	return c;
 }
 
@@ -62,6 +63,8 @@ void WeakPeriodicEngine::checkSettings(const std::set<std::string>* changed) con
 		throw std::invalid_argument("WeakPeriodicEngine.period: must be > 0 [m] or NaN (computed from the layers), got " + g(period));
 	if (involves({ "layerDepth" }) && !std::isnan(layerDepth) && (!std::isfinite(layerDepth) || layerDepth < 0))
 		throw std::invalid_argument("WeakPeriodicEngine.layerDepth: must be >= 0 [m] or NaN (2 largest diameters), got " + g(layerDepth));
+	if (involves({ "diagnosticPeriod" }) && diagnosticPeriod < 1)
+		throw std::invalid_argument("WeakPeriodicEngine.diagnosticPeriod: must be >= 1 [steps], got " + std::to_string(diagnosticPeriod));
 	if (involves({ "skin" }) && !std::isnan(skin) && (!std::isfinite(skin) || skin < 0))
 		throw std::invalid_argument("WeakPeriodicEngine.skin: must be >= 0 [m] or NaN (half the mean radius), got " + g(skin));
 	if (involves({ "vertical", "coupling" }) && vertical && coupling == "contact")
@@ -368,18 +371,29 @@ void WeakPeriodicEngine::action()
 	const std::vector<int>& L    = keep ? lastLeft : identifier ? identifier->left : leftIds;
 	const std::vector<int>& R    = keep ? lastRight : identifier ? identifier->right : rightIds;
 	const bool              sidesChanged = L != lastLeft || R != lastRight;
-	const double            msum         = velocityPenalty(L, R, sidesChanged);
-	const bool              springOn     = widthSpring(L, R, sidesChanged, msum);
+	// With contacts only (no velocity term, no position spring) the penalty and the width act on nothing: they
+	// are measured every diagnosticPeriod steps and whenever the sides change, and this step adds no side force.
+	const bool diagnosticOnly = mode == Mode::contact && !(positionStiffness > 0);
+	const bool measure        = !diagnosticOnly || sidesChanged || diagnosticIter < 0 || scene->iter - diagnosticIter >= diagnosticPeriod
+	        || scene->iter < diagnosticIter;
+	bool springOn = false;
+	if (measure) {
+		springOn       = widthSpring(L, R, sidesChanged, velocityPenalty(L, R, sidesChanged));
+		diagnosticIter = scene->iter;
+	}
 	if (contactTerm()) contactStep(sidesChanged, L, R);
 	if (sidesChanged) {
 		lastLeft  = L;
 		lastRight = R;
 	}
 	lastWidth = width;
-	for (size_t i = 0; i < L.size(); ++i)
-		scene->forces.addForce(L[i], Vector3r(forceL[i] + (springOn ? forceLp[i] : 0.), vertical && velocityTerm() ? forceLy[i] : 0., 0.));
-	for (size_t i = 0; i < R.size(); ++i)
-		scene->forces.addForce(R[i], Vector3r(forceR[i] + (springOn ? forceRp[i] : 0.), vertical && velocityTerm() ? forceRy[i] : 0., 0.));
+	if (!measure) return;
+	if (!diagnosticOnly) {
+		for (size_t i = 0; i < L.size(); ++i)
+			scene->forces.addForce(L[i], Vector3r(forceL[i] + (springOn ? forceLp[i] : 0.), vertical && velocityTerm() ? forceLy[i] : 0., 0.));
+		for (size_t i = 0; i < R.size(); ++i)
+			scene->forces.addForce(R[i], Vector3r(forceR[i] + (springOn ? forceRp[i] : 0.), vertical && velocityTerm() ? forceRy[i] : 0., 0.));
+	}
 	accountEnergy(L, R);
 }
 

@@ -51,6 +51,7 @@ class WeakPeriodicEngine : public GlobalEngine {
 		Real                  stiffness, maxStiffness, positionStiffness, period, layerDepth, skin;
 		std::string           coupling;
 		bool                  vertical;
+		int                   diagnosticPeriod;
 		std::set<std::string> changedFrom(const Settings& other) const;
 	};
 	Settings                    settings() const;
@@ -100,7 +101,7 @@ public:
 		"two real disks (the forces sum to zero); torques as in the direct contact. No particle moves across: the seam is a material "
 		"line that tilts with the layer, the images stay offset horizontally. The layers are the sides plus the disks within "
 		":yref:`layerDepth` of them. In this mode :yref:`stiffness` and the position term act only with ``'contact+velocity'`` / "
-		":yref:`positionStiffness` > 0; :yref:`mismatch` and :yref:`width` are measured in every mode.",
+		":yref:`positionStiffness` > 0; :yref:`mismatch` and :yref:`width` are measured in every mode (with ``'contact'`` alone every :yref:`diagnosticPeriod` steps).",
 		((shared_ptr<BoundaryIdentifier>, identifier, , , "BoundaryIdentifier whose ``left`` and ``right`` segments are coupled (None: use :yref:`leftIds`, :yref:`rightIds`)."))
 		((std::vector<int>, leftIds, , , "Ids of the left boundary particles, used when :yref:`identifier` is None."))
 		((std::vector<int>, rightIds, , , "Ids of the right boundary particles, used when :yref:`identifier` is None."))
@@ -109,10 +110,12 @@ public:
 		((bool, vertical, false, Attr::triggerPostLoad, "Also couple the vertical velocity component with the same rule (the paper couples the horizontal one only). Only with a velocity term (:yref:`coupling` ``'velocity'`` or ``'contact+velocity'``): with ``'contact'`` it is refused."))
 		((Real, positionStiffness, 0, Attr::triggerPostLoad, "Optional width-holding term, off (0) by default so that the paper's formulation stays available: a spring E = 1/2 k (w - targetWidth)^2 on the mean width w (see :yref:`width`), k = positionStiffness * (sum of coupled masses) / dt^2 [N/m], its force distributed over the coupled particles by dw/dx (like a cell of fixed width). The velocity penalty holds the width only in rate, so a residual mismatch integrates into a drift; this term stops it. 0 <= positionStiffness <= 0.25 [-]."))
 		((Real, targetWidth, NaN, , "Width held by the position term [m]; NaN: taken from the geometry at the first step in which :yref:`positionStiffness` > 0. When the coupled sides change (re-identification) it is shifted by the jump of the measured width, so that the spring does not kick."))
-		((Real, width, 0, Attr::readonly, "Mean horizontal distance between the right and the left boundary lines at equal heights, last step [m] (computed whether or not the position term is on)."))
+		((Real, width, 0, Attr::readonly, "Mean horizontal distance between the right and the left boundary lines at equal heights, at step :yref:`diagnosticIter` [m] (computed whether or not the position term is on)."))
+		((int, diagnosticPeriod, 10, Attr::triggerPostLoad, "With :yref:`coupling` ``'contact'`` and :yref:`positionStiffness` 0, the velocity penalty and the width act on nothing and are only measured: then :yref:`mismatch`, :yref:`work`, :yref:`width` and :yref:`nLeft`/:yref:`nRight` are evaluated every diagnosticPeriod steps and whenever the sides change (the step is :yref:`diagnosticIter`), which leaves the mechanics unchanged bit for bit and saves the side gathering of the other steps [steps]; 1: every step. Every other set-up evaluates them every step, as its forces need them. >= 1."))
+		((long, diagnosticIter, -1, Attr::readonly, "Step (O.iter) at which :yref:`mismatch`, :yref:`work` and :yref:`width` were last evaluated [-]; -1: not yet."))
 		((Real, springEnergy, 0, Attr::readonly, "Energy stored in the position term, last step [J]; in O.energy['weakPeriodicSpring'] when O.trackEnergy is on."))
-		((Real, work, 0, Attr::readonly, "W of eq. (7) in the last step [W]; with K in kg/s it is a rate despite the paper's name. Sum over both components when :yref:`vertical`."))
-		((Real, mismatch, 0, Attr::readonly, "RMS of the differences between each coupled particle's velocity and the velocity interpolated on the opposite side, last step [m/s]: of the horizontal component, or with :yref:`vertical` (and a velocity term) of the vector of both components, as in :yref:`work`."))
+		((Real, work, 0, Attr::readonly, "W of eq. (7) at step :yref:`diagnosticIter` [W]; with K in kg/s it is a rate despite the paper's name. Sum over both components when :yref:`vertical`."))
+		((Real, mismatch, 0, Attr::readonly, "RMS of the differences between each coupled particle's velocity and the velocity interpolated on the opposite side, at step :yref:`diagnosticIter` [m/s]: of the horizontal component, or with :yref:`vertical` (and a velocity term) of the vector of both components, as in :yref:`work`."))
 		((Real, dissipatedPower, 0, Attr::readonly, "Power removed by the coupling forces over the last step under YADE's leapfrog update: (2 W dt - sum F^2 dt^2 / 2m) / dt [W] (2 W at the start of the step, less the second-order term)."))
 		((Real, dissipatedEnergy, 0, Attr::readonly, "Cumulative energy removed by the coupling, sum of dissipatedPower*dt [J]; also in O.energy['weakPeriodic'] when O.trackEnergy is on."))
 		((Real, K, 0, Attr::readonly, "Penalty coefficient of the last step [kg/s]."))
