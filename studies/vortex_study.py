@@ -34,12 +34,12 @@ import numpy as np
 import pandas as pd
 
 from dem import sweep
-from dem import vortices
+from dem import vortex_runs
 from dem import tables
 from dem.tables import vortex_table as markdown
 
 SETUPS = [('weakContact', "'weakPeriodic'", "'contact'"), ('periodicCell', "'periodicCell'", "'velocity'")]
-DGAMMAS = [0.01, 0.02, 0.05, 0.1, 0.2]
+DGAMMAS = vortex_runs.DGAMMAS
 FIG_DGAMMA = tables.VORTEX_DGAMMA
 
 
@@ -52,59 +52,6 @@ def write_table(path, n, inertials, strain, field_from, records, seeds):
                     f.write("%s-I%g-s%d %s '%s' %s %d %g %g %d %g %d\n"
                             % (name, i, s, setup, name, coupling, n, strain, i, records, field_from, s))
     return path
-
-
-def increments(fields, dgamma):
-    """Pairs of frames (a, b) whose strains differ by about dgamma, consecutive and not overlapping."""
-    frames = fields.groupby('frame').strain.first().sort_index()
-    fr, st = list(frames.index), list(frames.values)
-    pairs, k = [], 0
-    while k < len(fr):
-        j = next((j for j in range(k + 1, len(fr)) if st[j] - st[k] >= dgamma * (1 - 1e-6)), None)
-        if j is None:
-            break
-        pairs.append((fr[k], fr[j]))
-        k = j
-    return pairs
-
-
-def displacement(fields, a, b, band):
-    """Disks present in frames a and b: positions at a in the material's frame and the non-affine displacement from
-    a to b: the displacement minus the mean displacement of the disks' horizontal band (`band` [m] high), which
-    removes the mean flow profile whatever its shape (a linear fit would leave a localised profile's curvature
-    in the field: a pattern at the scale of the layer, not a vortex)."""
-    fa = fields[fields.frame == a].set_index('id')
-    fb = fields[fields.frame == b].set_index('id')
-    j = fa.join(fb[['x', 'y']], rsuffix='1', how='inner')
-    ux, uy, ym = (j.x1 - j.x).values, (j.y1 - j.y).values, j.ym.values
-    k = np.floor((ym - ym.min()) / band).astype(int)
-    for arr in (ux, uy):
-        arr -= (np.bincount(k, weights=arr) / np.maximum(np.bincount(k), 1))[k]
-    return j.xm.values, ym, ux, uy
-
-
-def analyse_run(folder, name, params, dmean):
-    fields = pd.read_csv(os.path.join(folder, 'fields.csv'), comment='#')
-    rows, sizes, area = [], [], None
-    extra = {}
-    for dg in DGAMMAS:
-        for k, (a, b) in enumerate(increments(fields, dg)):
-            x, y, ux, uy = displacement(fields, a, b, 2 * dmean)
-            found, _ = vortices.census(x, y, ux, uy, diameter=dmean, cell=2 * dmean)
-            size, _, corr = vortices.correlation_size(x, y, ux, uy, diameter=dmean, cell=2 * dmean)
-            sizes.append(dict(run=name, setup=params['variant'], inertial=params['inertial'], dgamma=dg, pair=k,
-                              correlationSizeOverD=size / dmean, correlationMinimum=float(np.nanmin(corr))))
-            area = (x.max() - x.min()) * (y.max() - y.min())
-            for v in found:
-                rows.append(dict(run=name, setup=params['variant'], inertial=params['inertial'], dgamma=dg, pair=k,
-                                 x=v['x'], y=v['y'], diameterOverD=v['diameter'] / dmean, sign=v['sign'],
-                                 circulation=v['circulation']))
-            if not found:  # an increment without vortices still counts
-                rows.append(dict(run=name, setup=params['variant'], inertial=params['inertial'], dgamma=dg, pair=k,
-                                 x=np.nan, y=np.nan, diameterOverD=np.nan, sign=0, circulation=np.nan))
-            if dg == FIG_DGAMMA and k == 0:
-                extra = dict(field=pd.DataFrame(dict(x=x, y=y, ux=ux, uy=uy)), vortices=pd.DataFrame(found))
-    return rows, sizes, area, extra
 
 
 def summarise(census, corr, areas, dmean):
@@ -158,7 +105,7 @@ def main(argv=None):
         folder = os.path.join(a.out, name)
         with open(os.path.join(folder, 'params.json')) as f:
             dmean = json.load(f)['meanDiameter']
-        r, c, areas[name], extra = analyse_run(folder, name, params, dmean)
+        r, c, areas[name], extra = vortex_runs.analyse_run(folder, name, params, dmean, field_of=(FIG_DGAMMA, 0))
         rows += r
         corr_rows += c
         if params['variant'] == 'weakContact' and params['inertial'] == min(inertials) and extra:

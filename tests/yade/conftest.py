@@ -25,7 +25,7 @@ STUDY_TESTS = {
     'test_studies.py': ['test_boundary_study_quick', 'test_stability_study_quick', 'test_speed_accuracy_quick',
                         'test_shear_comparison_quick', 'test_reproduce_quick_rebuilds_a_study_from_an_empty_folder'],
     'test_biaxial.py': ['test_biaxial_study_quick'],
-    'test_vortices.py': ['test_vortex_study_quick'],
+    'test_vortices.py': ['test_vortex_study_quick', 'test_vortex_scan_quick'],
     'test_recut.py': ['test_small_box_to_strain_ten_keeps_its_material_and_sides'],
     # its module fixture runs six 200-disk layers to strain 1.5, which all three tests read
     'test_contact_coupling_science.py': None,

@@ -262,3 +262,42 @@ def test_the_docs_vortex_table_is_generated_from_the_committed_results():
     seconds = doc.split('<!-- vortex-seconds -->')[1].split('<!-- /vortex-seconds -->')[0]
     assert 'the runs took %s s in all' % seconds in open(summary).readline()
     assert re.search(r'not run', open(summary).readline()) is None
+
+
+def test_vortex_scan_quick(tmp_path, drawn):
+    """The size scan's pipeline on its quick plan: per-run sizes, their spread over seeds, the figure drawn from
+    scan.csv, Fig. 6b of the largest weak box, and a --no-run analysis of the same runs giving the same tables."""
+    import vortex_scan
+    out = str(tmp_path)
+    with pytest.raises(SystemExit, match='unknown part'):
+        vortex_scan.main(['--quick', '--out', out, '--parts', 'colour'])
+    assert vortex_scan.main(['--quick', '--out', out, '--jobs', '1']) == 0
+    runs = pd.read_csv(os.path.join(out, 'scan-runs.csv'))
+    assert sorted(zip(runs.setup, runs.nParticles, runs.seed)) == [
+        ('periodicCell', 400, 1), ('weakContact', 200, 1), ('weakContact', 200, 2), ('weakContact', 400, 1), ('weakContact', 400, 2)]
+    table = pd.read_csv(os.path.join(out, 'runs.csv'))
+    assert set(table.status) == {'done'} and {'setup', 'nParticles', 'inertial', 'seed', 'seconds'} <= set(table.columns)
+    weak = runs[runs.setup == 'weakContact'].groupby('nParticles').boxOverD.mean()
+    assert weak[400] / weak[200] == pytest.approx(2 ** 0.5, rel=0.05)  # a square box: L grows as sqrt(N)
+    assert (runs.increments > 0).all() and runs.correlationSizeOverD.notna().all()
+    scan = pd.read_csv(os.path.join(out, 'scan.csv'), comment='#')
+    for _, r in scan.iterrows():
+        g = runs[(runs.setup == r.setup) & (runs.nParticles == r.nParticles)]
+        assert r.seeds == len(g) and r.correlationSizeOverD == pytest.approx(g.correlationSizeOverD.mean())
+        if len(g) > 1:
+            assert r.correlationSizeSd == pytest.approx(g.correlationSizeOverD.std(ddof=1))
+        else:
+            assert np.isnan(r.correlationSizeSd)
+    # the figure's first panel: the weak box's correlation sizes against L/d, as in scan.csv
+    fig = drawn['vortex-scan.png']
+    shown = [c for c in fig.axes[0].containers if c.get_label().startswith('weak box')][0].lines[0]
+    w = scan[scan.setup == 'weakContact'].sort_values('boxOverD')
+    assert np.allclose(np.asarray(shown.get_xdata(), float), w.boxOverD)
+    assert np.allclose(np.asarray(shown.get_ydata(), float), w.correlationSizeOverD)
+    v = os.path.join(out, 'fig6b-vortices.csv')
+    v = pd.read_csv(v) if os.path.getsize(v) > 1 else pd.DataFrame()
+    assert len(drawn['fig6b-vortices.png'].axes[0].patches) == len(v)
+    assert len(pd.read_csv(os.path.join(out, 'fig6b-field.csv'))) > 200  # the 400-disk box's free disks, not the 200's
+    before = open(os.path.join(out, 'scan-runs.csv')).read()
+    assert vortex_scan.main(['--quick', '--out', out, '--no-run']) == 0
+    assert open(os.path.join(out, 'scan-runs.csv')).read() == before

@@ -15,6 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
 
 COLOURS = dict(weakContact='tab:blue', periodicCell='tab:gray')
 LABELS = dict(weakContact='weak box (contacts)', periodicCell='periodic cell')
@@ -79,25 +80,74 @@ def figures(out):
     fig.savefig(paths[-1], dpi=120)
     plt.close(fig)
 
-    fpath = os.path.join(out, 'fig6b-field.csv')
-    if os.path.exists(fpath):
-        f = pd.read_csv(fpath)
-        vpath = os.path.join(out, 'fig6b-vortices.csv')
-        v = pd.read_csv(vpath) if os.path.exists(vpath) and os.path.getsize(vpath) > 1 else pd.DataFrame()
-        slope = np.polyfit(f.y, f.ux, 1)
-        na = f.ux - np.polyval(slope, f.y)  # non-affine part of the horizontal displacement
-        fig, ax = plt.subplots(figsize=(11, 4.5))
-        sub = slice(None, None, max(1, len(f) // 1500))
-        ax.quiver(f.x[sub], f.y[sub], na[sub], (f.uy - f.uy.mean())[sub], color='0.3', width=0.0015)
-        for _, r in v.iterrows():
-            ax.add_patch(Circle((r.x, r.y), r.diameter / 2, fill=False, lw=1.8,
-                                color='tab:red' if r.sign > 0 else 'tab:blue'))
-        ax.set_aspect('equal')
-        ax.set(xlabel='x [m] (material frame)', ylabel='y [m]',
-               title='Fig. 6b redrawn: non-affine displacement over strain %g, vortices outlined '
-                     '(red counter-clockwise, blue clockwise)' % REF_DGAMMA)
-        fig.tight_layout()
-        paths.append(os.path.join(out, 'fig6b-vortices.png'))
-        fig.savefig(paths[-1], dpi=120)
-        plt.close(fig)
+    path = fig6b(out)
+    if path:
+        paths.append(path)
     return paths
+
+
+def fig6b(out, note=''):
+    """fig6b-vortices.png of the folder `out` from its fig6b-field.csv and fig6b-vortices.csv (the paper's Fig. 6b
+    redrawn: one increment's non-affine displacement, the census's vortices outlined); its path, or None without
+    the field file. `note` ends the title."""
+    fpath = os.path.join(out, 'fig6b-field.csv')
+    if not os.path.exists(fpath):
+        return None
+    f = pd.read_csv(fpath)
+    vpath = os.path.join(out, 'fig6b-vortices.csv')
+    v = pd.read_csv(vpath) if os.path.exists(vpath) and os.path.getsize(vpath) > 1 else pd.DataFrame()
+    slope = np.polyfit(f.y, f.ux, 1)
+    na = f.ux - np.polyval(slope, f.y)  # non-affine part of the horizontal displacement
+    aspect = (f.y.max() - f.y.min()) / max(f.x.max() - f.x.min(), 1e-300)
+    fig, ax = plt.subplots(figsize=(11, min(11.0, max(4.5, 9.0 * aspect))))
+    sub = slice(None, None, max(1, len(f) // 1500))
+    ax.quiver(f.x[sub], f.y[sub], na[sub], (f.uy - f.uy.mean())[sub], color='0.3', width=0.0015)
+    for _, r in v.iterrows():
+        ax.add_patch(Circle((r.x, r.y), r.diameter / 2, fill=False, lw=1.8,
+                            color='tab:red' if r.sign > 0 else 'tab:blue'))
+    ax.set_aspect('equal')
+    ax.set(xlabel='x [m] (material frame)', ylabel='y [m]',
+           title='Fig. 6b redrawn: non-affine displacement over strain %g, vortices outlined '
+                 '(red counter-clockwise, blue clockwise)%s' % (REF_DGAMMA, note))
+    fig.tight_layout()
+    path = os.path.join(out, 'fig6b-vortices.png')
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+SCAN_MARKERS = {1e-2: 'o', 3e-3: 's', 1e-3: '^'}
+
+
+def scan_figure(out):
+    """vortex-scan.png of the vortex size scan's folder `out` (studies/vortex_scan.py) from its scan.csv: the
+    correlation size and the census's mean diameter over d against the box width L/d, per set-up and inertial
+    number, error bars the standard deviation over seeds (none with one seed), with the box's own size L/d and the
+    d I^(-1/2) scale (Kharel & Rognon 2017) drawn for comparison; its path."""
+    s = pd.read_csv(os.path.join(out, 'scan.csv'), comment='#')
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.4))
+    box = np.geomspace(s.boxOverD.min() / 1.3, s.boxOverD.max() * 1.3, 20)
+    for ax, (col, err, what) in zip(axs, [('correlationSizeOverD', 'correlationSizeSd', 'correlation size'),
+                                          ('censusDiameterOverD', 'censusDiameterSd', 'census mean diameter')]):
+        for (setup, inertial), g in s.groupby(['setup', 'inertial']):
+            g = g.sort_values('boxOverD').dropna(subset=[col])
+            mk = SCAN_MARKERS.get(min(SCAN_MARKERS, key=lambda i: abs(np.log(i / inertial))), 'o')
+            ax.errorbar(g.boxOverD, g[col], yerr=g[err].fillna(0).values, marker=mk, capsize=3,
+                        color=COLOURS.get(setup, 'k'), ls='-' if setup == 'weakContact' else 'none',
+                        label='%s, I = %g' % (LABELS.get(setup, setup), inertial))
+        ax.plot(box, box / 3, 'k:', lw=1, label='L / 3')
+        for inertial in sorted(s.inertial.unique()):
+            ax.plot(box, np.full_like(box, inertial ** -0.5), color='0.5', ls='--', lw=0.8,
+                    label='I^(-1/2) = %.1f (I = %g)' % (inertial ** -0.5, inertial))
+        ax.set(xscale='log', yscale='log', xlabel='box width L / d', ylabel='vortex size / d',
+               title=what + ' against the box size')
+        ticks = sorted(set(np.round(s.boxOverD).astype(int)))
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xticks(ticks, ['%d' % t for t in ticks])
+        ax.grid(alpha=0.3, which='both')
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = os.path.join(out, 'vortex-scan.png')
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
