@@ -61,6 +61,8 @@ STUDIES = {
                          ['summary.csv', 'N*-I*/window-*/comparison.txt', 'N*-I*/window-*/compare-series.png',
                           'N*-I*/window-*/compare-profile.png', 'packings/*/window-*/compare-series.png',
                           'packings/*/window-*/compare-profile.png']),
+    'localisation': (_py('localisation.py') + ['--from', 'OUT/../shear-comparison', '--out', 'OUT'],
+                     ['--windows', '0.2-0.6,0.6-1.2'], '10 s', ['localisation.csv', 'localisation-summary.csv', 'localisation.png']),
 }
 # after a study: figure steps that read only its CSV
 FIGURES = {'shear-box': [PY, os.path.join(ROOT, 'studies', 'fig_shear_box.py'), 'OUT']}
@@ -78,6 +80,7 @@ DEPENDS = {
     'biaxial': ['studies/biaxial_study.py', 'studies/run_biaxial.py'],
     'vortex-study': ['studies/vortex_study.py', 'studies/run_shear_box.py'],
     'shear-comparison': ['studies/shear_comparison.py', 'studies/run_shear_box.py', 'studies/make_packings.py'],
+    'localisation': ['studies/localisation.py', 'studies/shear_comparison.py', 'studies/run_shear_box.py'],
 }
 
 

@@ -11,7 +11,7 @@ Groups (the `variant` label of each run):
   weakVelocity   the weak box with the paper's velocity coupling (eq. 7, vx only) and the mean-width spring
   weakContact    the weak box with contacts across the seam (WeakPeriodicEngine coupling='contact'), re-cut
   weakContactNoRecut   the same never re-cut (recutOverhang=0), at N = 400 only: the pure box's strain limit
-Full size: N = 400 and 1600, inertial numbers 1e-2 and 1e-3, seeds 1-3 (N = 1600 at I = 1e-3: seeds 1-2), each
+Full size: N = 400 and 1600, inertial numbers 1e-2 and 1e-3, seeds 1-3, each
 run to strain 10, folders N<N>-I<I>/ each with window-0.2-0.6/ and window-2-10/ (comparison.csv/.txt and figures), and
 summary.csv over all folders and windows. The standard error of a mean is taken across the seeds
 (independent runs): std(run means)/sqrt(seeds). A run that breaks down counts in the windows it reached
@@ -108,7 +108,7 @@ def main(argv=None):
     if a.quick:
         plan, strain, windows = [(200, 1e-2, [1, 2])], 1.2, [(0.2, 0.6), (0.6, 1.2)]
     else:  # the cheap combinations first, so that a partial run already holds complete comparisons
-        plan = [(400, 1e-2, [1, 2, 3]), (1600, 1e-2, [1, 2, 3]), (400, 1e-3, [1, 2, 3]), (1600, 1e-3, [1, 2])]
+        plan = [(400, 1e-2, [1, 2, 3]), (1600, 1e-2, [1, 2, 3]), (400, 1e-3, [1, 2, 3]), (1600, 1e-3, [1, 2, 3])]
         strain, windows = 10.0, [(0.2, 0.6), (2.0, 10.0)]
     t0 = time.time()
     summary = []

@@ -1,0 +1,49 @@
+"""The shear band's measures (studies/localisation.py) on known profiles, and on the committed shear comparison."""
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import ROOT
+
+import localisation
+
+Y = np.arange(0.05, 1.0, 0.1)  # the runs' 10 height bins
+
+
+def test_a_uniform_shear_is_centred_and_as_wide_as_the_layer():
+    c, w, peak = localisation.band(pd.Series(2 * Y - 1, index=Y))
+    assert c == pytest.approx(0.5) and w == pytest.approx(localisation.UNIFORM_WIDTH) and peak == pytest.approx(1)
+    assert localisation.UNIFORM_WIDTH == pytest.approx(0.2582, abs=1e-4)
+
+
+def test_a_band_against_the_top_is_high_and_narrow():
+    v = np.where(Y < 0.6, -1.0, -1.0 + 2 * (Y - 0.6) / 0.35)  # the lower 60 % carried by the bottom layer
+    c, w, peak = localisation.band(pd.Series(v, index=Y))
+    assert 0.7 < c < 0.85 and w < 0.15 and peak > 2
+    c2, w2, _ = localisation.band(pd.Series(-v[::-1], index=Y))  # its mirror image against the bottom
+    assert c2 == pytest.approx(1 - c) and w2 == pytest.approx(w)
+
+
+def test_bad_windows_are_refused(tmp_path):
+    with pytest.raises(SystemExit):
+        localisation.main(['--out', str(tmp_path), '--windows', '2-1'])
+
+
+def test_the_committed_localisation_is_what_the_committed_runs_give(tmp_path, drawn):
+    committed = os.path.join(ROOT, 'studies', 'results', 'localisation')
+    assert localisation.main(['--out', str(tmp_path)]) == 0
+    got = pd.read_csv(os.path.join(tmp_path, 'localisation.csv'))
+    ref = pd.read_csv(os.path.join(committed, 'localisation.csv'))
+    pd.testing.assert_frame_equal(got, ref)
+    s = pd.read_csv(os.path.join(committed, 'localisation-summary.csv'), comment='#')
+    for _, r in s.iterrows():
+        g = ref[(ref.nParticles == r.nParticles) & np.isclose(ref.inertial, r.inertial) & (ref.setup == r.setup)
+                & (ref.window == r.window)]
+        assert r.runs == len(g) and r.width == pytest.approx(g.width.mean(), rel=1e-5)
+    # the figure's width panel of the first window holds each run's width
+    ax = drawn['localisation.png'].axes[0]
+    shown = np.sort(np.concatenate([ln.get_ydata() for ln in ax.get_lines() if ln.get_linestyle() == 'None']))
+    first = ref[ref.window == ref.window.iloc[0]].width.dropna()
+    assert np.allclose(shown, np.sort(first.values))
