@@ -107,14 +107,7 @@ def main(argv=None):
     runs = [(v, n, i, s) for p in parts for v, n, i, seeds in plan[p] for s in seeds]
     t0 = time.time()
     table = write_table(os.path.join(a.out, 'runs.table'), runs, strain, field_from, records)
-    if no_run:
-        res = {name: (0 if sweep.is_done(a.out, name, params) else -1, 0) for name, params in sweep.read_table(table)}
-    else:
-        res = sweep.sweep(table, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs,
-                          backend=a.backend)
-    failed = sorted(k for k, (rc, _) in res.items() if rc != 0)
-    if failed and not no_run:
-        raise SystemExit('vortex scan: failed runs (see %s/runs.csv): %s' % (a.out, ', '.join(failed)))
+    res, failed = sweep.study_runs(table, a.out, a.jobs, a.backend, no_run, 'vortex scan')
     largest = max((n for v, n, i, s in runs if v == 'weakContact' and i == max(r[2] for r in runs)), default=None)
     census, corr, info, fig = [], [], {}, {}
     for name, params in sweep.read_table(table):

@@ -87,14 +87,7 @@ def main(argv=None):
         n, inertials, strain, field_from, records, seeds = 4000, [1e-2, 3e-3, 1e-3], 1.5, 1.0, 150, [1]
     t0 = time.time()
     table = write_table(os.path.join(a.out, 'runs.table'), n, inertials, strain, field_from, records, seeds)
-    if no_run:
-        res = {name: (0 if sweep.is_done(a.out, name, params) else -1, 0) for name, params in sweep.read_table(table)}
-    else:
-        res = sweep.sweep(table, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs,
-                          backend=a.backend)
-    failed = sorted(k for k, (rc, _) in res.items() if rc != 0)
-    if failed and not no_run:
-        raise SystemExit('vortex study: failed runs (see %s/runs.csv): %s' % (a.out, ', '.join(failed)))
+    res, failed = sweep.study_runs(table, a.out, a.jobs, a.backend, no_run, 'vortex study')
     missing = failed
     rows, corr_rows, areas, dmean = [], [], {}, None
     fig_extra = {}

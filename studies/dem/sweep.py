@@ -264,6 +264,20 @@ def run_seconds(out, names):
     return sum((_marker(os.path.join(out, name), 'DONE') or {}).get('seconds', 0) for name in names)
 
 
+def study_runs(table, out, jobs=2, backend='local', no_run=False, study='study'):
+    """The shear runs of a study's table (studies/run_shear_box.py): run through sweep() (finished runs are
+    skipped), or with no_run only looked up. Returns ({name: (returncode, seconds)}, sorted failed names); when
+    running, a failed run is a SystemExit that names it."""
+    if no_run:
+        res = {name: (0 if is_done(out, name, params) else -1, 0) for name, params in read_table(table)}
+    else:
+        res = sweep(table, os.path.join(ROOT, 'studies', 'run_shear_box.py'), out, jobs=jobs, backend=backend)
+    failed = sorted(k for k, (rc, _) in res.items() if rc != 0)
+    if failed and not no_run:
+        raise SystemExit('%s: failed runs (see %s/runs.csv): %s' % (study, out, ', '.join(failed)))
+    return res, failed
+
+
 def table_option(argv, study, markdown):
     """A study's `--table [SUMMARY_CSV]`: print markdown(SUMMARY_CSV), by default of the committed
     studies/results/<study>/summary.csv, and return True; False when argv does not ask for it."""

@@ -12,6 +12,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from dem.plots import save  # noqa: E402
+
 COLOURS = dict(weakContact='tab:blue', periodicCell='tab:gray', walls='tab:orange', weakContactNoRecut='tab:purple',
                weakVelocity='tab:green')
 UNIFORM = dict(width=float(np.std(np.arange(0.1, 0.95, 0.1))), centroid=0.5)
@@ -36,8 +38,4 @@ def figure(out):
             ax.grid(alpha=0.3)
             if r == 0 and c == 0:
                 ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = os.path.join(out, 'localisation.png')
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, out, 'localisation.png')

@@ -17,6 +17,8 @@ import pandas as pd  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
+from dem.plots import save  # noqa: E402
+
 COLOURS = dict(weakContact='tab:blue', periodicCell='tab:gray')
 LABELS = dict(weakContact='weak box (contacts)', periodicCell='periodic cell')
 REF_DGAMMA = 0.05
@@ -109,11 +111,7 @@ def fig6b(out, note=''):
     ax.set(xlabel='x [m] (material frame)', ylabel='y [m]',
            title='Fig. 6b redrawn: non-affine displacement over strain %g, vortices outlined '
                  '(red counter-clockwise, blue clockwise)%s' % (REF_DGAMMA, note))
-    fig.tight_layout()
-    path = os.path.join(out, 'fig6b-vortices.png')
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, out, 'fig6b-vortices.png')
 
 
 SCAN_MARKERS = {1e-2: 'o', 3e-3: 's', 1e-3: '^'}
@@ -146,8 +144,4 @@ def scan_figure(out):
         ax.set_xticks(ticks, ['%d' % t for t in ticks])
         ax.grid(alpha=0.3, which='both')
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = os.path.join(out, 'vortex-scan.png')
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, out, 'vortex-scan.png')
