@@ -233,6 +233,7 @@ class Recorder:
                                           vRightOverV=sums['right'][b_] / nr / velocity if nr else NAN, nLeft=nl, nRight=nr))
             sums['left'][b_] = sums['right'][b_] = 0.0
             cnt['left'][b_] = cnt['right'][b_] = 0
+        wp.measure()  # with contacts alone the engine measures them every diagnosticPeriod steps: now, for this frame
         row.update(work=wp.work, mismatch=wp.mismatch, mismatchOverV=wp.mismatch / velocity,
                    sideDifferenceOverV=(v_left - v_right) / velocity, nLeft=wp.nLeft,
                    nRight=wp.nRight, boundaryStatus=bi.status, usedMethod=bi.usedMethod, nIdentify=bi.nIdentify,

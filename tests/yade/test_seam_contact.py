@@ -199,3 +199,25 @@ def test_measuring_the_mismatch_every_few_steps_changes_nothing_but_when_it_is_m
     with pytest.raises(ValueError, match='diagnosticPeriod'):
         wp.diagnosticPeriod = 0
     assert wp.diagnosticPeriod == 1
+
+
+def test_measure_gives_the_mismatch_of_the_current_state_between_the_measured_steps():
+    """WeakPeriodicEngine.measure() between the steps that measure: the value the engine itself gives when it
+    measures the same state (velocities changed by hand, no step in between); no force or other state changes."""
+    _box_run(None, None, strain=0.1)
+    wp = shear_box.engine('weak')
+    sides = list(wp.identifier.left) + list(wp.identifier.right)
+    for i in sides:
+        O.bodies[i].state.vel = O.bodies[i].state.vel + utils.Vector3(0.3 * (1 if i in wp.identifier.right else -1), 0, 0)
+    before = [tuple(O.bodies[i].state.vel) for i in sides]
+    wp.measure()
+    assert wp.diagnosticIter == O.iter and wp.mismatch > 0.25
+    assert [tuple(O.bodies[i].state.vel) for i in sides] == before
+    measured = (wp.mismatch, wp.width, wp.work)
+    wp.diagnosticPeriod = 1  # the engine's own measurement at the next step sees the same velocities
+    from yade.wrapper import NewtonIntegrator as N
+    newton = [e for e in O.engines if isinstance(e, N)][0]
+    newton.dead = True  # freeze the state: the engine measures what measure() saw
+    O.step()
+    newton.dead = False
+    assert wp.mismatch == pytest.approx(measured[0], rel=1e-12) and wp.width == pytest.approx(measured[1], rel=1e-12)

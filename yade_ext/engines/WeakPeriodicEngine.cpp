@@ -206,6 +206,18 @@ void WeakPeriodicEngine::setSeamStatePy(const boost::python::list& pairs)
 	layersIdentify = -2; // the layers are rebuilt at the next step, around the new pairs' disks
 }
 
+void WeakPeriodicEngine::measurePy()
+{
+	if (!scene || !diagnosticOnly() || lastLeft.size() < 2 || lastRight.size() < 2) return;
+	for (const std::vector<int>* side : { &lastLeft, &lastRight })
+		for (int id : *side)
+			checkBody(id, side == &lastLeft ? "left side" : "right side");
+	widthSpring(lastLeft, lastRight, false, velocityPenalty(lastLeft, lastRight, true)); // no spring in this mode: the width only
+	nLeft          = int(lastLeft.size());
+	nRight         = int(lastRight.size());
+	diagnosticIter = scene->iter;
+}
+
 void WeakPeriodicEngine::layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out) const
 {
 	out.clear();
@@ -373,8 +385,7 @@ void WeakPeriodicEngine::action()
 	const bool              sidesChanged = L != lastLeft || R != lastRight;
 	// With contacts only (no velocity term, no position spring) the penalty and the width act on nothing: they
 	// are measured every diagnosticPeriod steps and whenever the sides change, and this step adds no side force.
-	const bool diagnosticOnly = mode == Mode::contact && !(positionStiffness > 0);
-	const bool measure        = !diagnosticOnly || sidesChanged || diagnosticIter < 0 || scene->iter - diagnosticIter >= diagnosticPeriod
+	const bool measure = !diagnosticOnly() || sidesChanged || diagnosticIter < 0 || scene->iter - diagnosticIter >= diagnosticPeriod
 	        || scene->iter < diagnosticIter;
 	bool springOn = false;
 	if (measure) {
@@ -388,7 +399,7 @@ void WeakPeriodicEngine::action()
 	}
 	lastWidth = width;
 	if (!measure) return;
-	if (!diagnosticOnly) {
+	if (!diagnosticOnly()) {
 		for (size_t i = 0; i < L.size(); ++i)
 			scene->forces.addForce(L[i], Vector3r(forceL[i] + (springOn ? forceLp[i] : 0.), vertical && velocityTerm() ? forceLy[i] : 0., 0.));
 		for (size_t i = 0; i < R.size(); ++i)

@@ -61,6 +61,8 @@ class WeakPeriodicEngine : public GlobalEngine {
 	boost::python::list         seamContactsPy() const;
 	boost::python::list         seamStatePy() const;
 	void                        setSeamStatePy(const boost::python::list& pairs);
+	void                        measurePy();
+	bool diagnosticOnly() const { return mode == Mode::contact && !(positionStiffness > 0); } // the penalty acts on nothing
 
 public:
 	void action() override;
@@ -145,6 +147,7 @@ public:
 		, /*py*/
 		.def("seamState", &WeakPeriodicEngine::seamStatePy, "The seam contacts' whole state after the last step, a list of tuples (left id, right id, normal x, normal y, tangential force x [N], y [N], kn [N/m], ks [N/m], tan(friction angle) [-], overlap [m]) sorted by ids: the normal points from the left disk to the right disk's image, the tangential force is the one on that image (YADE's FrictPhys.shearForce convention for an interaction with id1 = left, id2 = right). With :yref:`setSeamState` a script can move pairs between the seam and direct contacts without losing their history (the shear box's re-cut).")
 		.def("setSeamState", &WeakPeriodicEngine::setSeamStatePy, (boost::python::arg("pairs")), "Replace the seam contacts by ``pairs`` (tuples as :yref:`seamState` gives). Each pair keeps its history only if its disks overlap across the seam at the next step; the layers are rebuilt at the next step and hold the pairs' disks. ValueError for a tuple of the wrong length, a body id that does not exist, a pair of a disk with itself, a non-finite value, or kn, ks <= 0.")
+		.def("measure", &WeakPeriodicEngine::measurePy, "Evaluate :yref:`mismatch`, :yref:`work` and :yref:`width` now, from the bodies' current state and the sides of the last step, and set :yref:`diagnosticIter` to O.iter: for a recorder that reads them between the steps at which they are measured (:yref:`diagnosticPeriod`). Changes no force and no other state; does nothing before the first step and in set-ups that measure them every step.")
 		.def("seamContacts", &WeakPeriodicEngine::seamContactsPy, "The seam contacts after the last step, a list of tuples (left id, right id, overlap [m], normal force [N], tangential force x [N], y [N]) sorted by ids; the tangential force is the one on the right disk's image (YADE's FrictPhys.shearForce convention).")
 	);
 	// clang-format on
