@@ -209,10 +209,8 @@ void WeakPeriodicEngine::setSeamStatePy(const boost::python::list& pairs)
 void WeakPeriodicEngine::measurePy()
 {
 	if (!scene || !diagnosticOnly() || lastLeft.size() < 2 || lastRight.size() < 2) return;
-	for (const std::vector<int>* side : { &lastLeft, &lastRight })
-		for (int id : *side)
-			checkBody(id, side == &lastLeft ? "left side" : "right side");
-	widthSpring(lastLeft, lastRight, false, velocityPenalty(lastLeft, lastRight, true)); // no spring in this mode: the width only
+	// velocityPenalty checks every side id (gatherSide); there is no spring in this mode: the width only
+	widthSpring(lastLeft, lastRight, false, velocityPenalty(lastLeft, lastRight, true));
 	nLeft          = int(lastLeft.size());
 	nRight         = int(lastRight.size());
 	diagnosticIter = scene->iter;
