@@ -221,3 +221,35 @@ def test_measure_gives_the_mismatch_of_the_current_state_between_the_measured_st
     O.step()
     newton.dead = False
     assert wp.mismatch == pytest.approx(measured[0], rel=1e-12) and wp.width == pytest.approx(measured[1], rel=1e-12)
+
+
+def test_a_layer_disk_whose_state_is_replaced_is_followed_and_a_deleted_one_is_refused():
+    """The seam reads the layer disks' states through pointers cached when the layers are built: a state
+    replaced by an equal one mid-run gives the same trajectory bit for bit, and a deleted disk is an error."""
+    from yade.wrapper import State
+    ref, _ = _trajectory(1500, across=True)
+    O.reset()
+    mats = _materials()
+    ia, ib = _pair(PERIOD, mats)
+    fa, fb = (O.bodies.append(utils.sphere((x, 0.1, 0), 1e-3, material=mats[0], fixed=True)) for x in (0.0, PERIOD + 0.01))
+    wp = WeakPeriodicEngine(coupling='contact', leftIds=[ia, fa], rightIds=[ib, fb], period=PERIOD, layerDepth=0)
+    _loop([wp])
+    O.dt = 2e-7
+    got, touching, swapped = [], 0, None
+    for k in range(1500):
+        if swapped is None and wp.nSeamContacts == 1:  # in contact: a new State object with the same values
+            old = O.bodies[ib].state
+            new = State()
+            for name in ('pos', 'ori', 'vel', 'angVel', 'angMom', 'mass', 'inertia', 'refPos', 'refOri', 'blockedDOFs', 'isDamped'):
+                setattr(new, name, getattr(old, name))
+            O.bodies[ib].state = new
+            swapped = k
+        O.step()
+        touching += wp.nSeamContacts if swapped is not None else 0
+        got.append([O.bodies[i].state.pos[k2] - (PERIOD if i == ib and k2 == 0 else 0) for i in (ia, ib) for k2 in (0, 1)]
+                   + [O.bodies[i].state.vel[k2] for i in (ia, ib) for k2 in (0, 1)] + [O.bodies[i].state.angVel[2] for i in (ia, ib)])
+    assert swapped is not None and touching > 10  # the pair touched across the seam for a while after the swap
+    assert got == ref
+    O.bodies.erase(ib)
+    with pytest.raises(Exception, match='deleted|not a body'):
+        O.step()

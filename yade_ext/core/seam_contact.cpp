@@ -11,16 +11,25 @@
 namespace wpbc {
 
 namespace {
-	void checkDisk(const SeamDisk& d, const char* side)
+	// the message for a disk that checkDisk refused (out of line: the check itself runs for every disk and step)
+	[[noreturn]] __attribute__((noinline, cold)) void badDisk(const SeamDisk& d, const char* side)
 	{
 		const bool finite = std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.vx) && std::isfinite(d.vy) && std::isfinite(d.w);
 		if (!finite) throw std::invalid_argument(std::string(side) + " layer: disk " + std::to_string(d.id) + " has a non-finite position or velocity");
 		if (!(d.r > 0) || !std::isfinite(d.r))
 			throw std::invalid_argument(std::string(side) + " layer: disk " + std::to_string(d.id) + " has radius " + numfmt::g(d.r) + " (> 0 needed)");
-		if (!(d.young > 0) || !std::isfinite(d.young) || !(d.poisson > 0) || !std::isfinite(d.poisson) || !(d.frictionAngle >= 0))
-			throw std::invalid_argument(
-			        std::string(side) + " layer: disk " + std::to_string(d.id)
-			        + " needs a material with young > 0, poisson > 0 (the tangential stiffness ratio) and frictionAngle >= 0");
+		throw std::invalid_argument(
+		        std::string(side) + " layer: disk " + std::to_string(d.id)
+		        + " needs a material with young > 0, poisson > 0 (the tangential stiffness ratio) and frictionAngle >= 0");
+	}
+
+	inline void checkDisk(const SeamDisk& d, const char* side)
+	{
+		// x - x is 0 for a finite x and NaN otherwise: one test for the five state values
+		const double z  = (d.x - d.x) + (d.y - d.y) + (d.vx - d.vx) + (d.vy - d.vy) + (d.w - d.w);
+		const bool   ok = z == 0 && d.r > 0 && d.r - d.r == 0 && d.young > 0 && d.young - d.young == 0 && d.poisson > 0
+		        && d.poisson - d.poisson == 0 && d.frictionAngle >= 0;
+		if (!ok) badDisk(d, side);
 	}
 } // namespace
 

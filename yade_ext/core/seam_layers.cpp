@@ -10,29 +10,43 @@
 namespace wpbc {
 
 namespace {
-	// points sorted by x, for the queries "is any point within d of (x, y)"
+	// points for the queries "is any point within d of (x, y)", sorted along the longer side of their bounding box:
+	// the points of a layer lie in a band along its side, so the query scans the few points level with it, and a
+	// point outside the box (most candidates) is answered at once
 	class Near {
-		std::vector<double> xs, ys;
+		std::vector<double> us, vs; // the coordinate along the sorted axis, the other one
+		bool                byY  = false;
+		double              x0 = 0, x1 = -1, y0 = 0, y1 = -1; // the bounding box (empty while x1 < x0)
 
 	public:
-		void add(double x, double y) { xs.push_back(x), ys.push_back(y); }
+		void add(double x, double y) { us.push_back(x), vs.push_back(y); }
 		void sort()
 		{
-			std::vector<std::size_t> order(xs.size());
+			if (us.empty()) return;
+			x0 = *std::min_element(us.begin(), us.end()), x1 = *std::max_element(us.begin(), us.end());
+			y0 = *std::min_element(vs.begin(), vs.end()), y1 = *std::max_element(vs.begin(), vs.end());
+			byY = y1 - y0 > x1 - x0;
+			if (byY) us.swap(vs);
+			std::vector<std::size_t> order(us.size());
 			for (std::size_t k = 0; k < order.size(); ++k)
 				order[k] = k;
-			std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return xs[i] < xs[j]; });
-			std::vector<double> x(order.size()), y(order.size());
+			std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return us[i] < us[j]; });
+			std::vector<double> u(order.size()), v(order.size());
 			for (std::size_t k = 0; k < order.size(); ++k)
-				x[k] = xs[order[k]], y[k] = ys[order[k]];
-			xs.swap(x);
-			ys.swap(y);
+				u[k] = us[order[k]], v[k] = vs[order[k]];
+			us.swap(u);
+			vs.swap(v);
 		}
 		bool any(double x, double y, double d) const
 		{
-			const double d2 = d * d;
-			for (auto k = std::size_t(std::lower_bound(xs.begin(), xs.end(), x - d) - xs.begin()); k < xs.size() && xs[k] <= x + d; ++k)
-				if ((x - xs[k]) * (x - xs[k]) + (y - ys[k]) * (y - ys[k]) < d2) return true;
+			// the box and the scanned range are widened by a relative 1e-9: the distance test alone decides
+			const double m = d * (1 + 1e-9);
+			if (us.empty() || x < x0 - m || x > x1 + m || y < y0 - m || y > y1 + m) return false;
+			const double d2 = d * d, u = byY ? y : x;
+			for (auto k = std::size_t(std::lower_bound(us.begin(), us.end(), u - m) - us.begin()); k < us.size() && us[k] <= u + m; ++k) {
+				const double px = byY ? vs[k] : us[k], py = byY ? us[k] : vs[k];
+				if ((x - px) * (x - px) + (y - py) * (y - py) < d2) return true;
+			}
 			return false;
 		}
 	};

@@ -216,9 +216,10 @@ void WeakPeriodicEngine::measurePy()
 	diagnosticIter = scene->iter;
 }
 
-void WeakPeriodicEngine::layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out) const
+void WeakPeriodicEngine::layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out, std::vector<LayerRef>& refs) const
 {
 	out.clear();
+	refs.clear();
 	for (int id : ids) {
 		if (id < 0 || !scene->bodies->exists(id))
 			throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " layer id " + std::to_string(id) + " is not a body of the scene (deleted?)");
@@ -237,6 +238,37 @@ void WeakPeriodicEngine::layerDisks(const std::vector<int>& ids, const char* nam
 		d.poisson       = double(m->poisson);
 		d.frictionAngle = double(m->frictionAngle);
 		out.push_back(d);
+		refs.push_back(LayerRef { b, b->state.get() });
+	}
+}
+
+void WeakPeriodicEngine::readLayer(const std::vector<int>& ids, const char* name, std::vector<LayerRef>& refs, std::vector<wpbc::SeamDisk>& disks)
+{
+	// The states are read through the cached pointers; the loads of all disks are started first (a layer's disks
+	// lie anywhere in memory: read one after the other, each waits for its own cache misses).
+	for (const LayerRef& r : refs) {
+		__builtin_prefetch(r.body.get());
+		__builtin_prefetch(&r.state->pos);
+		__builtin_prefetch(&r.state->angVel);
+	}
+	const BodyContainer& bc = *scene->bodies;
+	const size_t         nb = bc.size();
+	for (size_t k = 0; k < ids.size(); ++k) {
+		const int   id = ids[k];
+		const Body* b  = size_t(id) < nb ? bc[id].get() : nullptr;
+		if (!b) throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " layer id " + std::to_string(id) + " was deleted");
+		// another body at the id, or a new state of the body: the layer's cache is built again (and checked)
+		if (b != refs[k].body.get() || b->state.get() != refs[k].state) {
+			layerDisks(ids, name, disks, refs);
+			return readLayer(ids, name, refs, disks);
+		}
+		const State&    st = *refs[k].state;
+		wpbc::SeamDisk& d  = disks[k];
+		d.x                = double(st.pos[0]);
+		d.y                = double(st.pos[1]);
+		d.vx               = double(st.vel[0]);
+		d.vy               = double(st.vel[1]);
+		d.w                = double(st.angVel[2]);
 	}
 }
 
@@ -295,8 +327,8 @@ void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vecto
 	wpbc::seamLayers(cand, left, right, ring, keptL, keptR, spec, outL, outR);
 	leftLayer.assign(outL.begin(), outL.end());
 	rightLayer.assign(outR.begin(), outR.end());
-	layerDisks(leftLayer, "left", seamL);
-	layerDisks(rightLayer, "right", seamR);
+	layerDisks(leftLayer, "left", seamL, refsL);
+	layerDisks(rightLayer, "right", seamR, refsR);
 	// the candidate list's skin: half the mean radius unless set
 	const double meanR = cand.empty() ? 0.5 * dmax : rsum / double(cand.size());
 	seam.setSkin(std::isnan(skin) ? 0.5 * meanR : double(skin));
@@ -310,24 +342,13 @@ void WeakPeriodicEngine::contactStep(bool sidesChanged, const std::vector<int>& 
 		buildLayers(L, R);
 		layersIdentify = nId;
 	}
-	else if (seamL.size() != leftLayer.size() || seamR.size() != rightLayer.size()) { // after loading a scene
-		layerDisks(leftLayer, "left", seamL);
-		layerDisks(rightLayer, "right", seamR);
+	else if (seamL.size() != leftLayer.size() || seamR.size() != rightLayer.size() || refsL.size() != leftLayer.size()
+	         || refsR.size() != rightLayer.size()) { // after loading a scene
+		layerDisks(leftLayer, "left", seamL, refsL);
+		layerDisks(rightLayer, "right", seamR, refsR);
 	}
-	auto fill = [&](const std::vector<int>& ids, std::vector<wpbc::SeamDisk>& disks) {
-		for (size_t k = 0; k < ids.size(); ++k) {
-			if (!scene->bodies->exists(ids[k]))
-				throw std::invalid_argument("WeakPeriodicEngine: layer id " + std::to_string(ids[k]) + " was deleted");
-			const State& st = *(*scene->bodies)[ids[k]]->state;
-			disks[k].x      = double(st.pos[0]);
-			disks[k].y      = double(st.pos[1]);
-			disks[k].vx     = double(st.vel[0]);
-			disks[k].vy     = double(st.vel[1]);
-			disks[k].w      = double(st.angVel[2]);
-		}
-	};
-	fill(leftLayer, seamL);
-	fill(rightLayer, seamR);
+	readLayer(leftLayer, "left", refsL, seamL);
+	readLayer(rightLayer, "right", refsR, seamR);
 	wpbc::SeamSummary sum;
 	try {
 		if (std::isnan(period)) {

@@ -31,9 +31,17 @@ class WeakPeriodicEngine : public GlobalEngine {
 	wpbc::SeamContacts          seam;
 	std::vector<wpbc::SeamDisk> seamL, seamR; // the layers' disks (materials cached when the layers are built)
 	std::vector<wpbc::SeamForce> seamFL, seamFR;
+	// each layer disk's body (held, so that a deleted one is told from a new body at its id) and state, cached when
+	// the layers are built: a step reads the states through these, without the body container's lookups
+	struct LayerRef {
+		shared_ptr<Body> body;
+		const State*     state = nullptr;
+	};
+	std::vector<LayerRef>       refsL, refsR;
+	void                        readLayer(const std::vector<int>& ids, const char* name, std::vector<LayerRef>& refs, std::vector<wpbc::SeamDisk>& disks);
 	long                        layersIdentify = -1; // identifier->nIdentify when the layers were built
 	void                        buildLayers(const std::vector<int>& L, const std::vector<int>& R);
-	void                        layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out) const;
+	void layerDisks(const std::vector<int>& ids, const char* name, std::vector<wpbc::SeamDisk>& out, std::vector<LayerRef>& refs) const;
 	void                        checkBody(int id, const char* name) const;
 	// the parts of a step
 	bool   keepPreviousSides(); // the identifier's sides are unusable this step: couple the previous ones (nKeptSides)
