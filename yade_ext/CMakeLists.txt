@@ -24,6 +24,11 @@ set(YADE_PYTHON "/usr/bin/python3.11" CACHE FILEPATH "Python used to read YADE's
 add_library(bnd_core STATIC core/boundary.cpp core/contour.cpp core/weak_periodic.cpp core/seam_contact.cpp core/seam_layers.cpp)
 target_include_directories(bnd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_compile_options(bnd_core PRIVATE -Wall -Wextra)
+# the identification's O(N) loops run on YADE's OpenMP threads (-j); the result is the serial one at any count
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(bnd_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
 
 if(YADE_EXT_TESTS)
   find_package(GTest REQUIRED)

@@ -5,6 +5,9 @@
 #include "test_rng.hpp"
 
 #include <gtest/gtest.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <algorithm>
 #include <cstdio>
@@ -365,6 +368,53 @@ TEST(RandomPacking, MostRightEnclosesEverythingAndContourIsExposed)
 		EXPECT_TRUE(cyclicEqual(r.contour, ring));
 		expectSegmentsPartitionContour(r);
 	}
+}
+
+// The neighbour graph and the search for particles outside the contour run in blocks on OpenMP's threads from
+// 1000 particles up: with 1, 2 and 3 threads the graph is the brute-force one and identify gives the same result
+// (an RSA packing: the contour leaves particles outside with the smallest-deviation walk and a tight tolerance).
+TEST(RandomPacking, ThreadCountChangesNothing)
+{
+	const Disks packing = rsa(1500, 60, 0.4, 0.7, 11), square = lattice(40, 30, false);
+	ASSERT_GE(packing.size(), 1000u);
+#ifdef _OPENMP
+	const int        saved  = omp_get_max_threads();
+	std::vector<int> counts = { 1, 2, 3 };
+#else
+	std::vector<int> counts = { 1 };
+#endif
+	bool someExcluded = false;
+	// a tight tolerance (groups detached), long ones (the walk fails), and a square lattice at a tolerance beyond a
+	// diameter, whose walk closes after three particles and leaves the others outside (Fig. 3)
+	for (const auto& c : { std::make_pair(&packing, 0.6), std::make_pair(&packing, 1.5), std::make_pair(&packing, 3.0), std::make_pair(&square, 1.1) }) {
+		const Disks& d = *c.first;
+		const double tol = c.second;
+		Options opt;
+		opt.method             = Method::mostRight;
+		opt.neighbourTolerance = tol;
+		std::vector<Result> got;
+		for (int nth : counts) {
+			SCOPED_TRACE("tolerance " + std::to_string(tol) + ", threads " + std::to_string(nth));
+#ifdef _OPENMP
+			omp_set_num_threads(nth);
+#endif
+			expectGraphIsBruteForce(d, tol);
+			got.push_back(identify(d, opt));
+		}
+		EXPECT_FALSE(got[0].contour.empty());
+		someExcluded = someExcluded || !got[0].excluded.empty();
+		for (size_t k = 1; k < got.size(); ++k) {
+			EXPECT_EQ(got[k].failure, got[0].failure);
+			EXPECT_EQ(got[k].contour, got[0].contour);
+			EXPECT_EQ(got[k].excluded, got[0].excluded);
+			EXPECT_EQ(got[k].detached, got[0].detached);
+			EXPECT_EQ(got[k].neighbourPairs, got[0].neighbourPairs);
+		}
+	}
+#ifdef _OPENMP
+	omp_set_num_threads(saved);
+#endif
+	EXPECT_TRUE(someExcluded); // the outside search had something to find
 }
 
 // ---------------------------------------------------------------- tolerance too large (paper Fig. 3)

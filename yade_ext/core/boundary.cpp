@@ -4,12 +4,48 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <numeric>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace bnd {
 
 namespace {
+
+	// Threads for a loop over n items: OpenMP's (YADE's -j) from kParallelFrom items up, else 1. The loops that use
+	// it split their range into one contiguous block per thread and join the blocks' results in order, so the
+	// result is the serial one, whatever the thread count.
+	constexpr std::size_t kParallelFrom = 1000;
+	int                   loopThreads(std::size_t n)
+	{
+#ifdef _OPENMP
+		return n >= kParallelFrom && !omp_in_parallel() ? std::max(1, omp_get_max_threads()) : 1;
+#else
+		(void)n;
+		return 1;
+#endif
+	}
+
+	// body(t, from, to) for block t of [0, n) in nth blocks, in parallel; the first exception (in block order) is rethrown
+	template <class F> void inBlocks(std::int64_t n, int nth, F body)
+	{
+		std::vector<std::exception_ptr> err(static_cast<size_t>(nth));
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(nth) schedule(static, 1) if (nth > 1)
+#endif
+		for (int t = 0; t < nth; ++t) {
+			try {
+				body(t, n * t / nth, n * (t + 1) / nth);
+			} catch (...) {
+				err[size_t(t)] = std::current_exception();
+			}
+		}
+		for (const auto& e : err)
+			if (e) std::rethrow_exception(e);
+	}
 
 	constexpr double kPi = 3.14159265358979323846;
 
@@ -206,22 +242,29 @@ namespace {
 		for (auto& p : byRow)
 			++rowStart[size_t(p.first + 1)];
 		std::partial_sum(rowStart.begin(), rowStart.end(), rowStart.begin());
-		for (size_t i = 0; i < d.size(); ++i) {
-			if (!inGroup[i] || onContour[i]) continue;
-			const double       px = d.x[i], py = d.y[i];
-			const std::int64_t rr = grid.row(py);
-			int                winding = 0;
-			bool               onEdge  = false;
-			for (std::int64_t k = rowStart[size_t(rr)]; k < rowStart[size_t(rr + 1)] && !onEdge; ++k) {
-				const size_t s = size_t(byRow[size_t(k)].second), t = (s + 1) % nseg;
-				const double ax = d.x[size_t(c[s])], ay = d.y[size_t(c[s])], bx = d.x[size_t(c[t])], by = d.y[size_t(c[t])];
-				const double o = orient(ax, ay, bx, by, px, py);
-				if (o == 0 && px >= std::min(ax, bx) && px <= std::max(ax, bx) && py >= std::min(ay, by) && py <= std::max(ay, by)) onEdge = true;
-				else if (ay <= py && by > py && o > 0) ++winding;
-				else if (by <= py && ay > py && o < 0) --winding;
+		// the particles in blocks, one per thread, joined in order: the serial list
+		const int                              nth = loopThreads(d.size());
+		std::vector<std::vector<std::int32_t>> parts(static_cast<size_t>(nth));
+		inBlocks(std::int64_t(d.size()), nth, [&](int th, std::int64_t from, std::int64_t to) {
+			for (size_t i = size_t(from); i < size_t(to); ++i) {
+				if (!inGroup[i] || onContour[i]) continue;
+				const double       px = d.x[i], py = d.y[i];
+				const std::int64_t rr = grid.row(py);
+				int                winding = 0;
+				bool               onEdge  = false;
+				for (std::int64_t k = rowStart[size_t(rr)]; k < rowStart[size_t(rr + 1)] && !onEdge; ++k) {
+					const size_t s = size_t(byRow[size_t(k)].second), t = (s + 1) % nseg;
+					const double ax = d.x[size_t(c[s])], ay = d.y[size_t(c[s])], bx = d.x[size_t(c[t])], by = d.y[size_t(c[t])];
+					const double o = orient(ax, ay, bx, by, px, py);
+					if (o == 0 && px >= std::min(ax, bx) && px <= std::max(ax, bx) && py >= std::min(ay, by) && py <= std::max(ay, by)) onEdge = true;
+					else if (ay <= py && by > py && o > 0) ++winding;
+					else if (by <= py && ay > py && o < 0) --winding;
+				}
+				if (!onEdge && winding == 0) parts[size_t(th)].push_back(std::int32_t(i));
 			}
-			if (!onEdge && winding == 0) out.push_back(std::int32_t(i));
-		}
+		});
+		for (const auto& part : parts)
+			out.insert(out.end(), part.begin(), part.end());
 		return out;
 	}
 
@@ -288,9 +331,13 @@ NeighbourGraph buildNeighbourGraph(const Disks& d, double tol, std::size_t maxPa
 		ys[k]          = d.y[i];
 		rs[k]          = d.r[i];
 	}
-	std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
-	pairs.reserve(4 * n);
-	auto scan = [&](std::int64_t a, std::int64_t from, std::int64_t to) {
+	using Pairs  = std::vector<std::pair<std::int32_t, std::int32_t>>;
+	auto tooMany = [&]() {
+		return TooManyPairs(
+		        "more than " + std::to_string(maxPairs) + " neighbour pairs among " + std::to_string(n) + " particles at neighbourTolerance "
+		        + numfmt::g(tol) + " m: the tolerance is far too large for these particles (given in radii instead of metres?)");
+	};
+	auto scan = [&](Pairs& pairs, std::int64_t a, std::int64_t from, std::int64_t to) {
 		const double xa = xs[size_t(a)], ya = ys[size_t(a)], reach = rs[size_t(a)] + tol;
 		for (std::int64_t b = from; b < to; ++b) {
 			const double dx = xa - xs[size_t(b)], dy = ya - ys[size_t(b)];
@@ -300,27 +347,36 @@ NeighbourGraph buildNeighbourGraph(const Disks& d, double tol, std::size_t maxPa
 			        : closerThan(xa / 4 - xs[size_t(b)] / 4, ya / 4 - ys[size_t(b)] / 4, rs[size_t(a)] / 4 + tol / 4 + rs[size_t(b)] / 4);
 			if (near) pairs.emplace_back(grid.items[size_t(a)], grid.items[size_t(b)]);
 		}
-		if (maxPairs > 0 && pairs.size() > maxPairs)
-			throw TooManyPairs(
-			        "more than " + std::to_string(maxPairs) + " neighbour pairs among " + std::to_string(n) + " particles at neighbourTolerance "
-			        + numfmt::g(tol) + " m: the tolerance is far too large for these particles (given in radii instead of metres?)");
+		// a far too large tolerance stops before the list grows without bound
+		if (maxPairs > 0 && pairs.size() > maxPairs) throw tooMany();
 	};
-	// half stencil: each pair of cells is visited once (same cell, then east, north-west, north, north-east)
+	// half stencil: each pair of cells is visited once (same cell, then east, north-west, north, north-east);
+	// the rows in blocks, one per thread, whose pairs are joined in row order: the serial list
 	static const int stencil[4][2] = { { 1, 0 }, { -1, 1 }, { 0, 1 }, { 1, 1 } };
-	for (std::int64_t rr = 0; rr < grid.ny; ++rr)
-		for (std::int64_t cc = 0; cc < grid.nx; ++cc) {
-			const std::int64_t cell = rr * grid.nx + cc, s0 = grid.cellStart[size_t(cell)], s1 = grid.cellStart[size_t(cell + 1)];
-			if (s0 == s1) continue;
-			for (std::int64_t a = s0; a < s1; ++a)
-				scan(a, a + 1, s1);
-			for (const auto& st : stencil) {
-				const std::int64_t c2 = cc + st[0], r2 = rr + st[1];
-				if (c2 < 0 || c2 >= grid.nx || r2 >= grid.ny) continue;
-				const std::int64_t other = r2 * grid.nx + c2;
+	const int        nth = loopThreads(n);
+	std::vector<Pairs> parts(static_cast<size_t>(nth));
+	inBlocks(grid.ny, nth, [&](int t, std::int64_t row0, std::int64_t row1) {
+		Pairs& pairs = parts[size_t(t)];
+		pairs.reserve(size_t(4 * n / size_t(nth)));
+		for (std::int64_t rr = row0; rr < row1; ++rr)
+			for (std::int64_t cc = 0; cc < grid.nx; ++cc) {
+				const std::int64_t cell = rr * grid.nx + cc, s0 = grid.cellStart[size_t(cell)], s1 = grid.cellStart[size_t(cell + 1)];
+				if (s0 == s1) continue;
 				for (std::int64_t a = s0; a < s1; ++a)
-					scan(a, grid.cellStart[size_t(other)], grid.cellStart[size_t(other + 1)]);
+					scan(pairs, a, a + 1, s1);
+				for (const auto& st : stencil) {
+					const std::int64_t c2 = cc + st[0], r2 = rr + st[1];
+					if (c2 < 0 || c2 >= grid.nx || r2 >= grid.ny) continue;
+					const std::int64_t other = r2 * grid.nx + c2;
+					for (std::int64_t a = s0; a < s1; ++a)
+						scan(pairs, a, grid.cellStart[size_t(other)], grid.cellStart[size_t(other + 1)]);
+				}
 			}
-		}
+	});
+	Pairs pairs = std::move(parts[0]);
+	for (size_t t = 1; t < parts.size(); ++t)
+		pairs.insert(pairs.end(), parts[t].begin(), parts[t].end());
+	if (maxPairs > 0 && pairs.size() > maxPairs) throw tooMany();
 	for (auto& p : pairs) {
 		++g.start[size_t(p.first) + 1];
 		++g.start[size_t(p.second) + 1];
