@@ -393,7 +393,7 @@ def test_docs_numbers_come_from_the_committed_measurements():
 def test_docs_scale_table_is_the_committed_benchmark():
     doc = open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read()
     block = [l.strip() for l in _block(doc, 'scale-table').strip().strip('`').strip().splitlines()]
-    bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-2026-12-18.txt')).read().splitlines()
+    bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-2026-12-20.txt')).read().splitlines()
     rows = [l.strip() for l in bench if l.strip() and not l.startswith('#')]
     assert block == rows and len(rows) == 10  # two tables: a header and four sizes each
 
