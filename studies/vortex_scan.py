@@ -19,7 +19,10 @@ the vortex study). Writes into DIR:
   fig6b-field.csv, fig6b-vortices.csv, fig6b-vortices.png   the first increment of the largest weak box at I = 1e-2,
                   seed 1 (the paper's Fig. 6b redrawn at that size)
   vortex-scan.png  the sizes against L/d per inertial number (dem.plots.vortices.scan_figure; reads scan.csv only)
-The per-run fields.csv are large (N x 51 frames) and stay in DIR; what the figures read is the files above.
+The per-run fields.csv are large (N x 51 frames) and stay in DIR; what the figures read is the files above. Each run's
+analysis is kept in its folder (scan-census.csv, scan-correlation.csv, and for the Fig. 6b run scan-field.csv and
+scan-vortices.csv), small enough to commit with DONE, params.json and series.csv: a folder without fields.csv is
+analysed from those, so a scan committed part-done resumes in a fresh clone and reruns only what is missing.
 Quick (CI): N = 200 and 400 at I = 1e-2, seeds 1 and 2, and the cell at 400; strain 0.5, fields from 0.2.
 """
 import os
@@ -74,6 +77,38 @@ def per_run(census, corr, info):
     return pd.DataFrame(rows)
 
 
+CACHE = ('scan-census.csv', 'scan-correlation.csv', 'scan-field.csv', 'scan-vortices.csv')
+
+
+def _read(path):
+    try:
+        return pd.read_csv(path, float_precision='round_trip')  # the same numbers as the analysis wrote
+    except pd.errors.EmptyDataError:  # no vortex in the increment drawn
+        return pd.DataFrame()
+
+
+def analysed(folder, name, params, dmean, want):
+    """One run's census and correlation rows and (`want`) its Fig. 6b increment: from its fields.csv when the folder
+    has it (the result is then kept in the folder), else from the kept analysis."""
+    census_csv, corr_csv, field_csv, vort_csv = (os.path.join(folder, f) for f in CACHE)
+    if os.path.exists(os.path.join(folder, 'fields.csv')):
+        r, c, _, extra = vortex_runs.analyse_run(folder, name, params, dmean, dgammas=[DGAMMA],
+                                                 field_of=(DGAMMA, 0) if want else None)
+        pd.DataFrame(r).to_csv(census_csv, index=False)
+        pd.DataFrame(c).to_csv(corr_csv, index=False)
+        if extra:
+            extra['field'].to_csv(field_csv, index=False)
+            extra['vortices'].to_csv(vort_csv, index=False)
+        return r, c, extra
+    need = [census_csv, corr_csv] + ([field_csv, vort_csv] if want else [])
+    missing = [os.path.basename(f) for f in need if not os.path.exists(f)]
+    if missing:
+        raise SystemExit('vortex scan: %s has neither fields.csv nor its kept analysis (%s missing); rerun it by '
+                         'removing its DONE' % (folder, ', '.join(missing)))
+    extra = dict(field=_read(field_csv), vortices=_read(vort_csv)) if want else {}
+    return _read(census_csv).to_dict('records'), _read(corr_csv).to_dict('records'), extra
+
+
 def over_seeds(runs):
     """scan.csv: per set-up, N and I, the mean and the standard deviation over seeds of each run's mean sizes."""
     out = []
@@ -118,8 +153,7 @@ def main(argv=None):
         dmean, box = vortex_runs.run_info(folder)
         want = (params['variant'] == 'weakContact' and params['nParticles'] == largest and params['seed'] == 1
                 and params['inertial'] == max(r[2] for r in runs))
-        r, c, _, extra = vortex_runs.analyse_run(folder, name, params, dmean, dgammas=[DGAMMA],
-                                                 field_of=(DGAMMA, 0) if want else None)
+        r, c, extra = analysed(folder, name, params, dmean, want)
         census += r
         corr += c
         info[name] = (params, box)

@@ -1,5 +1,6 @@
 """The vortex census (studies/dem/vortices.py, scripts/vortices) on planted Lamb-Oseen vortices of known core radius,
 and its per-frame use in the shear runs (vortices.frame_census)."""
+import glob
 import io
 import os
 import subprocess
@@ -301,3 +302,12 @@ def test_vortex_scan_quick(tmp_path, drawn):
     before = open(os.path.join(out, 'scan-runs.csv')).read()
     assert vortex_scan.main(['--quick', '--out', out, '--no-run']) == 0
     assert open(os.path.join(out, 'scan-runs.csv')).read() == before
+    # a scan committed without its large fields (only the runs' kept analysis) is analysed to the same files
+    kept = {f: open(os.path.join(out, f)).read() for f in ('scan-runs.csv', 'fig6b-field.csv', 'fig6b-vortices.csv')}
+    for f in glob.glob(os.path.join(out, '*', 'fields.csv')):
+        os.remove(f)
+    assert vortex_scan.main(['--quick', '--out', out, '--no-run']) == 0
+    assert {f: open(os.path.join(out, f)).read() for f in kept} == kept
+    os.remove(os.path.join(out, 'weakContact-N200-I0.01-s1', 'scan-census.csv'))
+    with pytest.raises(SystemExit, match='weakContact-N200-I0.01-s1 has neither fields.csv'):
+        vortex_scan.main(['--quick', '--out', out, '--no-run'])
