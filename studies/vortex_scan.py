@@ -13,18 +13,25 @@ the vortex study). Writes into DIR:
   runs.table, runs.csv   the sweep's table and its per-run status and time (setup, nParticles, inertial, seed)
   census.csv, correlation.csv   per vortex and per increment, as in the vortex study (column run names the run)
   scan-runs.csv   one row per run: setup, nParticles, inertial, seed, boxOverD (box width over the mean diameter),
-                  increments, vortices, censusDiameterOverD and correlationSizeOverD (means over the run's increments)
+                  increments, vortices, censusDiameterOverD and correlationSizeOverD (means over the run's increments),
+                  normalStressOverTarget (the mean normal stress over the fields' window over the target pressure),
+                  middleShearOverMean (the shear rate of the box's middle half over the mean shear rate, from the
+                  velocity profile averaged over the window: 1 in homogeneous shear, 0 for a block) and
+                  status (ok, or degraded with the reason the run gave: a 0.2-strain stretch of normal stress more than
+                  20 % off the target, for example, which the window's mean then shows held or not)
   scan.csv        one row per set-up, N and I: seeds, boxOverD, the mean over seeds of the two sizes and their
-                  standard deviation over seeds (NaN with one seed), and inertial^(-1/2)
+                  standard deviation over seeds (NaN with one seed), inertial^(-1/2), the mean middleShearOverMean
+                  and the number of degraded runs
   fig6b-field.csv, fig6b-vortices.csv, fig6b-vortices.png   the first increment of the largest weak box at I = 1e-2,
                   seed 1 (the paper's Fig. 6b redrawn at that size)
   vortex-scan.png  the sizes against L/d per inertial number (dem.plots.vortices.scan_figure; reads scan.csv only)
 The per-run fields.csv are large (N x 51 frames) and stay in DIR; what the figures read is the files above. Each run's
-analysis is kept in its folder (scan-census.csv, scan-correlation.csv, and for the Fig. 6b run scan-field.csv and
-scan-vortices.csv), small enough to commit with DONE, params.json and series.csv: a folder without fields.csv is
+analysis is kept in its folder (scan-census.csv, scan-correlation.csv, scan-profile.csv, and for the Fig. 6b run
+scan-field.csv and scan-vortices.csv), small enough to commit with DONE, params.json and series.csv: a folder without fields.csv is
 analysed from those, so a scan committed part-done resumes in a fresh clone and reruns only what is missing.
 Quick (CI): N = 200 and 400 at I = 1e-2, seeds 1 and 2, and the cell at 400; strain 0.5, fields from 0.2.
 """
+import json
 import os
 import sys
 import time
@@ -63,17 +70,51 @@ def write_table(path, runs, strain, field_from, records):
     return path
 
 
+def window_profile(folder, field_from):
+    """The velocity profile (vx / V against y / H, the recorder's bins) averaged over the fields' strain window, from
+    the run's profile.csv (then kept as scan-profile.csv) or from the kept scan-profile.csv."""
+    kept = os.path.join(folder, 'scan-profile.csv')
+    if not os.path.exists(os.path.join(folder, 'profile.csv')):
+        if not os.path.exists(kept):
+            raise SystemExit('vortex scan: %s has neither profile.csv nor scan-profile.csv' % folder)
+        return _read(kept)
+    p = pd.read_csv(os.path.join(folder, 'profile.csv'), comment='#')
+    prof = p[p.strain >= field_from].groupby('yOverH', as_index=False).vxOverV.mean()
+    prof.to_csv(kept, index=False)
+    return _read(kept)
+
+
+def middle_shear(profile):
+    """The shear rate of the middle half of the box (0.25 <= y/H <= 0.75, least squares over the bins) over the mean
+    shear rate 2V/H [-]: 1 in homogeneous simple shear, 0 where the middle moves as a block."""
+    mid = profile[(profile.yOverH >= 0.25 - 1e-9) & (profile.yOverH <= 0.75 + 1e-9)]
+    return np.polyfit(mid.yOverH, mid.vxOverV, 1)[0] / 2.0 if len(mid) >= 2 else np.nan
+
+
+def run_state(folder):
+    """(the run's status, 'ok' or 'degraded' with its reason; its mean normal stress over the recorded fields'
+    strain window over the target pressure [-]; the middle half's shear over the mean, middle_shear) from its
+    params.json, series.csv and velocity profile."""
+    with open(os.path.join(folder, 'params.json')) as f:
+        p = json.load(f)
+    s = pd.read_csv(os.path.join(folder, 'series.csv'), comment='#')
+    window = s[s.strain >= p['fieldFrom']]
+    status = p.get('status', 'ok') + (': ' + p['statusReason'] if p.get('statusReason') else '')
+    return status, window.normalStress.mean() / p['pressure'], middle_shear(window_profile(folder, p['fieldFrom']))
+
+
 def per_run(census, corr, info):
-    """scan-runs.csv's rows: the means over each run's increments of strain DGAMMA."""
+    """scan-runs.csv's rows: the means over each run's increments of strain DGAMMA, and the run's state."""
     rows = []
-    for name, (params, box) in info.items():
+    for name, (params, box, (status, sigma, middle)) in info.items():
         c = corr[(corr.run == name) & np.isclose(corr.dgamma, DGAMMA)]
         v = census[(census.run == name) & np.isclose(census.dgamma, DGAMMA)]
         sizes = v.diameterOverD.dropna()
         rows.append(dict(run=name, setup=params['variant'], nParticles=int(params['nParticles']),
                          inertial=params['inertial'], seed=int(params['seed']), boxOverD=box, increments=len(c),
                          vortices=len(sizes), censusDiameterOverD=sizes.mean() if len(sizes) else np.nan,
-                         correlationSizeOverD=c.correlationSizeOverD.mean() if len(c) else np.nan))
+                         correlationSizeOverD=c.correlationSizeOverD.mean() if len(c) else np.nan,
+                         normalStressOverTarget=sigma, middleShearOverMean=middle, status=status))
     return pd.DataFrame(rows)
 
 
@@ -114,7 +155,8 @@ def over_seeds(runs):
     out = []
     for (setup, n, inertial), g in runs.groupby(['setup', 'nParticles', 'inertial']):
         row = dict(setup=setup, nParticles=n, inertial=inertial, seeds=len(g), boxOverD=g.boxOverD.mean(),
-                   inertialScaleOverD=inertial ** -0.5)
+                   inertialScaleOverD=inertial ** -0.5, middleShearOverMean=g.middleShearOverMean.mean(),
+                   degradedRuns=int(g.status.str.startswith('degraded').sum()))
         for col, sd in (('correlationSizeOverD', 'correlationSizeSd'), ('censusDiameterOverD', 'censusDiameterSd')):
             row[col] = g[col].mean()
             row[sd] = g[col].std(ddof=1) if len(g) > 1 else np.nan
@@ -140,6 +182,8 @@ def main(argv=None):
         raise SystemExit('vortex scan: unknown part(s) %s; the parts are %s' % (', '.join(unknown), ', '.join(plan)))
     strain, field_from, records = (0.5, 0.2, 50) if a.quick else (1.5, 1.0, 150)
     runs = [(v, n, i, s) for p in parts for v, n, i, seeds in plan[p] for s in seeds]
+    # the longest runs first (the largest N, then the smaller I, then the cell), so that two or more jobs end together
+    runs.sort(key=lambda r: (-r[1], r[2], r[0] != 'periodicCell'))
     t0 = time.time()
     table = write_table(os.path.join(a.out, 'runs.table'), runs, strain, field_from, records)
     res, failed = sweep.study_runs(table, a.out, a.jobs, a.backend, no_run, 'vortex scan')
@@ -156,7 +200,7 @@ def main(argv=None):
         r, c, extra = analysed(folder, name, params, dmean, want)
         census += r
         corr += c
-        info[name] = (params, box)
+        info[name] = (params, box, run_state(folder))
         if extra:
             fig = extra
         print('vortex scan: %s analysed (L/d = %.0f, %d rows)' % (name, box, len(r)), flush=True)

@@ -164,3 +164,23 @@ def vortex_table(summary_csv, dgamma=VORTEX_DGAMMA):
         lines.append('| %s | %g | %d | %s | %.2f | %s |' % (r.setup, r.inertial, r.increments, size,
                                                          1000 * r.perAreaTimesD2, diam))
     return '\n'.join(lines) + '\n'
+
+
+def scan_table(scan_csv):
+    """The docs' table of the vortex size scan (docs/vortices.md) from its scan.csv: per set-up, N and I, the box
+    width L/d, the mean correlation size and census diameter over seeds (± their standard deviation over seeds),
+    the size over the box, d I^(-1/2), and the shear rate of the box's middle half over the mean (1: homogeneous)."""
+    t = _read(scan_csv).sort_values(['setup', 'inertial', 'nParticles'], ascending=[False, False, True])
+    lines = ['| set-up | N | I | L / d | seeds | correlation size / d | size / L | census diameter / d | I^(−1/2) '
+             '| middle shear / mean |', '|---|---|---|---|---|---|---|---|---|---|']
+
+    def pm(mean, sd):
+        if not np.isfinite(mean):
+            return '—'
+        return '%.1f ± %.1f' % (mean, sd) if np.isfinite(sd) else '%.1f' % mean
+    for _, r in t.iterrows():
+        lines.append('| %s | %d | %g | %.0f | %d | %s | %.2f | %s | %.0f | %.2f |' % (
+            r.setup, r.nParticles, r.inertial, r.boxOverD, r.seeds, pm(r.correlationSizeOverD, r.correlationSizeSd),
+            r.correlationSizeOverD / r.boxOverD, pm(r.censusDiameterOverD, r.censusDiameterSd), r.inertialScaleOverD,
+            r.middleShearOverMean))
+    return '\n'.join(lines) + '\n'

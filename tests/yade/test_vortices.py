@@ -281,6 +281,9 @@ def test_vortex_scan_quick(tmp_path, drawn):
     weak = runs[runs.setup == 'weakContact'].groupby('nParticles').boxOverD.mean()
     assert weak[400] / weak[200] == pytest.approx(2 ** 0.5, rel=0.05)  # a square box: L grows as sqrt(N)
     assert (runs.increments > 0).all() and runs.correlationSizeOverD.notna().all()
+    # each run's state: its status, the normal stress it held over the fields' window, its middle half's shear
+    assert runs.status.str.match(r'^(ok|degraded: .+)$').all()
+    assert runs.normalStressOverTarget.between(0.5, 1.5).all() and runs.middleShearOverMean.between(-1, 3).all()
     scan = pd.read_csv(os.path.join(out, 'scan.csv'), comment='#')
     for _, r in scan.iterrows():
         g = runs[(runs.setup == r.setup) & (runs.nParticles == r.nParticles)]
@@ -304,7 +307,7 @@ def test_vortex_scan_quick(tmp_path, drawn):
     assert open(os.path.join(out, 'scan-runs.csv')).read() == before
     # a scan committed without its large fields (only the runs' kept analysis) is analysed to the same files
     kept = {f: open(os.path.join(out, f)).read() for f in ('scan-runs.csv', 'fig6b-field.csv', 'fig6b-vortices.csv')}
-    for f in glob.glob(os.path.join(out, '*', 'fields.csv')):
+    for f in glob.glob(os.path.join(out, '*', 'fields.csv')) + glob.glob(os.path.join(out, '*', 'profile.csv')):
         os.remove(f)
     assert vortex_scan.main(['--quick', '--out', out, '--no-run']) == 0
     assert {f: open(os.path.join(out, f)).read() for f in kept} == kept
