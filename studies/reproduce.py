@@ -8,6 +8,7 @@ Run:  scripts/reproduce [--quick] [--out ROOT] [--jobs N] [--list] [--status] [-
   --list        name each study with its run time at full size, its outputs, and exit
   --status      for each committed result: the commit its provenance.json names, and whether the code it
                 depends on (the engines, the library, the run scripts, its driver: DEPENDS) changed since
+                ('no provenance': results committed part-done, not yet rebuilt by this tool)
   --docs-only   only rewrite the docs' generated tables from the committed results
 Each study runs its table through studies/dem/sweep.py, which skips runs already done with the same parameters: a
 rerun after an interruption repeats only what had not finished. Each study folder gets provenance.json, written
@@ -57,6 +58,9 @@ STUDIES = {
     'vortex-study': (_py('vortex_study.py') + ['--out', 'OUT'], ['--quick'], '50 min',
                      ['vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png', 'summary.csv', 'census.csv',
                       'correlation.csv', 'fig6b-field.csv', 'fig6b-vortices.csv']),
+    'vortex-scan': (_py('vortex_scan.py') + ['--out', 'OUT'], ['--quick'], '4 h',
+                    ['vortex-scan.png', 'fig6b-vortices.png', 'scan.csv', 'scan-runs.csv', 'census.csv', 'correlation.csv',
+                     'fig6b-field.csv', 'fig6b-vortices.csv']),
     'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '10 h',
                          ['summary.csv', 'N*-I*/window-*/comparison.txt', 'N*-I*/window-*/compare-series.png',
                           'N*-I*/window-*/compare-profile.png', 'packings/*/window-*/compare-series.png',
@@ -67,7 +71,7 @@ STUDIES = {
 # after a study: figure steps that read only its CSV
 FIGURES = {'shear-box': [PY, os.path.join(ROOT, 'studies', 'fig_shear_box.py'), 'OUT']}
 # the studies whose command takes --jobs (they run tables of runs through studies/dem/sweep.py)
-TAKES_JOBS = {'boundary-study', 'boundary-stability', 'speed-accuracy', 'biaxial', 'vortex-study', 'shear-comparison'}
+TAKES_JOBS = {'boundary-study', 'boundary-stability', 'speed-accuracy', 'biaxial', 'vortex-study', 'vortex-scan', 'shear-comparison'}
 # the code a study's results depend on, besides the engines and the library (COMMON): its driver and run scripts
 COMMON = ['yade_ext', 'studies/dem']
 DEPENDS = {
@@ -79,6 +83,7 @@ DEPENDS = {
     'speed-accuracy': ['studies/speed_accuracy.py', 'studies/run_shear_box.py'],
     'biaxial': ['studies/biaxial_study.py', 'studies/run_biaxial.py'],
     'vortex-study': ['studies/vortex_study.py', 'studies/run_shear_box.py'],
+    'vortex-scan': ['studies/vortex_scan.py', 'studies/run_shear_box.py'],
     'shear-comparison': ['studies/shear_comparison.py', 'studies/run_shear_box.py', 'studies/make_packings.py'],
     'localisation': ['studies/localisation.py', 'studies/shear_comparison.py', 'studies/run_shear_box.py'],
 }
@@ -98,6 +103,8 @@ def docs_tables():
          lambda: tables.biaxial_table(os.path.join(RESULTS, 'biaxial', 'summary.csv'))),
         (os.path.join('docs', 'vortices.md'), 'vortex-table',
          lambda: tables.vortex_table(os.path.join(RESULTS, 'vortex-study', 'summary.csv'))),
+        (os.path.join('docs', 'vortices.md'), 'vortex-scan-table',
+         lambda: tables.scan_table(os.path.join(RESULTS, 'vortex-scan', 'scan.csv'))),
     ]
 
 
@@ -178,7 +185,11 @@ def status_rows(results=RESULTS):
     for name in STUDIES:
         path = os.path.join(results, name, 'provenance.json')
         if not os.path.exists(path):
-            rows.append(dict(study=name, commits='', byReproduce=False, changed=None, state='no result'))
+            # results committed part-done (a study that spans sessions of work) have no provenance until rebuilt here
+            held = os.path.isdir(os.path.join(results, name)) and any(
+                f != '.gitignore' for f in os.listdir(os.path.join(results, name)))
+            rows.append(dict(study=name, commits='', byReproduce=False, changed=None,
+                             state='no provenance' if held else 'no result'))
             continue
         prov = json.load(open(path))
         commits = prov.get('commit') or []

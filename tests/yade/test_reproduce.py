@@ -30,6 +30,11 @@ def test_status_tells_a_result_at_this_commit_from_stale_ones(tmp_path):
     assert rows['width-drift']['state'] == 'stale' and not rows['width-drift']['byReproduce']
     assert rows['vortex-study']['state'] == 'stale' and any('unknown here' in c for c in rows['vortex-study']['changed'])
     assert rows['boundary-study']['state'] == 'no result'
+    os.makedirs(str(tmp_path / 'boundary-study'))
+    open(str(tmp_path / 'boundary-study' / '.gitignore'), 'w').write('*/fields.csv\n')
+    assert {r['study']: r for r in reproduce.status_rows(str(tmp_path))}['boundary-study']['state'] == 'no result'
+    open(str(tmp_path / 'boundary-study' / 'runs.csv'), 'w').write('run,status\n')  # committed part-done
+    assert {r['study']: r for r in reproduce.status_rows(str(tmp_path))}['boundary-study']['state'] == 'no provenance'
 
 
 def test_jobs_reaches_the_studies_that_run_tables_and_only_those():

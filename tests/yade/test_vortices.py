@@ -265,6 +265,19 @@ def test_the_docs_vortex_table_is_generated_from_the_committed_results():
     assert re.search(r'not run', open(summary).readline()) is None
 
 
+def test_the_docs_scan_table_is_generated_from_the_committed_scan():
+    from dem import tables
+    doc = open(os.path.join(ROOT, 'docs', 'vortices.md')).read()
+    block = doc.split('<!-- vortex-scan-table -->\n')[1].split('<!-- /vortex-scan-table -->')[0]
+    scan = os.path.join(ROOT, 'studies', 'results', 'vortex-scan', 'scan.csv')
+    assert block == tables.scan_table(scan)
+    # every committed run is in the table: N = 1000, 4000 and 16 000 of the weak box at I = 1e-2, the cell at 16 000
+    t = pd.read_csv(scan, comment='#')
+    weak = t[(t.setup == 'weakContact') & np.isclose(t.inertial, 1e-2)]
+    assert sorted(weak.nParticles) == [1000, 4000, 16000] and (weak.seeds == 2).all()
+    assert ((t.setup == 'periodicCell') & (t.nParticles == 16000)).any()
+
+
 def test_vortex_scan_quick(tmp_path, drawn):
     """The size scan's pipeline on its quick plan: per-run sizes, their spread over seeds, the figure drawn from
     scan.csv, Fig. 6b of the largest weak box, and a --no-run analysis of the same runs giving the same tables."""
