@@ -187,6 +187,8 @@ def main(argv=None):
     t0 = time.time()
     table = write_table(os.path.join(a.out, 'runs.table'), runs, strain, field_from, records)
     res, failed = sweep.study_runs(table, a.out, a.jobs, a.backend, no_run, 'vortex scan')
+    if no_run:  # runs.csv from the runs' markers: the table's runs not yet done are listed as pending
+        sweep.write_index(a.out, sweep.read_table(table))
     largest = max((n for v, n, i, s in runs if v == 'weakContact' and i == max(r[2] for r in runs)), default=None)
     census, corr, info, fig = [], [], {}, {}
     for name, params in sweep.read_table(table):
