@@ -185,7 +185,7 @@ def status_rows(results=RESULTS):
     for name in STUDIES:
         path = os.path.join(results, name, 'provenance.json')
         if not os.path.exists(path):
-            # results committed part-done (a study that spans sessions of work) have no provenance until rebuilt here
+            # results committed part-done (a study run in parts) have no provenance until rebuilt here
             held = os.path.isdir(os.path.join(results, name)) and any(
                 f != '.gitignore' for f in os.listdir(os.path.join(results, name)))
             rows.append(dict(study=name, commits='', byReproduce=False, changed=None,
