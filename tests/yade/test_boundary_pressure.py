@@ -425,3 +425,27 @@ def test_a_load_before_the_resetter_or_the_contact_loop_is_refused():
                      else [ForceResetter(), bi, bp, loop, NewtonIntegrator()])
         with pytest.raises(RuntimeError, match='before ' + name):
             O.step()
+
+
+def test_docs_identification_costs_are_the_committed_benchmark():
+    import re
+    doc = open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read()
+    text = ' '.join(doc.split('**Where an identification\'s time goes**')[1].split('\n\n')[0].split())
+    bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'identify-cold-2026-12-20.txt')).read().splitlines()
+    us = {}  # (N, calls) -> us per call
+    n = None
+    for line in bench:
+        m = re.match(r'# BoundaryIdentifier.identify\(\) in the weak box, N = (\d+)', line)
+        if m:
+            n = int(m.group(1))
+        elif line and not line.startswith('#') and not line.startswith('calls'):
+            name, value = re.match(r'(.+?)\s{2,}([\d.]+)', line).groups()
+            us[(n, name.strip())] = float(value)
+    kinds = ['after steps', 'repeated', 'after a sweep', 'perturbed']
+    assert '%.0f µs at N = 400' % us[(400, 'after steps')] in text
+    for k, what in zip(kinds[1:], ['costs %.0f µs', '%.0f µs', '%.0f µs']):
+        assert what % us[(400, k)] in text, k
+    assert 'four cost %.0f, %.0f, %.0f and %.0f µs' % tuple(us[(2000, k)] for k in kinds) in text
+    for n_ in (400, 2000):  # what new positions add, and what the steps add on top
+        assert '%.0f µs' % (us[(n_, 'perturbed')] - us[(n_, 'repeated')]) in text
+        assert '%.0f µs' % (us[(n_, 'after steps')] - us[(n_, 'perturbed')]) in text
