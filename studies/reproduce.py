@@ -209,10 +209,10 @@ def status_rows(results=RESULTS):
 
 
 def print_status(rows):
-    print('%-24s %-8s %-26s %-12s %s' % ('study', 'state', 'commit(s)', 'by reproduce', 'code changed since'))
+    print('%-24s %-13s %-26s %-12s %s' % ('study', 'state', 'commit(s)', 'by reproduce', 'code changed since'))
     for r in rows:
         ch = r['changed']
-        print('%-24s %-8s %-26s %-12s %s' % (r['study'], r['state'], r['commits'] or '-', 'yes' if r['byReproduce'] else 'no',
+        print('%-24s %-13s %-26s %-12s %s' % (r['study'], r['state'], r['commits'] or '-', 'yes' if r['byReproduce'] else 'no',
                                             '-' if ch is None else ('none' if not ch else '%d files: %s' % (
                                                 len(ch), ', '.join(ch[:4]) + (', ...' if len(ch) > 4 else '')))))
 

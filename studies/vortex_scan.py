@@ -172,7 +172,9 @@ def main(argv=None):
     parts = None
     if '--parts' in argv:
         k = argv.index('--parts')
-        parts = argv[k + 1].split(',') if k + 1 < len(argv) else []
+        if k + 1 >= len(argv) or argv[k + 1].startswith('-'):
+            raise SystemExit('vortex scan: --parts needs a comma-separated list of parts (size, inertial)')
+        parts = argv[k + 1].split(',')
         del argv[k:k + 2]
     a = sweep.study_arguments(__doc__, os.path.join('out', 'vortex-scan'), argv)
     plan = QUICK if a.quick else PARTS
