@@ -247,7 +247,8 @@ def _make_layer(ids, width, vx, mask, partner):
 
 def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, servo_gain=0.5, servo_period=0,
           tolerance=None, iter_period=100, method='mostRight', fallback='smallestDeviation', stiffness=0.05,
-          position_stiffness=0.001, damping=0.0, vertical=False, coupling='velocity', recut_overhang=0.25, move_trigger=0.0):
+          position_stiffness=0.001, damping=0.0, vertical=False, coupling='velocity', recut_overhang=0.25, move_trigger=0.0,
+          move_reference='absolute'):
     """Engines and driven layers of one set-up on the compacted packing `ids` (compact_periodic's result
     `comp`; the scene must still be periodic). shear_rate [1/s] > 0; layer_depth [m] (default 1.5 mean
     diameters) of the driven layers (boxes only); normal_stress [Pa] or None (vertical motion fixed);
@@ -261,7 +262,7 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     the vertical lines xc +- period/2 by more than this fraction of the period (checked every 1 % of shear
     strain), and its driven layers are re-wrapped around xc like the walls' box; None: never re-cut (the
     pure box, whose seam tilts with the layer); move_trigger [radii] (weakPeriodic): BoundaryIdentifier.moveTrigger,
-    0: off. Returns the Drive (the scene's PyRunners call its methods through dem.runners)."""
+    0: off; move_reference: BoundaryIdentifier.moveReference ('absolute' or 'neighbours'). Returns the Drive (the scene's PyRunners call its methods through dem.runners)."""
     if setup not in SETUPS:
         raise ValueError('setup must be one of %s, got %r' % (', '.join(SETUPS), setup))
     if not shear_rate > 0:
@@ -332,7 +333,8 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
             tolerance = 0.3 * rmean
         bi = BoundaryIdentifier(method=method, fallback=fallback, neighbourTolerance=tolerance, mask=IDENTIFY_MASK,
                                 iterPeriod=iter_period, initRun=True, segmentMode='drivenLayers', topMask=TOP_BIT,
-                                bottomMask=BOTTOM_BIT, moveTrigger=move_trigger, label='boundary')
+                                bottomMask=BOTTOM_BIT, moveTrigger=move_trigger, moveReference=move_reference,
+                                label='boundary')
         contact = coupling != 'velocity'
         # vertical belongs to the velocity penalty: without one (coupling 'contact') the engine refuses it
         wp = WeakPeriodicEngine(identifier=bi, coupling=coupling, stiffness=stiffness,

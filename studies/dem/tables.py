@@ -112,6 +112,9 @@ def _setting_label(setting):
     kind, _, knob = setting.partition('-')
     words = {'weak': 'weak box, contacts', 'weakVelocity': 'weak box, velocity coupling (v_x, v_y)', 'cell': 'periodic cell',
              'walls': 'rigid walls'}[kind]
+    if knob.startswith('neighbourMove'):
+        return '%s, identified when a boundary disk moved %s radii against its contour neighbour (iterPeriod 1000 at most)' % (
+            words, knob[len('neighbourMove'):])
     if knob.startswith('moveTrigger'):
         return '%s, identified when a boundary disk moved %s radii (iterPeriod 1000 at most)' % (words, knob[len('moveTrigger'):])
     for key, text in (('iterPeriod', 'iterPeriod '), ('stiffness', 'stiffness '), ('N', 'N = ')):

@@ -294,6 +294,28 @@ def test_the_move_trigger_identifies_when_the_boundary_has_moved_and_only_then()
     assert bi.moveTrigger == 0.1
 
 
+def test_the_neighbour_move_trigger_ignores_a_translation_and_sees_a_deformation():
+    """moveReference 'neighbours': the whole lattice translating at 1 m/s moves every boundary disk by 0.1 radius
+    per 100 steps, which the absolute trigger counts and this one does not; one disk drifting out does trigger."""
+    ids = lattice(5, 5)
+    bi = BoundaryIdentifier(neighbourTolerance=1.2, iterPeriod=10000, initRun=True, moveTrigger=0.1, moveReference='neighbours')
+    O.engines = [ForceResetter(), bi, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    O.dt = 1e-3
+    O.run(10, True)
+    for i in ids:
+        O.bodies[i].state.vel = (1.0, 0.5, 0)
+    O.run(1000, True)
+    assert bi.nIdentify == 1 and bi.nMoveTriggered == 0
+    corner = ids[0]
+    assert corner in bi.boundary
+    O.bodies[corner].state.vel = (0.0, 0.5, 0)  # 1 m/s against its neighbours, which go on translating
+    O.run(1000, True)
+    assert 9 <= bi.nMoveTriggered <= 11
+    with pytest.raises(ValueError, match="moveReference: must be 'absolute' or 'neighbours'"):
+        bi.moveReference = 'relative'
+    assert bi.moveReference == 'neighbours'
+
+
 def test_the_move_trigger_resumes_from_a_saved_scene():
     """The trigger's reference positions are saved with the scene: a loaded scene at rest identifies no more."""
     lattice(5, 5)

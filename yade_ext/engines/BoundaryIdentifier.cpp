@@ -40,20 +40,22 @@ void BoundaryIdentifier::checkSettings() const
 		        + ext::g(neighbourTolerance) + " m and " + ext::g(relativeTolerance) + ")");
 	if (!std::isfinite(moveTrigger) || moveTrigger < 0)
 		throw std::invalid_argument("BoundaryIdentifier.moveTrigger: must be finite and >= 0 [-] (0: off), got " + ext::g(moveTrigger));
+	if (moveReference != "absolute" && moveReference != "neighbours")
+		throw std::invalid_argument("BoundaryIdentifier.moveReference: must be 'absolute' or 'neighbours', got '" + moveReference + "'");
 	if (maxPairsPerSphere < 1)
 		throw std::invalid_argument("BoundaryIdentifier.maxPairsPerSphere: must be >= 1, got " + std::to_string(maxPairsPerSphere));
 }
 
 BoundaryIdentifier::Settings BoundaryIdentifier::settings() const
 {
-	return Settings { method, fallback, segmentMode, topMask, bottomMask, neighbourTolerance, relativeTolerance, maxPairsPerSphere, moveTrigger };
+	return Settings { method, fallback, segmentMode, topMask, bottomMask, neighbourTolerance, relativeTolerance, maxPairsPerSphere, moveTrigger, moveReference };
 }
 
 void BoundaryIdentifier::restore(const Settings& s)
 {
 	method = s.method, fallback = s.fallback, segmentMode = s.segmentMode, topMask = s.topMask, bottomMask = s.bottomMask;
 	neighbourTolerance = s.neighbourTolerance, relativeTolerance = s.relativeTolerance, maxPairsPerSphere = s.maxPairsPerSphere;
-	moveTrigger = s.moveTrigger;
+	moveTrigger = s.moveTrigger, moveReference = s.moveReference;
 }
 
 std::string BoundaryIdentifier::abiMembersPy() { return ext::abiCheckedMembers(); }
@@ -76,6 +78,7 @@ void BoundaryIdentifier::parseModes()
 	modes.useFallback  = !fallback.empty();
 	modes.fallback     = modes.useFallback ? bnd::parseMethod(fallback) : modes.method;
 	modes.drivenLayers = segmentMode == "drivenLayers";
+	modes.relativeMove = moveReference == "neighbours";
 }
 
 bool BoundaryIdentifier::isActivated()
@@ -102,14 +105,36 @@ bool BoundaryIdentifier::isActivated()
 
 bool BoundaryIdentifier::boundaryMoved() const
 {
-	if (triggerIds.empty() || triggerIds.size() != triggerPoints.size())
+	const size_t n = triggerIds.size();
+	if (n == 0 || n != triggerPoints.size())
 		return !boundary.empty(); // an identification made before the trigger was on (or a mangled save): identify
-	for (size_t k = 0; k < triggerIds.size(); ++k) {
-		if (!scene->bodies->exists(triggerIds[k])) return true;
-		const Vector3r& p  = (*scene->bodies)[triggerIds[k]]->state->pos;
-		const Vector3r& t  = triggerPoints[k];
-		const double    dx = double(p[0] - t[0]), dy = double(p[1] - t[1]);
-		if (dx * dx + dy * dy > double(t[2])) return true;
+	const auto& bodies = *scene->bodies;
+	for (size_t k = 0; k < n; ++k)
+		if (!bodies.exists(triggerIds[k])) return true;
+	auto moved = [&](size_t k, double& dx, double& dy) {
+		const Vector3r& p = bodies[triggerIds[k]]->state->pos;
+		dx                = double(p[0] - triggerPoints[k][0]);
+		dy                = double(p[1] - triggerPoints[k][1]);
+	};
+	double dx, dy;
+	if (!modes.relativeMove || n < 2) {
+		for (size_t k = 0; k < n; ++k) {
+			moved(k, dx, dy);
+			if (dx * dx + dy * dy > double(triggerPoints[k][2])) return true;
+		}
+		return false;
+	}
+	// each entry's move against the next one's along the contour: a rigid motion moves both alike
+	double dx0, dy0;
+	moved(0, dx0, dy0);
+	double px = dx0, py = dy0;
+	for (size_t k = 1; k <= n; ++k) {
+		if (k < n) moved(k, dx, dy);
+		else
+			dx = dx0, dy = dy0;
+		const double rx = dx - px, ry = dy - py;
+		if (rx * rx + ry * ry > double(triggerPoints[k - 1][2])) return true;
+		px = dx, py = dy;
 	}
 	return false;
 }

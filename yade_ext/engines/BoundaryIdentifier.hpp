@@ -38,6 +38,7 @@ public:
 		Real        neighbourTolerance, relativeTolerance;
 		long        maxPairsPerSphere;
 		Real        moveTrigger;
+		std::string moveReference;
 	};
 	bool                      boundaryMoved() const;
 	Settings            settings() const;
@@ -46,7 +47,7 @@ public:
 	// the modes of the accepted settings, parsed once (constructor and postLoad), read by identify()
 	struct Modes {
 		bnd::Method method = bnd::Method::mostRight, fallback = bnd::Method::smallestDeviation;
-		bool        useFallback = false, drivenLayers = false;
+		bool        useFallback = false, drivenLayers = false, relativeMove = false;
 	};
 	Modes modes;
 	void  parseModes();
@@ -74,6 +75,7 @@ public:
 		"place it anywhere in O.engines (it only reads positions, unless :yref:`moveExcluded` is set, in which case "
 		"place it before NewtonIntegrator). :yref:`identify` runs it immediately.",
 		((Real, moveTrigger, 0, Attr::triggerPostLoad, "Re-identify as soon as a sphere of the boundary has moved more than moveTrigger times its radius since the last identification [-]; 0: off. The period (:yref:`iterPeriod`, virtPeriod, realPeriod) stays the longest interval between identifications, so a scene pays for identifications when its boundary moves, and a slow one can take a long period. The check reads the boundary's positions every step (O(boundary)). Identifications it caused are counted in :yref:`nMoveTriggered`."))
+		((std::string, moveReference, "absolute", Attr::triggerPostLoad, "What :yref:`moveTrigger` measures a move against: ``'absolute'`` (each boundary sphere's displacement since the last identification) or ``'neighbours'`` (each boundary sphere's displacement relative to the next sphere along the contour, compared with moveTrigger times the first one's radius). With ``'neighbours'`` a translation of the assembly or of a stretch of its contour, such as a driven layer carried at its imposed velocity, triggers nothing, since it leaves the contour's shape, and so the identification's result, as it was; the contour's deformation triggers."))
 		((long, nMoveTriggered, 0, Attr::readonly, "Identifications started by :yref:`moveTrigger` [-]."))
 		((std::string, method, "mostRight", Attr::triggerPostLoad, "Primary rule: ``'mostRight'`` or ``'smallestDeviation'``."))
 		((std::string, fallback, "", Attr::triggerPostLoad, "Secondary rule tried when the primary fails: ``''`` (none) or the other method."))

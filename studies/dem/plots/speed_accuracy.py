@@ -13,7 +13,7 @@ import pandas as pd  # noqa: E402
 
 def chart(out, res):
     fig, ax = plt.subplots(figsize=(8, 5.5))
-    marker = {'default': 'o', 'iterPeriod': 's', 'stiffness': '^', 'N': 'D', 'setup': 'P', 'moveTrigger': 'v'}
+    marker = {'default': 'o', 'iterPeriod': 's', 'stiffness': '^', 'N': 'D', 'setup': 'P', 'moveTrigger': 'v', 'neighbourMove': '<'}
     for _, r in res[res.outcome == 'completed'].iterrows():
         colour = 'C3' if r.setting.startswith('weakVelocity') else 'C0' if r.setting.startswith('weak') else 'C1' if r.setting.startswith('cell') else 'C2'
         ax.errorbar(r.cpuSecondsPerStrain, r.errorPercent, xerr=r.cpuSpread, fmt=marker[r.knob], color=colour, ms=7,
