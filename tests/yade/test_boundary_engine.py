@@ -281,8 +281,11 @@ def test_the_move_trigger_identifies_when_the_boundary_has_moved_and_only_then()
     bi = BoundaryIdentifier(neighbourTolerance=1.2, iterPeriod=10000, initRun=True, moveTrigger=0.1)
     O.engines = [ForceResetter(), bi, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
     O.dt = 1e-3
+    O.timingEnabled = True
     O.run(200, True)
+    O.timingEnabled = False
     assert bi.nIdentify == 1 and bi.nMoveTriggered == 0  # at rest: no identification beyond the first
+    assert bi.execCount == 200  # the check runs in the engine's action, so YADE's timing charges it to this engine
     corner = ids[0]  # a boundary disk drifts outwards at 1 m/s: 0.1 of its radius in 100 steps
     assert corner in bi.boundary
     O.bodies[corner].state.vel = (-1.0, 0, 0)

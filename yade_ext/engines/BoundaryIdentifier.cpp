@@ -91,16 +91,26 @@ bool BoundaryIdentifier::isActivated()
 		throw std::invalid_argument(
 		        "BoundaryIdentifier is in O.engines with no period (iterPeriod, virtPeriod and realPeriod all 0): it would never run. "
 		        "Set iterPeriod (e.g. 50 steps), or initRun=True to identify once at the first step, or take it out of O.engines and call identify()");
-	if (moveTrigger > 0 && boundaryMoved()) {
-		// identified now; the period restarts here, as if PeriodicEngine had fired
-		iterLast = scene->iter;
-		virtLast = scene->time;
-		realLast = getClock();
-		++nDone;
-		++nMoveTriggered;
-		return true;
-	}
+	// with the move trigger, action() decides (a move, or the period), so that YADE's engine timing, which charges
+	// an engine that does not run to the next one that does, counts the check's cost here
+	if (moveTrigger > 0) return true;
 	return PeriodicEngine::isActivated();
+}
+
+void BoundaryIdentifier::action()
+{
+	if (moveTrigger > 0) {
+		if (boundaryMoved()) {
+			// identified now; the period restarts here, as if PeriodicEngine had fired
+			iterLast = scene->iter;
+			virtLast = scene->time;
+			realLast = getClock();
+			++nDone;
+			++nMoveTriggered;
+		} else if (!PeriodicEngine::isActivated())
+			return;
+	}
+	identify();
 }
 
 bool BoundaryIdentifier::boundaryMoved() const

@@ -20,7 +20,7 @@ class BoundaryIdentifier : public PeriodicEngine {
 	double                    effectiveTolerance(double meanRadius) const; // [m], from neighbourTolerance or relativeTolerance
 
 public:
-	void                action() override { identify(); }
+	void                action() override; // identify(), or with moveTrigger only after a move or at the period
 	bool                isActivated() override; // refuses a period that would never run it
 	void                identify();
 	void                identifyPy(); // from Python: on the current scene (a loaded engine may hold a stale one)
@@ -74,7 +74,7 @@ public:
 		"``blockedDOFs='zXY'``); if the centres' z differ by more than half the smallest radius, identify() raises ValueError. A PeriodicEngine: set ``iterPeriod`` to re-identify as the assembly deforms; "
 		"place it anywhere in O.engines (it only reads positions, unless :yref:`moveExcluded` is set, in which case "
 		"place it before NewtonIntegrator). :yref:`identify` runs it immediately.",
-		((Real, moveTrigger, 0, Attr::triggerPostLoad, "Re-identify as soon as a sphere of the boundary has moved more than moveTrigger times its radius since the last identification [-]; 0: off. The period (:yref:`iterPeriod`, virtPeriod, realPeriod) stays the longest interval between identifications, so a scene pays for identifications when its boundary moves, and a slow one can take a long period. The check reads the boundary's positions every step (O(boundary)). Identifications it caused are counted in :yref:`nMoveTriggered`."))
+		((Real, moveTrigger, 0, Attr::triggerPostLoad, "Re-identify as soon as a sphere of the boundary has moved more than moveTrigger times its radius since the last identification [-]; 0: off. The period (:yref:`iterPeriod`, virtPeriod, realPeriod) stays the longest interval between identifications, so a scene pays for identifications when its boundary moves, and a slow one can take a long period. The check reads the boundary's positions every step (O(boundary)) in the engine's action, so that :yref:`execTime<Engine.execTime>` includes it; :yref:`execCount<Engine.execCount>` then counts steps, :yref:`nIdentify` identifications. Identifications it caused are counted in :yref:`nMoveTriggered`."))
 		((std::string, moveReference, "absolute", Attr::triggerPostLoad, "What :yref:`moveTrigger` measures a move against: ``'absolute'`` (each boundary sphere's displacement since the last identification) or ``'neighbours'`` (each boundary sphere's displacement relative to the next sphere along the contour, compared with moveTrigger times the first one's radius). With ``'neighbours'`` a translation of the assembly or of a stretch of its contour, such as a driven layer carried at its imposed velocity, triggers nothing, since it leaves the contour's shape, and so the identification's result, as it was; the contour's deformation triggers."))
 		((long, nMoveTriggered, 0, Attr::readonly, "Identifications started by :yref:`moveTrigger` [-]."))
 		((std::string, method, "mostRight", Attr::triggerPostLoad, "Primary rule: ``'mostRight'`` or ``'smallestDeviation'``."))
