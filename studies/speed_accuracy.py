@@ -14,7 +14,8 @@ docs/shear-box.md). Reference: the periodic cell at the largest N. Error of a se
 dilatancy of its relative error against the reference [%]; the standard errors of the means behind it
 are taken across the seeds (independent runs). Cost: CPU seconds of the shear
 phase per unit strain, measured in this one sweep on this machine (two runs at a time on 2 cores).
-Writes DIR/speed-accuracy.csv (setting, knob, value, cost, its spread, errors, Pareto flag) and
+Writes DIR/speed-accuracy.csv (setting, knob, value, cost, its spread, identifications per unit strain, errors,
+Pareto flag) and
 DIR/speed-accuracy.png (dem.plots.speed_accuracy). Full size: about 3 min on 2 cores; quick: about 1 min.
 """
 import json
@@ -72,6 +73,17 @@ def pareto(cost, err):
     return flags
 
 
+def identifications(folders):
+    """Boundary identifications per unit shear strain (series.csv's nIdentify over the strain reached, re-cuts
+    included), mean over the runs; NaN for set-ups without an identifier."""
+    per = []
+    for f in folders:
+        s = pd.read_csv(os.path.join(f, 'series.csv'), comment='#')
+        if 'nIdentify' in s and s.nIdentify.iloc[-1] > 0 and s.strain.iloc[-1] > s.strain.iloc[0]:
+            per.append((s.nIdentify.iloc[-1] - s.nIdentify.iloc[0]) / (s.strain.iloc[-1] - s.strain.iloc[0]))
+    return float(np.mean(per)) if per else float('nan')
+
+
 def analyse(out, sets, rows):
     runs, failed = {}, set()
     for name, params in rows:
@@ -101,7 +113,7 @@ def analyse(out, sets, rows):
             errs[q + 'Stderr'] = 100 * np.hypot(t.loc[q, 'stderr'] / abs(m0), ref.loc[q, 'stderr'] * abs(m) / m0 ** 2)
         costs = [json.load(open(os.path.join(r, 'params.json')))['cpuSecondsPerStrain'] for r in runs[name]]
         recs.append(dict(setting=name, knob=knob, value=value, runs=len(costs), cpuSecondsPerStrain=float(np.mean(costs)),
-                         cpuSpread=float(np.std(costs)), errorPercent=float(np.sqrt(0.5 * (errs['stressRatio'] ** 2 + errs['dilatancy'] ** 2))),
+                         cpuSpread=float(np.std(costs)), identificationsPerStrain=identifications(runs[name]), errorPercent=float(np.sqrt(0.5 * (errs['stressRatio'] ** 2 + errs['dilatancy'] ** 2))),
                          stressRatioErrorPercent=errs['stressRatio'], stressRatioErrorStderr=errs['stressRatioStderr'],
                          dilatancyErrorPercent=errs['dilatancy'], dilatancyErrorStderr=errs['dilatancyStderr'],
                          outcome='completed', reference=ref_name))

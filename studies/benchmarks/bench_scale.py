@@ -1,6 +1,6 @@
 """Benchmark (not a test): the engines' share of a shear-box step at large N, and the weak box against the cell.
 
-Run:  scripts/yade-ext -j THREADS -n -x studies/benchmarks/bench_scale.py [K ...]      (default K = 1 2 3 5)
+Run:  scripts/yade-ext -j THREADS -n -x studies/benchmarks/bench_scale.py [--moved] [K ...]   (default K = 1 2 3 5)
 One packing of 2000 disks is compacted in YADE's periodic cell (seed 1) and tiled K x K times in a cell K times
 as wide and high: N = 2000 K^2 (2000, 8000, 18000 and 50000 disks), a periodic packing again (its structure
 repeats, which does not matter for a cost). The weak box (contacts across the seam, identifier every 100 steps)
@@ -8,7 +8,10 @@ gets a BoundaryPressure with pressure 0 on its left and right segments, which co
 changes nothing. It is sheared at I = 1e-2 for a warm-up, then timed with YADE's engine timing, giving each
 engine's share of the step. The periodic cell on the same packing is timed the same way. Both run the same steps
 per unit strain (same dt and shear rate), so CPU time per step compares cost per strain. Threads: YADE's -j
-(OpenMP); the table says how many ran. Prints a table, asserts nothing.
+(OpenMP); the table says how many ran. --moved: the weak box is identified when its contour has deformed
+(shear_box.MOVED: a boundary disk moved against its contour neighbour, every 1000 steps at the longest) instead of
+every 100 steps, and each pass is at least 3000 steps long, so that it spans several identifications.
+Prints a table, asserts nothing.
 """
 import math
 import os
@@ -54,7 +57,7 @@ def build(k, setup):
     comp = tile(k)
     gd = 1e-2 / (2e-3 * math.sqrt(2600 / 1e5))
     O.dt = 0.5 * utils.PWaveTimeStep()
-    shear_box.build(setup, comp['ids'], comp, gd, normal_stress=1e5, coupling='contact')
+    shear_box.build(setup, comp['ids'], comp, gd, normal_stress=1e5, coupling='contact', **(shear_box.MOVED if MOVED else {}))
     if setup == 'weakPeriodic':
         bi = shear_box.engine('boundary')
         bp = BoundaryPressure(identifier=bi, pressure=0.0, thickness=comp['thickness'], segments=['left', 'right'],
@@ -88,13 +91,14 @@ def main(ks):
                             cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
     cpu = [l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name')]
     print('# shear box at scale: engine shares of the step and the weak box against the periodic cell; commit %s; %s; '
-          'YADE %s; %d thread(s) (YADE -j); machine %d cores, %s'
-          % (commit, time.strftime('%Y-%m-%d %H:%M'), yade.config.version, threads, len(cpu), cpu[0] if cpu else '?'))
+          'YADE %s; %d thread(s) (YADE -j); machine %d cores, %s%s'
+          % (commit, time.strftime('%Y-%m-%d %H:%M'), yade.config.version, threads, len(cpu), cpu[0] if cpu else '?',
+             '; weak box identified when its contour has deformed (shear_box.MOVED)' if MOVED else ''))
     print('%7s %14s %14s %12s %12s %12s %12s %12s' % ('N', 'weak us/step', 'cell us/step', 'weak/cell', 'identifier',
                                                      'weak engine', 'pressure', 'layer disks'))
     for k in ks:
         n = BASE * k * k
-        steps = max(300, int(4e6 / n))
+        steps = max(3000 if MOVED else 300, int(4e6 / n))
         w = timed(k, 'weakPeriodic', steps)
         c = timed(k, 'periodicCell', steps)
         s = w['shares']
@@ -104,4 +108,5 @@ def main(ks):
     print('# shares: YADE engine timing (execTime) over the whole step; us/step: wall time per step in the timed pass')
 
 
-main([int(a) for a in sys.argv[1:]] or [1, 2, 3, 5])
+MOVED = '--moved' in sys.argv[1:]
+main([int(a) for a in sys.argv[1:] if a != '--moved'] or [1, 2, 3, 5])

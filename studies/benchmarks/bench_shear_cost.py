@@ -6,6 +6,8 @@ stress servo) for a warm-up, then timed over `steps` steps with no recording. Al
 number of steps per unit strain (same dt and shear rate), so CPU per step is cost per strain. The set-ups
 are timed in turn, twice, in one process; the table gives the mean of the two and the ratio to the cell,
 and the share of the step that the engines of this project take (YADE's engine timing, a separate pass).
+The weak box with contacts is timed twice: identified every 100 steps (shear_box's default) and identified when
+its contour has deformed (shear_box.MOVED, 'contact moved'); the timed steps span several of its identifications.
 Prints a table, asserts nothing.
 """
 import math
@@ -19,14 +21,19 @@ from dem import shear_box
 
 from dem import packing
 
-SETUPS = [('periodicCell', 'velocity'), ('weakPeriodic', 'contact'), ('weakPeriodic', 'velocity'), ('walls', 'velocity')]
+# the weak box with contacts twice: identified every 100 steps (the default), and identified when its contour has
+# deformed (shear_box.MOVED: a boundary disk moved against its contour neighbour, every 1000 steps at the longest)
+SETUPS = [('periodicCell', 'velocity'), ('weakPeriodic', 'contact'), ('weakPeriodic', 'contact moved'), ('weakPeriodic', 'velocity'),
+          ('walls', 'velocity')]
 
 
 def build(n, setup, coupling):
     comp = packing.compact_periodic(n, seed=1, verbose=False)
     gd = 1e-2 / (2e-3 * math.sqrt(2600 / 1e5))
     O.dt = 0.5 * utils.PWaveTimeStep()
-    shear_box.build(setup, comp['ids'], comp, gd, normal_stress=1e5, coupling=coupling, vertical=coupling == 'velocity')
+    extra = shear_box.MOVED if coupling.endswith(' moved') else {}
+    coupling = coupling.split()[0]
+    shear_box.build(setup, comp['ids'], comp, gd, normal_stress=1e5, coupling=coupling, vertical=coupling == 'velocity', **extra)
     return gd
 
 
@@ -57,7 +64,7 @@ def main(ns):
           % (time.strftime('%Y-%m-%d %H:%M'), yade.config.version))
     print('%6s %-28s %14s %16s %10s %12s %12s' % ('N', 'set-up', 'us per step', 'CPU s per strain', 'vs cell', 'identifier', 'weak engine'))
     for n in ns:
-        steps = max(2000, int(2e6 / n))
+        steps = max(6000, int(2e6 / n))  # several identifications of the moved variant (every 1000 steps at the longest)
         res = {}
         for rep in range(2):
             for setup, coupling in SETUPS:
@@ -66,7 +73,7 @@ def main(ns):
         for setup, coupling in SETUPS:
             per_step = sum(r[0] for r in res[(setup, coupling)]) / 2
             per_strain = sum(r[1] for r in res[(setup, coupling)]) / 2
-            sh = shares(n, setup, coupling, steps // 2) if setup == 'weakPeriodic' else {}
+            sh = shares(n, setup, coupling, steps) if setup == 'weakPeriodic' else {}
             name = setup + (' (%s)' % coupling if setup == 'weakPeriodic' else '')
             print('%6d %-28s %14.1f %16.2f %9.2fx %11s %11s' % (
                 n, name, 1e6 * per_step, per_strain, per_strain / cell,

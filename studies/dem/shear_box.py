@@ -42,6 +42,9 @@ from dem import recut, runners
 DRIVEN_DOFS = 'xyzXYZ'  # driven disks: velocity imposed, no rotation (a rough, rigid boundary layer)
 SETUPS = ('weakPeriodic', 'periodicCell', 'walls')
 COUPLINGS = ('velocity', 'contact', 'contact+velocity')
+# build()'s identification when the contour has deformed: a boundary disk moved 0.3 radii against the next one
+# along the contour (the driven layers' own translation does not count), every 1000 steps at the longest
+MOVED = dict(iter_period=1000, move_trigger=0.3, move_reference='neighbours')
 # groupMask bits: 1 free-driven, 4 free-wall and identified, 8 the top layer, 16 the bottom layer
 # (BoundaryIdentifier tells the two driven layers apart by them)
 FREE_MASK, WALL_MASK, IDENTIFY_MASK, TOP_BIT, BOTTOM_BIT = 5, 4, 4, 8, 16

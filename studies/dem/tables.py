@@ -113,8 +113,9 @@ def _setting_label(setting):
     words = {'weak': 'weak box, contacts', 'weakVelocity': 'weak box, velocity coupling (v_x, v_y)', 'cell': 'periodic cell',
              'walls': 'rigid walls'}[kind]
     if knob.startswith('neighbourMove'):
-        return '%s, identified when a boundary disk moved %s radii against its contour neighbour (iterPeriod 1000 at most)' % (
-            words, knob[len('neighbourMove'):])
+        value = knob[len('neighbourMove'):]
+        return '%s, identified when a boundary disk moved %s %s against its contour neighbour (iterPeriod 1000 at most)' % (
+            words, value, 'radius' if value == '1' else 'radii')
     if knob.startswith('moveTrigger'):
         return '%s, identified when a boundary disk moved %s radii (iterPeriod 1000 at most)' % (words, knob[len('moveTrigger'):])
     for key, text in (('iterPeriod', 'iterPeriod '), ('stiffness', 'stiffness '), ('N', 'N = ')):
@@ -127,14 +128,16 @@ def speed_accuracy_table(csv_path):
     """The table of docs/studies.md of a speed-accuracy.csv: cost, error and its parts (+- one standard error across
     the seeds), Pareto flag."""
     res = pd.read_csv(csv_path)
-    lines = ['| setting | CPU s / strain | error [%] | stress ratio err. [%] | dilatancy err. [%] | Pareto |', '|---|---|---|---|---|---|']
-    for _, r in res.iterrows():
+    lines = ['| setting | CPU s / strain | identifications / strain | error [%] | stress ratio err. [%] | dilatancy err. [%] | Pareto |',
+             '|---|---|---|---|---|---|---|']
+    per = res.identificationsPerStrain if 'identificationsPerStrain' in res else pd.Series(np.nan, index=res.index)
+    for (_, r), ident in zip(res.iterrows(), per):
         name = _setting_label(r.setting)
         if r.outcome != 'completed':
-            lines.append('| %s | – | – | unstable (a run blew up) | | |' % name)
+            lines.append('| %s | – | – | – | unstable (a run blew up) | | |' % name)
             continue
-        lines.append('| %s | %.2g ± %.1g | %.3g | %.2g ± %.2g | %.2g ± %.2g | %s |' % (
-            name, r.cpuSecondsPerStrain, r.cpuSpread, r.errorPercent, r.stressRatioErrorPercent, r.stressRatioErrorStderr,
+        lines.append('| %s | %.2g ± %.1g | %s | %.3g | %.2g ± %.2g | %.2g ± %.2g | %s |' % (
+            name, r.cpuSecondsPerStrain, r.cpuSpread, '–' if np.isnan(ident) else '%.0f' % ident, r.errorPercent, r.stressRatioErrorPercent, r.stressRatioErrorStderr,
             r.dilatancyErrorPercent, r.dilatancyErrorStderr, 'yes' if r.pareto else ''))
     return '\n'.join(lines) + '\n'
 

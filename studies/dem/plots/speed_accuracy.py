@@ -11,14 +11,24 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
 
+IDENTIFICATION = {'default': 'iterPeriod 100 (default)', 'iterPeriod': 'iterPeriod 10 / 1000', 'moveTrigger': 'moved (absolute)',
+                  'neighbourMove': 'moved against contour neighbour'}
+
+
 def chart(out, res):
     fig, ax = plt.subplots(figsize=(8, 5.5))
     marker = {'default': 'o', 'iterPeriod': 's', 'stiffness': '^', 'N': 'D', 'setup': 'P', 'moveTrigger': 'v', 'neighbourMove': '<'}
+    shown = set()
     for _, r in res[res.outcome == 'completed'].iterrows():
         colour = 'C3' if r.setting.startswith('weakVelocity') else 'C0' if r.setting.startswith('weak') else 'C1' if r.setting.startswith('cell') else 'C2'
+        grouped = r.knob in IDENTIFICATION and colour == 'C0'  # the identification settings: one label, markers in the legend
+        label = None
+        if grouped and r.knob not in shown:
+            label, _ = 'weak box N = 400, identified: ' + IDENTIFICATION[r.knob], shown.add(r.knob)
         ax.errorbar(r.cpuSecondsPerStrain, r.errorPercent, xerr=r.cpuSpread, fmt=marker[r.knob], color=colour, ms=7,
-                    mfc=colour if r.pareto else 'white')
-        ax.annotate(r.setting, (r.cpuSecondsPerStrain, r.errorPercent), textcoords='offset points', xytext=(5, 4), fontsize=7)
+                    mfc=colour if r.pareto else 'white', label=label)
+        if not grouped:
+            ax.annotate(r.setting, (r.cpuSecondsPerStrain, r.errorPercent), textcoords='offset points', xytext=(5, 4), fontsize=7)
     front = res[res.pareto].sort_values('cpuSecondsPerStrain')
     ax.step(front.cpuSecondsPerStrain, front.errorPercent, where='post', color='k', lw=1, alpha=0.6, label='Pareto front (filled)')
     ax.set_xscale('log')
