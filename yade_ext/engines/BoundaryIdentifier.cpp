@@ -42,20 +42,22 @@ void BoundaryIdentifier::checkSettings() const
 		throw std::invalid_argument("BoundaryIdentifier.moveTrigger: must be finite and >= 0 [-] (0: off), got " + ext::g(moveTrigger));
 	if (moveReference != "absolute" && moveReference != "neighbours")
 		throw std::invalid_argument("BoundaryIdentifier.moveReference: must be 'absolute' or 'neighbours', got '" + moveReference + "'");
+	if (moveCheckPeriod < 1)
+		throw std::invalid_argument("BoundaryIdentifier.moveCheckPeriod: must be >= 1 [steps], got " + std::to_string(moveCheckPeriod));
 	if (maxPairsPerSphere < 1)
 		throw std::invalid_argument("BoundaryIdentifier.maxPairsPerSphere: must be >= 1, got " + std::to_string(maxPairsPerSphere));
 }
 
 BoundaryIdentifier::Settings BoundaryIdentifier::settings() const
 {
-	return Settings { method, fallback, segmentMode, topMask, bottomMask, neighbourTolerance, relativeTolerance, maxPairsPerSphere, moveTrigger, moveReference };
+	return Settings { method, fallback, segmentMode, topMask, bottomMask, neighbourTolerance, relativeTolerance, maxPairsPerSphere, moveTrigger, moveReference, moveCheckPeriod };
 }
 
 void BoundaryIdentifier::restore(const Settings& s)
 {
 	method = s.method, fallback = s.fallback, segmentMode = s.segmentMode, topMask = s.topMask, bottomMask = s.bottomMask;
 	neighbourTolerance = s.neighbourTolerance, relativeTolerance = s.relativeTolerance, maxPairsPerSphere = s.maxPairsPerSphere;
-	moveTrigger = s.moveTrigger, moveReference = s.moveReference;
+	moveTrigger = s.moveTrigger, moveReference = s.moveReference, moveCheckPeriod = s.moveCheckPeriod;
 }
 
 std::string BoundaryIdentifier::abiMembersPy() { return ext::abiCheckedMembers(); }
@@ -100,7 +102,7 @@ bool BoundaryIdentifier::isActivated()
 void BoundaryIdentifier::action()
 {
 	if (moveTrigger > 0) {
-		if (boundaryMoved()) {
+		if (scene->iter % moveCheckPeriod == 0 && boundaryMoved()) {
 			// identified now; the period restarts here, as if PeriodicEngine had fired
 			iterLast = scene->iter;
 			virtLast = scene->time;
