@@ -398,6 +398,26 @@ def test_docs_scale_table_is_the_committed_benchmark():
     assert block == rows and len(rows) == 10  # two tables: a header and four sizes each
 
 
+def test_docs_shear_cost_numbers_are_the_committed_benchmark():
+    import re
+    doc = open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read()
+    text = ' '.join(doc.split('**Shear set-ups against the periodic cell**')[1].split("**Where an identification")[0].split())
+    rows = {}
+    for line in open(os.path.join(ROOT, 'studies', 'benchmarks', 'shear-cost-moved-2026-12-20.txt')):
+        m = re.match(r'\s*(\d+) (\S+(?: \([a-z ]+\))?)\s+[\d.]+\s+[\d.]+\s+([\d.]+)x\s+(\S+)\s+(\S+)', line)
+        if m:
+            rows[(int(m.group(1)), m.group(2))] = m.group(3, 4, 5)
+    box, moved, vel = 'weakPeriodic (contact)', 'weakPeriodic (contact moved)', 'weakPeriodic (velocity)'
+    assert len(rows) == 10
+    assert '%s %% of the step at N = 400 and %s %% at N = 2000' % (rows[(400, box)][2][:-1], rows[(2000, box)][2][:-1]) in text
+    assert '(%s %% and %s %% identified on deformation' % (rows[(400, moved)][2][:-1], rows[(2000, moved)][2][:-1]) in text
+    assert 'it takes %s %% and %s %%' % (rows[(400, vel)][2][:-1], rows[(2000, vel)][2][:-1]) in text
+    assert '%s× per unit strain at N = 400 and %s× at N = 2000 (%s× and %s×' % (
+        rows[(400, box)][0], rows[(2000, box)][0], rows[(400, moved)][0], rows[(2000, moved)][0]) in text
+    assert 'takes %s %% of the step at N = 400 and %s %% at 2000; identified on deformation, %s %% and %s %%' % (
+        rows[(400, box)][1][:-1], rows[(2000, box)][1][:-1], rows[(400, moved)][1][:-1], rows[(2000, moved)][1][:-1]) in text
+
+
 def test_a_refused_value_is_put_back_and_a_partial_constructor_fails_at_the_first_step():
     bp = BoundaryPressure(pressure=1e5)  # the thickness is missing: not refused until the engine runs
     with pytest.raises(ValueError, match='thickness'):
