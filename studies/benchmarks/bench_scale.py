@@ -72,13 +72,15 @@ def timed(k, setup, steps):
     O.timingEnabled = True
     for e in O.engines:
         e.execTime, e.execCount = 0, 0
+    bi = shear_box.engine('boundary') if setup == 'weakPeriodic' else None
+    n0 = bi.nIdentify if bi else 0
     c0, t0 = time.process_time(), time.time()
     O.run(steps, True)
     cpu, wall = time.process_time() - c0, time.time() - t0
     O.timingEnabled = False
     total = sum(e.execTime for e in O.engines)
     shares = {e.label: 100.0 * e.execTime / total for e in O.engines if e.label in OURS}
-    return dict(wall=wall / steps, cpu=cpu / steps, shares=shares, ring=len(shear_box.engine('weak').leftLayer)
+    return dict(wall=wall / steps, cpu=cpu / steps, shares=shares, identified=(bi.nIdentify - n0) if bi else 0, steps=steps, ring=len(shear_box.engine('weak').leftLayer)
                 if setup == 'weakPeriodic' else 0)
 
 
@@ -94,17 +96,17 @@ def main(ks):
           'YADE %s; %d thread(s) (YADE -j); machine %d cores, %s%s'
           % (commit, time.strftime('%Y-%m-%d %H:%M'), yade.config.version, threads, len(cpu), cpu[0] if cpu else '?',
              '; weak box identified when its contour has deformed (shear_box.MOVED)' if MOVED else ''))
-    print('%7s %14s %14s %12s %12s %12s %12s %12s' % ('N', 'weak us/step', 'cell us/step', 'weak/cell', 'identifier',
-                                                     'weak engine', 'pressure', 'layer disks'))
+    print('%7s %14s %14s %12s %12s %12s %12s %12s %16s' % ('N', 'weak us/step', 'cell us/step', 'weak/cell', 'identifier',
+                                                          'weak engine', 'pressure', 'layer disks', 'identified/steps'))
     for k in ks:
         n = BASE * k * k
         steps = max(3000 if MOVED else 300, int(4e6 / n))
         w = timed(k, 'weakPeriodic', steps)
         c = timed(k, 'periodicCell', steps)
         s = w['shares']
-        print('%7d %14.0f %14.0f %11.2fx %11.2f%% %11.2f%% %11.2f%% %12d' % (
+        print('%7d %14.0f %14.0f %11.2fx %11.2f%% %11.2f%% %11.2f%% %12d %16s' % (
             n, 1e6 * w['wall'], 1e6 * c['wall'], w['wall'] / c['wall'], s.get('boundary', float('nan')),
-            s.get('weak', float('nan')), s.get('pressure', float('nan')), w['ring']), flush=True)
+            s.get('weak', float('nan')), s.get('pressure', float('nan')), w['ring'], '%d/%d' % (w['identified'], w['steps'])), flush=True)
     print('# shares: YADE engine timing (execTime) over the whole step; us/step: wall time per step in the timed pass')
 
 
