@@ -469,3 +469,18 @@ def test_docs_identification_costs_are_the_committed_benchmark():
     for n_ in (400, 2000):  # what new positions add, and what the steps add on top
         assert '%.0f µs' % (us[(n_, 'perturbed')] - us[(n_, 'repeated')]) in text
         assert '%.0f µs' % (us[(n_, 'after steps')] - us[(n_, 'perturbed')]) in text
+
+
+def test_docs_trigger_at_scale_numbers_are_the_committed_benchmark():
+    doc = ' '.join(open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read().split())
+    text = doc.split('**Identified on deformation, at scale**')[1].split('**The weak box against the cell**')[0]
+    tables = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-moved-2026-12-20.txt')).read().split('\n\n')
+    one, two = ([l.split() for l in t.splitlines() if l.strip() and not l.startswith('#') and not l.strip().startswith('N ')]
+                for t in tables)
+    assert [r[0] for r in one] == [r[0] for r in two] == ['2000', '8000', '18000']
+    ident = [int(r[8].split('/')[0]) for r in two]
+    assert 'identified %d times in 3000 steps at N = 2000, %d at 8000 and %d at 18 000' % tuple(ident) in text
+    assert 'every %d steps on average' % round(3000 / ident[2]) in text
+    assert 'takes %s %%, %s %% and %s %% of the step with two threads (%s %%, %s %% and %s %% with one)' % tuple(
+        [r[4][:-1] for r in two] + [r[4][:-1] for r in one]) in text
+    assert '%s %% at 18 000 with two threads' % two[2][5][:-1] in text
