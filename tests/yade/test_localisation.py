@@ -47,3 +47,21 @@ def test_the_committed_localisation_is_what_the_committed_runs_give(tmp_path, dr
     shown = np.sort(np.concatenate([ln.get_ydata() for ln in ax.get_lines() if ln.get_linestyle() == 'None']))
     first = ref[ref.window == ref.window.iloc[0]].width.dropna()
     assert np.allclose(shown, np.sort(first.values))
+
+
+def test_the_docs_localisation_numbers_are_the_committed_ones():
+    doc = ' '.join(open(os.path.join(ROOT, 'docs', 'shear-box.md')).read().split())
+    text = doc.split('**Where the shear concentrates**')[1].split('**Cost.**')[0]
+    res = os.path.join(ROOT, 'studies', 'results', 'localisation')
+    summary = pd.read_csv(os.path.join(res, 'localisation-summary.csv'), comment='#').set_index(['nParticles', 'inertial', 'setup', 'window'])
+    per = pd.read_csv(os.path.join(res, 'localisation.csv'), comment='#')
+    weak = summary.loc[(1600, 0.001, 'weakContact', '1-1.5')]
+    assert weak.runs == 3 and 'band of width %.2f ± %.2f H (3 seeds: %s H)' % (weak.width, weak.widthSd, '%.2f, %.2f and %.2f' % tuple(
+        sorted(per[(per.nParticles == 1600) & (per.inertial == 0.001) & (per.setup == 'weakContact') & (per.window == '1-1.5')].width))) in text
+    seeds = per[(per.nParticles == 1600) & (per.inertial == 0.001) & (per.setup == 'weakContact') & (per.window == '1-1.5')].sort_values('seed')
+    assert 'centred at %.2f and %.2f H in two seeds' % tuple(seeds.centroid[:2]) in text and 'at %.2f H in the third' % seeds.centroid.iloc[2] in text
+    cell = summary.loc[(1600, 0.001, 'periodicCell', '1-1.5')]
+    assert 'width %.2f ± %.2f H, 3 seeds' % (cell.width, cell.widthSd) in text
+    steady = summary.loc[(1600, 0.001, 'weakContact', '2-10')]
+    assert 'widens to %.2f ± %.2f H (cell %.3f ± %.3f H)' % (steady.width, steady.widthSd, summary.loc[(1600, 0.001, 'periodicCell', '2-10')].width,
+                                                          summary.loc[(1600, 0.001, 'periodicCell', '2-10')].widthSd) in text
