@@ -359,6 +359,17 @@ def test_the_docs_speed_accuracy_table_is_generated_from_the_committed_results()
     assert block == speed_accuracy.markdown(csv)
 
 
+def test_the_docs_identification_counts_are_the_committed_speed_accuracy_ones():
+    text = ' '.join(open(os.path.join(ROOT, 'docs', 'studies.md')).read().split())
+    text = text.split('**The re-identification period changes nothing in the result**')[1].split('- **')[0]
+    r = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')).set_index('setting')
+    n = lambda s: '%.0f' % r.loc[s, 'identificationsPerStrain']
+    assert '%s every 100 steps' % n('weak-default') in text
+    assert '%s and %s with the absolute trigger' % (n('weak-moveTrigger0.1'), n('weak-moveTrigger0.3')) in text
+    assert '%s and %s against the contour neighbour' % (n('weak-neighbourMove0.3'), n('weak-neighbourMove1')) in text
+    assert len(set('%.4f' % e for e in r.loc[[s for s in r.index if s.startswith('weak-') and r.loc[s, 'knob'] != 'N'], 'errorPercent'])) == 1
+
+
 # ---------------------------------------------------------------- scripts/reproduce
 
 
