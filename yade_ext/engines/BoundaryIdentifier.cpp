@@ -136,7 +136,7 @@ bool BoundaryIdentifier::boundaryMoved() const
 		}
 		return false;
 	}
-	// each entry's move against the next one's along the contour: a rigid motion moves both alike
+	// each entry's move against the next one's along the contour: a translation moves both alike
 	double dx0, dy0;
 	moved(0, dx0, dy0);
 	double px = dx0, py = dy0;
