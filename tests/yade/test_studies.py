@@ -275,11 +275,23 @@ def test_speed_accuracy_quick(tmp_path, drawn):
     fig = drawn['speed-accuracy.png']
     assert_saved_as_drawn(os.path.join(str(tmp_path), 'speed-accuracy.png'), fig)
     ax = fig.axes[0]
-    # one labelled point per completed setting, where the CSV puts it, and the Pareto front through its points
+    # one point per completed setting, where the CSV puts it: labelled beside it, except the weak box's
+    # identification settings (the same trajectories), which share one legend entry per knob; and the Pareto
+    # front through its points
+    from dem.plots import speed_accuracy as plots
+    grouped = set(done[done.knob.isin(list(plots.IDENTIFICATION)) & done.setting.str.startswith('weak-')].setting)
+    assert 'weak-default' in grouped
     points = {a.get_text(): a.xy for a in ax.texts}
-    assert set(points) == set(done.setting)
+    assert set(points) == set(done.setting) - grouped
     for setting, (x, y) in points.items():
         assert (x, y) == pytest.approx((s.loc[setting, 'cpuSecondsPerStrain'], s.loc[setting, 'errorPercent'])), setting
+    drawn_xy = [(c.lines[0].get_xdata()[0], c.lines[0].get_ydata()[0]) for c in ax.containers]
+    assert len(drawn_xy) == len(done)
+    for setting in grouped:
+        want_xy = (s.loc[setting, 'cpuSecondsPerStrain'], s.loc[setting, 'errorPercent'])
+        assert any(xy == pytest.approx(want_xy) for xy in drawn_xy), setting
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(t.startswith('weak box N = 400, identified: iterPeriod 100') for t in legend)
     front = next(l for l in ax.get_lines() if l.get_label().startswith('Pareto front'))
     want = t[t.pareto].sort_values('cpuSecondsPerStrain')
     assert np.allclose(front.get_xdata(), want.cpuSecondsPerStrain) and np.allclose(front.get_ydata(), want.errorPercent)
