@@ -24,7 +24,8 @@ def chart(out, res):
         grouped = r.knob in IDENTIFICATION and colour == 'C0'  # the identification settings: one label, markers in the legend
         label = None
         if grouped and r.knob not in shown:
-            label, _ = 'weak box N = 400, identified: ' + IDENTIFICATION[r.knob], shown.add(r.knob)
+            label = 'weak box N = 400, identified: ' + IDENTIFICATION[r.knob]
+            shown.add(r.knob)
         ax.errorbar(r.cpuSecondsPerStrain, r.errorPercent, xerr=r.cpuSpread, fmt=marker[r.knob], color=colour, ms=7,
                     mfc=colour if r.pareto else 'white', label=label)
         if not grouped:
