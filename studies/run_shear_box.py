@@ -21,7 +21,8 @@ Parameters (defaults in readParamsFromTable below):
                     fraction of its radius since the last identification (0, the default: off; iterPeriod then stays
                     the longest interval); moveReference: BoundaryIdentifier.moveReference, absolute (the default) or
                     neighbours (each boundary disk's move relative to the next one along the contour, so that the driven
-                    layers' imposed translation triggers nothing)
+                    layers' imposed translation triggers nothing); moveFraction: BoundaryIdentifier.moveFraction, the
+                    share of the contour's disks that must have moved that far (0, the default: any one)
   method, fallback  BoundaryIdentifier's (fallback '' or none: no secondary method)
   coupling          WeakPeriodicEngine.coupling: contact (the default: contacts with the opposite layer's images,
                     period = the compaction cell's width), velocity (the paper's eq. 7) or contact+velocity
@@ -114,7 +115,7 @@ def read_parameters(argv):
     readParamsFromTable(setup='weakPeriodic', nParticles=400, seed=1, polydispersity=0.3, young=1e8, density=2600.0, strain=1.0, inertial=1e-2, pressure=1e5,
                         normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
                         iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
-                        recutOverhang=0.25, moveTrigger=0.0, moveReference='absolute',
+                        recutOverhang=0.25, moveTrigger=0.0, moveReference='absolute', moveFraction=0.0,
                         noTableOk=True)
     import yade.params.table as P  # noqa: E402
     cli.apply_overrides(P, argv[2:])
@@ -135,6 +136,8 @@ def read_parameters(argv):
         raise ValueError('moveTrigger must be in [0, 10] radii (0: off), got %r' % P.moveTrigger)
     if P.moveReference not in ('absolute', 'neighbours'):
         raise ValueError("moveReference must be 'absolute' or 'neighbours', got %r" % P.moveReference)
+    if not 0 <= P.moveFraction < 1:
+        raise ValueError('moveFraction must be in [0, 1) (0: any one boundary disk), got %r' % P.moveFraction)
     if P.servoPeriod < 0 or P.iterPeriod < 1:
         raise ValueError('servoPeriod must be >= 0 (0: automatic) and iterPeriod >= 1, got %r, %r' % (P.servoPeriod, P.iterPeriod))
     if P.method not in ('mostRight', 'smallestDeviation') or P.fallback not in ('', 'none', 'mostRight', 'smallestDeviation') \
@@ -182,7 +185,7 @@ def prepare(P, t_start):
                         fallback='' if P.fallback in ('', 'none') else P.fallback, stiffness=P.stiffness,
                         position_stiffness=P.positionStiffness, damping=P.damping, vertical=bool(P.vertical),
                         coupling=P.coupling, recut_overhang=P.recutOverhang or None, move_trigger=P.moveTrigger,
-                        move_reference=P.moveReference)
+                        move_reference=P.moveReference, move_fraction=P.moveFraction)
     # consolidation: the same normal stress with no shear first, at the rate scale of I = 1e-2 at the least
     t_cons = time.time()
     cons = shear_box.consolidate(d, P.pressure, max(gamma_dot, 1e-2 / (dmean * math.sqrt(density / P.pressure))))

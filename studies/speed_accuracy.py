@@ -7,7 +7,7 @@ Settings (each a `variant` of studies/run_shear_box.py, seeds 1-4; quick: seeds 
   boundary and the seam layers are rebuilt), moveTrigger 0.1 / 0.3 radii with iterPeriod 1000 (identified when
   a boundary disk has moved that far, full size only), the same trigger at 0.3 / 1 radii measured against the
   next disk along the contour (moveReference neighbours: the driven layers' own translation triggers nothing,
-  full size only), N 200 / 400 / 800; the weak box with the paper's velocity
+  full size only), and at 0.3 radii for 10 % of the contour's disks (moveFraction 0.1), N 200 / 400 / 800; the weak box with the paper's velocity
   coupling (vx and vy, stiffness 0.01 / 0.05 / 0.2); periodic cell with N 200 / 400 / 800; rigid walls with N 400.
 All at inertial number 1e-2, strain 0.6, compared over strain 0.2-0.6 (the weak box's valid window, see
 docs/shear-box.md). Reference: the periodic cell at the largest N. Error of a setting: the RMS over stress ratio and
@@ -29,7 +29,8 @@ from dem import comparison, sweep
 from dem.plots import speed_accuracy as plots
 from dem.tables import speed_accuracy_table as markdown  # noqa: F401  (the table of docs/studies.md)
 
-DEFAULT = dict(setup='weakPeriodic', coupling='contact', vertical=1, iterPeriod=100, moveTrigger=0, moveReference='absolute', stiffness=0.05, nParticles=400)
+DEFAULT = dict(setup='weakPeriodic', coupling='contact', vertical=1, iterPeriod=100, moveTrigger=0, moveReference='absolute', moveFraction=0,
+               stiffness=0.05, nParticles=400)
 
 
 def settings(quick):
@@ -40,6 +41,9 @@ def settings(quick):
         s.append(('weak-moveTrigger%g' % mt, 'moveTrigger', mt, dict(iterPeriod=1000, moveTrigger=mt)))
     for mt in ([0.3, 1.0] if not quick else []):  # the same, each disk's move taken against its contour neighbour's
         s.append(('weak-neighbourMove%g' % mt, 'neighbourMove', mt, dict(iterPeriod=1000, moveTrigger=mt, moveReference='neighbours')))
+    for f in ([0.1] if not quick else []):  # the same at 0.3 radii, once that share of the contour has moved so far
+        s.append(('weak-neighbourFraction%g' % f, 'neighbourFraction', f,
+                  dict(iterPeriod=1000, moveTrigger=0.3, moveReference='neighbours', moveFraction=f)))
     for k in ([0.01, 0.05, 0.2] if not quick else [0.05]):
         s.append(('weakVelocity-stiffness%g' % k, 'stiffness', k, dict(coupling='velocity', stiffness=k)))
     ns = [200, 800] if not quick else [200]
@@ -52,15 +56,15 @@ def settings(quick):
 
 
 def write_table(path, sets, seeds):
-    cols = ['description', 'variant', 'setup', 'coupling', 'vertical', 'iterPeriod', 'moveTrigger', 'moveReference', 'stiffness', 'nParticles', 'seed', 'strain',
+    cols = ['description', 'variant', 'setup', 'coupling', 'vertical', 'iterPeriod', 'moveTrigger', 'moveReference', 'moveFraction', 'stiffness', 'nParticles', 'seed', 'strain',
             'inertial', 'records']
     with open(path, 'w') as f:
         f.write(' '.join(cols) + '\n')
         for name, _, _, over in sets:
             p = dict(DEFAULT, **over)
             for seed in seeds:
-                f.write("%s-s%d '%s' '%s' '%s' %d %d %g '%s' %g %d %d 0.6 1e-2 60\n" % (
-                    name, seed, name, p['setup'], p['coupling'], p['vertical'], p['iterPeriod'], p['moveTrigger'], p['moveReference'],
+                f.write("%s-s%d '%s' '%s' '%s' %d %d %g '%s' %g %g %d %d 0.6 1e-2 60\n" % (
+                    name, seed, name, p['setup'], p['coupling'], p['vertical'], p['iterPeriod'], p['moveTrigger'], p['moveReference'], p['moveFraction'],
                     p['stiffness'], p['nParticles'], seed))
     return path
 

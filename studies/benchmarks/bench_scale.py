@@ -9,7 +9,7 @@ changes nothing. It is sheared at I = 1e-2 for a warm-up, then timed with YADE's
 engine's share of the step. The periodic cell on the same packing is timed the same way. Both run the same steps
 per unit strain (same dt and shear rate), so CPU time per step compares cost per strain. Threads: YADE's -j
 (OpenMP); the table says how many ran. --moved: the weak box is identified when its contour has deformed
-(shear_box.MOVED: a boundary disk moved against its contour neighbour, every 1000 steps at the longest) instead of
+(shear_box.MOVED: 10 % of the boundary disks moved against their contour neighbour, every 1000 steps at the longest) instead of
 every 100 steps, and each pass is at least 3000 steps long, so that it spans several identifications.
 Prints a table, asserts nothing.
 """

@@ -22,7 +22,7 @@ from dem import shear_box
 from dem import packing
 
 # the weak box with contacts twice: identified every 100 steps (the default), and identified when its contour has
-# deformed (shear_box.MOVED: a boundary disk moved against its contour neighbour, every 1000 steps at the longest)
+# deformed (shear_box.MOVED: 10 % of the boundary disks moved against their contour neighbour, every 1000 steps at the longest)
 SETUPS = [('periodicCell', 'velocity'), ('weakPeriodic', 'contact'), ('weakPeriodic', 'contact moved'), ('weakPeriodic', 'velocity'),
           ('walls', 'velocity')]
 

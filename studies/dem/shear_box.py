@@ -42,9 +42,9 @@ from dem import recut, runners
 DRIVEN_DOFS = 'xyzXYZ'  # driven disks: velocity imposed, no rotation (a rough, rigid boundary layer)
 SETUPS = ('weakPeriodic', 'periodicCell', 'walls')
 COUPLINGS = ('velocity', 'contact', 'contact+velocity')
-# build()'s identification when the contour has deformed: a boundary disk moved 0.3 radii against the next one
-# along the contour (the driven layers' own translation does not count), every 1000 steps at the longest
-MOVED = dict(iter_period=1000, move_trigger=0.3, move_reference='neighbours')
+# build()'s identification when the contour has deformed: 10 % of the boundary disks moved 0.3 radii against the
+# next one along the contour (the driven layers' own translation does not count), every 1000 steps at the longest
+MOVED = dict(iter_period=1000, move_trigger=0.3, move_reference='neighbours', move_fraction=0.1)
 # groupMask bits: 1 free-driven, 4 free-wall and identified, 8 the top layer, 16 the bottom layer
 # (BoundaryIdentifier tells the two driven layers apart by them)
 FREE_MASK, WALL_MASK, IDENTIFY_MASK, TOP_BIT, BOTTOM_BIT = 5, 4, 4, 8, 16
@@ -251,7 +251,7 @@ def _make_layer(ids, width, vx, mask, partner):
 def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, servo_gain=0.5, servo_period=0,
           tolerance=None, iter_period=100, method='mostRight', fallback='smallestDeviation', stiffness=0.05,
           position_stiffness=0.001, damping=0.0, vertical=False, coupling='velocity', recut_overhang=0.25, move_trigger=0.0,
-          move_reference='absolute'):
+          move_reference='absolute', move_fraction=0.0):
     """Engines and driven layers of one set-up on the compacted packing `ids` (compact_periodic's result
     `comp`; the scene must still be periodic). shear_rate [1/s] > 0; layer_depth [m] (default 1.5 mean
     diameters) of the driven layers (boxes only); normal_stress [Pa] or None (vertical motion fixed);
@@ -265,7 +265,8 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     the vertical lines xc +- period/2 by more than this fraction of the period (checked every 1 % of shear
     strain), and its driven layers are re-wrapped around xc like the walls' box; None: never re-cut (the
     pure box, whose seam tilts with the layer); move_trigger [radii] (weakPeriodic): BoundaryIdentifier.moveTrigger,
-    0: off; move_reference: BoundaryIdentifier.moveReference ('absolute' or 'neighbours'). Returns the Drive (the scene's PyRunners call its methods through dem.runners)."""
+    0: off; move_reference: BoundaryIdentifier.moveReference ('absolute' or 'neighbours'); move_fraction [-]:
+    BoundaryIdentifier.moveFraction, the share of the contour's entries past move_trigger that triggers (0: any one). Returns the Drive (the scene's PyRunners call its methods through dem.runners)."""
     if setup not in SETUPS:
         raise ValueError('setup must be one of %s, got %r' % (', '.join(SETUPS), setup))
     if not shear_rate > 0:
@@ -337,6 +338,7 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
         bi = BoundaryIdentifier(method=method, fallback=fallback, neighbourTolerance=tolerance, mask=IDENTIFY_MASK,
                                 iterPeriod=iter_period, initRun=True, segmentMode='drivenLayers', topMask=TOP_BIT,
                                 bottomMask=BOTTOM_BIT, moveTrigger=move_trigger, moveReference=move_reference,
+                                moveFraction=move_fraction,
                                 label='boundary')
         contact = coupling != 'velocity'
         # vertical belongs to the velocity penalty: without one (coupling 'contact') the engine refuses it

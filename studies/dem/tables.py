@@ -116,6 +116,9 @@ def _setting_label(setting):
         value = knob[len('neighbourMove'):]
         return '%s, identified when a boundary disk moved %s %s against its contour neighbour (iterPeriod 1000 at most)' % (
             words, value, 'radius' if value == '1' else 'radii')
+    if knob.startswith('neighbourFraction'):
+        return '%s, identified when %g %% of the boundary disks moved 0.3 radii against their contour neighbour (iterPeriod 1000 at most)' % (
+            words, 100 * float(knob[len('neighbourFraction'):]))
     if knob.startswith('moveTrigger'):
         return '%s, identified when a boundary disk moved %s radii (iterPeriod 1000 at most)' % (words, knob[len('moveTrigger'):])
     for key, text in (('iterPeriod', 'iterPeriod '), ('stiffness', 'stiffness '), ('N', 'N = ')):

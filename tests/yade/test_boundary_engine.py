@@ -319,6 +319,29 @@ def test_the_neighbour_move_trigger_ignores_a_translation_and_sees_a_deformation
     assert bi.moveReference == 'neighbours'
 
 
+def test_the_move_fraction_waits_for_that_share_of_the_boundary():
+    """moveFraction 0.1 of the 16 entries of a 5 x 5 lattice's contour: one drifting disk is 1 entry, not more than
+    1.6, and triggers nothing; a second one drifting as well does; a value outside [0, 1) is refused and the old kept."""
+    ids = lattice(5, 5)
+    bi = BoundaryIdentifier(neighbourTolerance=1.2, iterPeriod=10000, initRun=True, moveTrigger=0.1, moveFraction=0.1)
+    O.engines = [ForceResetter(), bi, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    O.dt = 1e-3
+    O.run(10, True)
+    assert len(bi.boundary) == 16
+    first, second = ids[0], ids[4]  # two corners
+    assert first in bi.boundary and second in bi.boundary
+    O.bodies[first].state.vel = (-1.0, 0, 0)
+    O.run(1000, True)
+    assert bi.nMoveTriggered == 0
+    O.bodies[second].state.vel = (1.0, 0, 0)
+    O.run(1000, True)
+    assert 9 <= bi.nMoveTriggered <= 11  # both have moved 0.1 radius once per 100 steps
+    for bad in (1.0, -0.1, float('nan')):
+        with pytest.raises(ValueError, match=r'moveFraction: must be in \[0, 1\)'):
+            bi.moveFraction = bad
+        assert bi.moveFraction == 0.1
+
+
 def test_the_move_trigger_resumes_from_a_saved_scene():
     """The trigger's reference positions are saved with the scene: a loaded scene at rest identifies no more."""
     lattice(5, 5)

@@ -44,20 +44,22 @@ void BoundaryIdentifier::checkSettings() const
 		throw std::invalid_argument("BoundaryIdentifier.moveReference: must be 'absolute' or 'neighbours', got '" + moveReference + "'");
 	if (moveCheckPeriod < 1)
 		throw std::invalid_argument("BoundaryIdentifier.moveCheckPeriod: must be >= 1 [steps], got " + std::to_string(moveCheckPeriod));
+	if (!(moveFraction >= 0 && moveFraction < 1))
+		throw std::invalid_argument("BoundaryIdentifier.moveFraction: must be in [0, 1) [-] (0: any one entry), got " + ext::g(moveFraction));
 	if (maxPairsPerSphere < 1)
 		throw std::invalid_argument("BoundaryIdentifier.maxPairsPerSphere: must be >= 1, got " + std::to_string(maxPairsPerSphere));
 }
 
 BoundaryIdentifier::Settings BoundaryIdentifier::settings() const
 {
-	return Settings { method, fallback, segmentMode, topMask, bottomMask, neighbourTolerance, relativeTolerance, maxPairsPerSphere, moveTrigger, moveReference, moveCheckPeriod };
+	return Settings { method, fallback, segmentMode, topMask, bottomMask, neighbourTolerance, relativeTolerance, maxPairsPerSphere, moveTrigger, moveReference, moveCheckPeriod, moveFraction };
 }
 
 void BoundaryIdentifier::restore(const Settings& s)
 {
 	method = s.method, fallback = s.fallback, segmentMode = s.segmentMode, topMask = s.topMask, bottomMask = s.bottomMask;
 	neighbourTolerance = s.neighbourTolerance, relativeTolerance = s.relativeTolerance, maxPairsPerSphere = s.maxPairsPerSphere;
-	moveTrigger = s.moveTrigger, moveReference = s.moveReference, moveCheckPeriod = s.moveCheckPeriod;
+	moveTrigger = s.moveTrigger, moveReference = s.moveReference, moveCheckPeriod = s.moveCheckPeriod, moveFraction = s.moveFraction;
 }
 
 std::string BoundaryIdentifier::abiMembersPy() { return ext::abiCheckedMembers(); }
@@ -128,11 +130,14 @@ bool BoundaryIdentifier::boundaryMoved() const
 		dx                = double(p[0] - triggerPoints[k][0]);
 		dy                = double(p[1] - triggerPoints[k][1]);
 	};
-	double dx, dy;
+	// triggered once more than `allowed` entries have moved past their threshold (0: any one)
+	const size_t allowed = size_t(double(moveFraction) * double(n));
+	size_t       past    = 0;
+	double       dx, dy;
 	if (!modes.relativeMove || n < 2) {
 		for (size_t k = 0; k < n; ++k) {
 			moved(k, dx, dy);
-			if (dx * dx + dy * dy > double(triggerPoints[k][2])) return true;
+			if (dx * dx + dy * dy > double(triggerPoints[k][2]) && ++past > allowed) return true;
 		}
 		return false;
 	}
@@ -145,7 +150,7 @@ bool BoundaryIdentifier::boundaryMoved() const
 		else
 			dx = dx0, dy = dy0;
 		const double rx = dx - px, ry = dy - py;
-		if (rx * rx + ry * ry > double(triggerPoints[k - 1][2])) return true;
+		if (rx * rx + ry * ry > double(triggerPoints[k - 1][2]) && ++past > allowed) return true;
 		px = dx, py = dy;
 	}
 	return false;

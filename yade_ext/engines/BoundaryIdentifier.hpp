@@ -40,6 +40,7 @@ public:
 		Real        moveTrigger;
 		std::string moveReference;
 		long        moveCheckPeriod;
+		Real        moveFraction;
 	};
 	bool                      boundaryMoved() const;
 	Settings            settings() const;
@@ -78,6 +79,7 @@ public:
 		((Real, moveTrigger, 0, Attr::triggerPostLoad, "Re-identify as soon as a sphere of the boundary has moved more than moveTrigger times its radius since the last identification [-]; 0: off. The period (:yref:`iterPeriod`, virtPeriod, realPeriod) stays the longest interval between identifications, so a scene pays for identifications when its boundary moves, and a slow one can take a long period. The check reads the boundary's positions every :yref:`moveCheckPeriod` steps (O(boundary)) in the engine's action, so that :yref:`execTime<Engine.execTime>` includes it; :yref:`execCount<Engine.execCount>` then counts steps, :yref:`nIdentify` identifications. Identifications it caused are counted in :yref:`nMoveTriggered`."))
 		((std::string, moveReference, "absolute", Attr::triggerPostLoad, "What :yref:`moveTrigger` measures a move against: ``'absolute'`` (each boundary sphere's displacement since the last identification) or ``'neighbours'`` (each boundary sphere's displacement relative to the next sphere along the contour, compared with moveTrigger times the first one's radius). With ``'neighbours'`` a translation of the assembly or of a stretch of its contour, such as a driven layer carried at its imposed velocity, triggers nothing, since it leaves the contour's shape, and so the identification's result, as it was; the contour's deformation triggers."))
 		((long, moveCheckPeriod, 10, Attr::triggerPostLoad, "Steps between two checks of :yref:`moveTrigger` (at the iterations that are multiples of it) [steps], >= 1. A check reads every boundary sphere's position; a move is seen at most moveCheckPeriod steps late, in which a sphere moves moveCheckPeriod times its displacement per step (in a DEM step, typically 1e-3 of a radius or less)."))
+		((Real, moveFraction, 0, Attr::triggerPostLoad, "Share of the boundary's entries that must have moved past :yref:`moveTrigger` before it triggers [-], in [0, 1): it triggers when more than moveFraction times the number of entries have; 0 (default): any one entry. The worst entry of a longer contour moves that far sooner (along a contour of n entries some pair's relative move reaches a given value after a time that shrinks with n), so with 0 a large assembly identifies more often than a small one at the same shear rate; a share (for example 0.05) makes the trigger a property of the contour's deformation, the same at every N."))
 		((long, nMoveTriggered, 0, Attr::readonly, "Identifications started by :yref:`moveTrigger` [-]."))
 		((std::string, method, "mostRight", Attr::triggerPostLoad, "Primary rule: ``'mostRight'`` or ``'smallestDeviation'``."))
 		((std::string, fallback, "", Attr::triggerPostLoad, "Secondary rule tried when the primary fails: ``''`` (none) or the other method."))

@@ -246,13 +246,14 @@ void WeakPeriodicEngine::readLayer(const std::vector<int>& ids, const char* name
 {
 	// The states are read through the cached pointers; the loads of all disks are started first (a layer's disks
 	// lie anywhere in memory: read one after the other, each waits for its own cache misses).
-	for (const LayerRef& r : refs) {
-		__builtin_prefetch(r.body.get());
-		__builtin_prefetch(&r.state->pos);
-		__builtin_prefetch(&r.state->angVel);
-	}
 	const BodyContainer& bc = *scene->bodies;
 	const size_t         nb = bc.size();
+	for (size_t k = 0; k < refs.size(); ++k) {
+		if (k < ids.size() && size_t(ids[k]) < nb) __builtin_prefetch(&bc[ids[k]]); // the container's entry checked below
+		__builtin_prefetch(refs[k].body.get());
+		__builtin_prefetch(&refs[k].state->pos);
+		__builtin_prefetch(&refs[k].state->angVel);
+	}
 	for (size_t k = 0; k < ids.size(); ++k) {
 		const int   id = ids[k];
 		const Body* b  = size_t(id) < nb ? bc[id].get() : nullptr;

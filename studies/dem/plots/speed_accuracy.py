@@ -12,12 +12,13 @@ import pandas as pd  # noqa: E402
 
 
 IDENTIFICATION = {'default': 'iterPeriod 100 (default)', 'iterPeriod': 'iterPeriod 10 / 1000', 'moveTrigger': 'moved (absolute)',
-                  'neighbourMove': 'moved against contour neighbour'}
+                  'neighbourMove': 'moved against contour neighbour', 'neighbourFraction': 'moved against neighbour, 10 % of the contour'}
 
 
 def chart(out, res):
     fig, ax = plt.subplots(figsize=(8, 5.5))
-    marker = {'default': 'o', 'iterPeriod': 's', 'stiffness': '^', 'N': 'D', 'setup': 'P', 'moveTrigger': 'v', 'neighbourMove': '<'}
+    marker = {'default': 'o', 'iterPeriod': 's', 'stiffness': '^', 'N': 'D', 'setup': 'P', 'moveTrigger': 'v', 'neighbourMove': '<',
+              'neighbourFraction': '>'}
     shown = set()
     for _, r in res[res.outcome == 'completed'].iterrows():
         colour = 'C3' if r.setting.startswith('weakVelocity') else 'C0' if r.setting.startswith('weak') else 'C1' if r.setting.startswith('cell') else 'C2'
