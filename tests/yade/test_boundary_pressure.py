@@ -403,7 +403,7 @@ def test_docs_shear_cost_numbers_are_the_committed_benchmark():
     doc = open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read()
     text = ' '.join(doc.split('**Shear set-ups against the periodic cell**')[1].split("**Where an identification")[0].split())
     rows = {}
-    for line in open(os.path.join(ROOT, 'studies', 'benchmarks', 'shear-cost-moved-2026-12-20.txt')):
+    for line in open(os.path.join(ROOT, 'studies', 'benchmarks', 'shear-cost-fraction-2026-12-20.txt')):
         m = re.match(r'\s*(\d+) (\S+(?: \([a-z ]+\))?)\s+[\d.]+\s+[\d.]+\s+([\d.]+)x\s+(\S+)\s+(\S+)', line)
         if m:
             rows[(int(m.group(1)), m.group(2))] = m.group(3, 4, 5)
@@ -484,3 +484,16 @@ def test_docs_trigger_at_scale_numbers_are_the_committed_benchmark():
     assert 'takes %s %%, %s %% and %s %% of the step with two threads (%s %%, %s %% and %s %% with one)' % tuple(
         [r[4][:-1] for r in two] + [r[4][:-1] for r in one]) in text
     assert '%s %% at 18 000 with two threads' % two[2][5][:-1] in text
+    tables = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-fraction-2026-12-20.txt')).read().split('\n\n')
+    one, two = ([l.split() for l in t.splitlines() if l.strip() and not l.startswith('#') and not l.strip().startswith('N ')]
+                for t in tables)
+    assert [r[0] for r in one] == [r[0] for r in two] == ['2000', '8000', '18000']
+    count = lambda rows: tuple(int(r[8].split('/')[0]) for r in rows)
+    assert 'identified %d, %d and %d times in 3000 steps at N = 2000, 8000 and 18 000 with two threads (%d, %d and %d with one)' % (
+        count(two) + count(one)) in text
+    share = lambda rows, col: tuple(r[col][:-1] for r in rows)
+    assert 'The identifier takes %s %%, %s %% and %s %% of the step with two threads (%s %%, %s %% and %s %% with one)' % (
+        share(two, 4) + share(one, 4)) in text
+    assert 'The weak engine takes %s %%, %s %% and %s %% with two threads, %s %%, %s %% and %s %% with one' % (
+        share(two, 5) + share(one, 5)) in text
+    assert 'misses the 1 %% goal by %.2f point' % (float(two[2][5][:-1]) - 1) in text

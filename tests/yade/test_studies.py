@@ -373,12 +373,18 @@ def test_the_docs_speed_accuracy_table_is_generated_from_the_committed_results()
 
 def test_the_docs_identification_counts_are_the_committed_speed_accuracy_ones():
     text = ' '.join(open(os.path.join(ROOT, 'docs', 'studies.md')).read().split())
-    text = text.split('**The re-identification period changes nothing in the result**')[1].split('- **')[0]
+    text = text.split('**The re-identification period changes nothing in the result**')[1].split('- **Walls')[0]
     r = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')).set_index('setting')
     n = lambda s: '%.0f' % r.loc[s, 'identificationsPerStrain']
     assert '%s every 100 steps' % n('weak-default') in text
     assert '%s and %s with the absolute trigger' % (n('weak-moveTrigger0.1'), n('weak-moveTrigger0.3')) in text
     assert '%s and %s against the contour neighbour' % (n('weak-neighbourMove0.3'), n('weak-neighbourMove1')) in text
+    assert 'and %s when 10 %% of the contour has moved 0.3 radii' % n('weak-neighbourFraction0.1') in text
+    c = lambda s: '%.1f ± %.1f' % (r.loc[s, 'cpuSecondsPerStrain'], r.loc[s, 'cpuSpread'])
+    assert '(%s against %s s' % (c('weak-default'), c('cell-N400')) in text
+    identifier = ' '.join(open(os.path.join(ROOT, 'docs', 'identifier.md')).read().split())
+    assert 'identifies %s times per unit strain at N = 400 against %s for a fixed period of 100 steps' % (
+        n('weak-neighbourFraction0.1'), n('weak-default')) in identifier
     assert len(set('%.4f' % e for e in r.loc[[s for s in r.index if s.startswith('weak-') and r.loc[s, 'knob'] != 'N'], 'errorPercent'])) == 1
 
 
