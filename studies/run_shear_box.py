@@ -40,7 +40,13 @@ Parameters (defaults in readParamsFromTable below):
   recutOverhang     weak box with contacts: re-cut (dem.recut) when a side overhangs the straight seam by this
                     fraction of the period, in (0, 0.4]; 0: never (the pure box, whose seam tilts with the layer)
 Every run is first consolidated at `pressure` with no shear (shear_box.consolidate); strain and dilatancy count
-from there. A mistake in the parameters or the packing: one line on stderr, exit code 2. A run that stops (more
+from there. Resuming: a run saves a checkpoint into OUT_DIR (checkpoint-ITER.yade.gz, the scene, and
+checkpoint-ITER.pickle, the driver's state) when its shear starts and every CHECKPOINT_SECONDS (30 min; the
+environment variable SHEAR_BOX_CHECKPOINT_SECONDS sets another) of wall time after; started again into the same OUT_DIR with the same parameters, it resumes from the latest one instead of
+compacting and consolidating again (params.json's resumedAt lists the iterations it resumed at, and its times add
+up the work kept). A resumed run is a continuation of the same experiment but not bit for bit the uninterrupted one:
+YADE rebuilds its collider and interaction order on loading, and the round-off that changes grows in a dense
+packing (studies/benchmarks/resume-divergence-2026-12-15.txt). The checkpoints are removed once the run ends. A mistake in the parameters or the packing: one line on stderr, exit code 2. A run that stops (more
 than 1 % of its disks lost, dem.health) or breaks down: what was recorded is written, exit code 1.
 
 Writes tidy CSV (pandas reads them; comment lines start with '#'):
@@ -78,6 +84,8 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
 import json
 import math
 import os
+import pickle
+import re
 import sys
 import time
 
@@ -215,6 +223,15 @@ class Recorder:
         """The shear starts now (for the progress line)."""
         self.t_shear, self.iter0 = time.time(), O.iter
 
+    def __getstate__(self):  # for a checkpoint: the parameters and the engines are restored by resume()
+        return {k: v for k, v in self.__dict__.items() if k not in ('P', 'bi', 'wp')}
+
+    def attach(self, P):
+        """After unpickling: the run's parameters and the loaded scene's engines."""
+        self.P = P
+        self.bi = shear_box.engine('boundary') if self.weak else None
+        self.wp = shear_box.engine('weak') if self.weak else None
+
     def _weak_columns(self, row, yb, height, gamma):
         P, bi, wp, velocity = self.P, self.bi, self.wp, self.d.velocity
         log = bi.failureLog
@@ -306,33 +323,136 @@ class Recorder:
                   % (P.setup, gamma, P.strain, row['stressRatio'], sigma, el, el * (1 - frac) / max(frac, 1e-9)), flush=True)
 
 
-def shear(P, prep):
-    """Shears the consolidated set-up to P.strain, recording P.records frames. Returns dict(recorder, steps,
-    recordEvery, wallSeconds, cpuSeconds, failure ('' or the one-line cause of a breakdown), strainReached)."""
+# wall time between two checkpoints of a shear [s]; the environment variable SHEAR_BOX_CHECKPOINT_SECONDS sets another
+CHECKPOINT_SECONDS = float(os.environ.get('SHEAR_BOX_CHECKPOINT_SECONDS', 1800.0))
+
+
+def simple_params(P):
+    """The run's parameters as a plain dict (the ones params.json lists)."""
+    return {k: getattr(P, k) for k in sorted(vars(P)) if not k.startswith('_') and isinstance(getattr(P, k), (int, float, str))}
+
+
+def checkpoints(out):
+    """[(iteration, scene file, state file)] of the complete checkpoints in `out`, the latest last (a state file
+    is written after its scene, so its presence marks a complete checkpoint)."""
+    found = []
+    for name in os.listdir(out):
+        m = re.fullmatch(r'checkpoint-(\d+)\.pickle', name)
+        scene = os.path.join(out, 'checkpoint-%s.yade.gz' % m.group(1)) if m else None
+        if m and os.path.exists(scene):
+            found.append((int(m.group(1)), scene, os.path.join(out, name)))
+    return sorted(found)
+
+
+def remove_checkpoints(out, keep=None):
+    """Deletes the checkpoint files in `out`, but those of iteration `keep`."""
+    for name in os.listdir(out):
+        m = re.fullmatch(r'checkpoint-(\d+)\.(pickle|yade\.gz|tmp)', name)
+        if m and (keep is None or int(m.group(1)) != keep):
+            os.remove(os.path.join(out, name))
+
+
+class Checkpointer:
+    """Saves the shear's scene and the driver's state (the preparation's results, the Recorder's frames, the shear's
+    step count and times) into `out` as checkpoint-ITER.*, then removes the older ones. A PyRunner calls it every
+    CHECKPOINT_SECONDS of wall time; shear() once when the shear starts."""
+
+    def __init__(self, out, P, given, prep, rec, state):
+        self.out, self.P, self.given, self.prep, self.rec, self.state = out, P, given, prep, rec, state
+        self.t0, self.cpu0 = time.time(), time.process_time()  # the start of this process's share of the shear
+
+    def times(self):
+        """The shear's wall and CPU seconds so far, earlier processes' kept work included."""
+        return (self.state['wallSeconds'] + time.time() - self.t0, self.state['cpuSeconds'] + time.process_time() - self.cpu0)
+
+    def __call__(self):
+        it = O.iter
+        O.save(os.path.join(self.out, 'checkpoint-%d.yade.gz' % it))
+        wall, cpu = self.times()
+        state = dict(self.state, wallSeconds=wall, cpuSeconds=cpu)
+        tmp = os.path.join(self.out, 'checkpoint-%d.tmp' % it)
+        with open(tmp, 'wb') as f:
+            pickle.dump(dict(params=self.given, iter=it, prep=self.prep, recorder=self.rec, shear=state), f)
+        os.replace(tmp, os.path.join(self.out, 'checkpoint-%d.pickle' % it))
+        remove_checkpoints(self.out, keep=it)
+        print('shear-box [%s]: checkpoint at step %d (strain %.4g)' % (self.P.setup, it, self.prep['drive'].strain()), flush=True)
+
+
+def resume(out, P, given):
+    """The latest checkpoint in `out` of a run with these parameters (`given`: simple_params(P) as read, before
+    the preparation sets any), loaded: the scene into O, and
+    (prep, Recorder, shear state) for shear(). None when there is none; checkpoints of other parameters are
+    removed, with a line saying so."""
+    found = checkpoints(out)
+    if not found:
+        return None
+    it, scene, state_file = found[-1]
+    with open(state_file, 'rb') as f:
+        saved = pickle.load(f)
+    if saved['params'] != given or saved['iter'] != it:
+        print('shear-box [%s]: the checkpoint in %s is of other parameters: starting over' % (P.setup, out), flush=True)
+        remove_checkpoints(out)
+        return None
+    O.load(scene)
+    if O.iter != it:
+        raise RuntimeError('checkpoint %s holds step %d, its state step %d' % (scene, O.iter, it))
+    prep, rec = saved['prep'], saved['recorder']
+    d = prep['drive']
+    d.attach()
+    rec.attach(P)
+    P.nParticles = len(prep['comp']['ids'])
+    calls = {'servo': d.step, 'wrap': d.wrap, 'recut': d.recut, 'recorder': rec}  # the PyRunners' callables
+    for e in O.engines:
+        if isinstance(e, PyRunner) and e.label != 'checkpoint':
+            if e.label not in calls:
+                raise RuntimeError('checkpoint %s: a PyRunner labelled %r that this driver does not know' % (scene, e.label))
+            e.command = runners.command(calls[e.label])
+    state = saved['shear']
+    state['resumedAt'] = state.get('resumedAt', []) + [it]
+    print('shear-box [%s]: resumed from the checkpoint at step %d (strain %.4g of %.4g)' % (P.setup, it, d.strain(), P.strain), flush=True)
+    return prep, rec, state
+
+
+def shear(P, given, prep, out, resumed=None):
+    """Shears the consolidated set-up to P.strain, recording P.records frames, with checkpoints in `out` (which record
+    `given`, the parameters as read, to be compared when resuming); or, with
+    `resumed` (resume()'s Recorder and shear state), goes on from a loaded checkpoint. Returns dict(recorder, steps,
+    recordEvery, wallSeconds, cpuSeconds, failure ('' or the one-line cause of a breakdown), strainReached, resumedAt)."""
     d, gamma_dot = prep['drive'], prep['shearRate']
-    total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
-    record_every = max(1, total_steps // P.records)
-    rec = Recorder(P, d, prep['meanDiameter'], total_steps)
-    if P.sideKick:
-        O.step()  # the first identification finds the sides
-        for i in rec.bi.right:
-            O.bodies[i].state.vel += __import__('yade').Vector3(P.sideKick * d.velocity, 0, 0)
-    O.engines = O.engines + [PyRunner(command=runners.command(rec), iterPeriod=record_every, label='recorder')]
-    print('shear-box [%s]: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
-          % (P.setup, d.velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
+    if resumed is None:
+        total_steps = int(math.ceil(P.strain / gamma_dot / O.dt))
+        record_every = max(1, total_steps // P.records)
+        rec = Recorder(P, d, prep['meanDiameter'], total_steps)
+        if P.sideKick:
+            O.step()  # the first identification finds the sides
+            for i in rec.bi.right:
+                O.bodies[i].state.vel += __import__('yade').Vector3(P.sideKick * d.velocity, 0, 0)
+        state = dict(totalSteps=total_steps, recordEvery=record_every, iterStart=O.iter, wallSeconds=0.0, cpuSeconds=0.0, resumedAt=[])
+        O.engines = O.engines + [PyRunner(command=runners.command(rec), iterPeriod=record_every, label='recorder')]
+        print('shear-box [%s]: V = %.4g m/s, shear rate %.4g 1/s, dt %.3g s, %d steps, record every %d'
+              % (P.setup, d.velocity, gamma_dot, O.dt, total_steps, record_every), flush=True)
+    else:
+        rec, state = resumed
+    ck = Checkpointer(out, P, given, prep, rec, state)
+    runner = [e for e in O.engines if isinstance(e, PyRunner) and e.label == 'checkpoint']
+    if runner:
+        runner[0].command = runners.command(ck)
+    else:
+        O.engines = O.engines + [PyRunner(command=runners.command(ck), realPeriod=CHECKPOINT_SECONDS, label='checkpoint')]
+        ck()  # the preparation is never repeated
     rec.start()
-    t0, cpu0 = time.time(), time.process_time()
+    rec.iter0, rec.total_steps = O.iter, state['iterStart'] + state['totalSteps'] - O.iter  # the progress line: this process's part
     failure = ''
     try:
-        O.run(total_steps, True)
+        O.run(state['iterStart'] + state['totalSteps'] - O.iter, True)
     except RuntimeError as e:  # the set-up broke down: what was recorded up to then is written, then the run fails
         failure = str(e).strip().splitlines()[-1] if str(e).strip() else type(e).__name__
         rec.monitor.status = 'failed'
-    wall, cpu = time.time() - t0, time.process_time() - cpu0
+    wall, cpu = ck.times()
     if not failure and rec.series[-1]['iter'] != O.iter:
         rec()  # the last frame is at the final strain
-    return dict(recorder=rec, steps=total_steps, recordEvery=record_every, wallSeconds=wall, cpuSeconds=cpu, failure=failure,
-                strainReached=rec.series[-1]['strain'] if rec.series else 0.0)
+    return dict(recorder=rec, steps=state['totalSteps'], recordEvery=state['recordEvery'], wallSeconds=wall, cpuSeconds=cpu,
+                failure=failure, strainReached=rec.series[-1]['strain'] if rec.series else 0.0, resumedAt=state['resumedAt'])
 
 
 def write_results(out, P, prep, run):
@@ -356,7 +476,7 @@ def write_results(out, P, prep, run):
             roles.update(seamLeft=list(rec.wp.leftLayer), seamRight=list(rec.wp.rightLayer))
     snapshots.write(out, d.free + roles['drivenTop'] + roles['drivenBottom'], {'final': rec.bi} if rec.weak else {},
                     extra_roles={'final': roles})
-    params = {k: getattr(P, k) for k in sorted(vars(P)) if not k.startswith('_') and isinstance(getattr(P, k), (int, float, str))}
+    params = simple_params(P)
     with open(os.path.join(out, 'params.json'), 'w') as f:
         json.dump(dict(params, velocity=d.velocity, effectiveServoGain=d.gain() if d.normalStress else 0.0, effectiveServoPeriod=d.servoPeriod,
                        shearRate=prep['shearRate'], dt=O.dt, steps=run['steps'], meanDiameter=dmean,
@@ -365,19 +485,27 @@ def write_results(out, P, prep, run):
                        wallSeconds=run['wallSeconds'], cpuSeconds=run['cpuSeconds'],
                        cpuSecondsPerStrain=run['cpuSeconds'] / max(run['strainReached'], 1e-12), failure=run['failure'],
                        strainReached=run['strainReached'], yadeVersion=yade.config.version, consolidation=prep['consolidation'],
-                       nRecuts=len(d.recuts), **rec.monitor.summary(),
+                       nRecuts=len(d.recuts), resumedAt=run['resumedAt'], **rec.monitor.summary(),
                        commit=cli.git_commit(), table=O.tags['params'] if 'params' in O.tags.keys() else ''), f, indent=1)
 
 
 def main(argv):
     """One shear run: parameters from argv (OUT_DIR KEY=VALUE ...), see the module docstring. Its stages:
-    read_parameters, prepare (packing, build, consolidation), shear (with the Recorder), write_results."""
+    read_parameters, resume (from a checkpoint in OUT_DIR) or prepare (packing, build, consolidation), shear (with
+    the Recorder and the Checkpointer), write_results."""
     P = read_parameters(argv)
     out = cli.output_folder(argv, 'shear-box', O.tags)
     t_start = time.time()
-    prep = prepare(P, t_start)
-    result = shear(P, prep)
+    given = simple_params(P)
+    resumed = resume(out, P, given)
+    if resumed:
+        prep, rec, state = resumed
+        result = shear(P, given, prep, out, (rec, state))
+    else:
+        prep = prepare(P, t_start)
+        result = shear(P, given, prep, out)
     write_results(out, P, prep, result)
+    remove_checkpoints(out)
     monitor = result['recorder'].monitor
     if result['failure']:
         print('shear-box [%s]: FAILED at strain %.4g: %s; what was recorded is in %s' % (P.setup, result['strainReached'], result['failure'], out),

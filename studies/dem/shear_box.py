@@ -96,6 +96,16 @@ class Drive:
         self.recuts = []      # one dict per re-cut (iter, strain, the disks moved)
         self.partner = {}     # driven-layer disk id -> the layer disk one period away
 
+    ENGINES = {'topEngine': 'topLayer', 'weakEngine': 'weak'}  # the scene's engines it holds, by label
+
+    def __getstate__(self):  # pickled with a checkpoint (run_shear_box): the engines are the loaded scene's, see attach()
+        return {k: v for k, v in self.__dict__.items() if k not in self.ENGINES}
+
+    def attach(self):
+        """After unpickling, with the saved scene loaded: the engines it drives, found by their labels."""
+        self.topEngine = engine('topLayer') if self.setup != 'periodicCell' else None
+        self.weakEngine = engine('weak') if self.setup == 'weakPeriodic' else None
+
     def recut(self):
         """A PyRunner's command, before ForceResetter (label 'recut'): when the left or right side has a disk
         more than recutOverhang [m] beyond the vertical lines xc +- period/2, re-cut the box (dem.recut)."""
@@ -412,8 +422,9 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
     NewtonIntegrator's damping set to `damping` meanwhile. Settled when,
     at `checks` checks in a row `chunk` steps apart, the normal stress is within `tolerance` of `pressure` and
     the free disks' kinetic energy is below `energy_ratio` * pressure * area * thickness (area: width x height).
-    Then the shear starts from here: Drive.time0, iter0 and height0 are reset. RuntimeError, saying so, if that
-    is not reached within max_strain / (r * dt) steps, r the smaller of `rate` and the servo's rate constant
+    Then the shear starts from here: Drive.time0, iter0 and height0 are reset. RuntimeError, saying so, if the
+    kinetic energy stays above pressure * area * thickness for `checks` checks in a row (the set-up is blowing
+    up), or if settling is not reached within max_strain / (r * dt) steps, r the smaller of `rate` and the servo's rate constant
     (the servo could change the height by about max_strain / 2).
     Returns dict(steps, normalStress, kineticEnergyRatio, solidFraction, height)."""
     if not (pressure > 0 and rate > 0 and 0 < tolerance < 1 and energy_ratio > 0):
@@ -459,15 +470,22 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
                 wp.identifier, wp.layerMask, placeholder = None, IDENTIFY_MASK, True
                 wp.leftIds = [i for i, xi in zip(d.free, x) if xi < x.min() + 2 * dmax]
                 wp.rightIds = [i for i, xi in zip(d.free, x) if xi > x.max() - 2 * dmax]
+        chunks, hot = 0, 0
         while O.iter - start < max_steps:
             run_to_stop(chunk)
+            chunks += 1
             if placeholder and sides_found():
                 wp.identifier, wp.layerMask, placeholder = engine('boundary'), 0, False
             yb, yt = d.layer_lines()
             sigma = d.normal_stress()
             ratio = free_kinetic_energy(d) / (pressure * d.current_width() * (yt - yb) * d.thickness)
             ok = ok + 1 if abs(sigma / pressure - 1) < tolerance and ratio < energy_ratio else 0
-            if verbose and (O.iter - start) % (50 * chunk) == 0:
+            hot = hot + 1 if ratio > 1 else 0
+            if hot >= checks:  # a packing at rest never holds more kinetic energy than that elastic scale
+                raise RuntimeError('consolidation is unstable: after %d steps the free disks\' kinetic energy has stayed above '
+                                   'p x area x thickness for %d steps (%.2g of it); the set-up is blowing up (a coupling '
+                                   'stiffness past its stability bound?)' % (O.iter - start, checks * chunk, ratio))
+            if verbose and chunks % 50 == 0:  # (the steps counted from `start` include the first one above)
                 print('consolidation: %d steps, normal stress %.4g Pa (target %.4g), kinetic/elastic scale %.2g'
                       % (O.iter - start, sigma, pressure, ratio), flush=True)
             if ok >= checks:

@@ -11,8 +11,12 @@ readParamsFromTable. Each run writes into DIR/<name>/ and gets a DONE marker whe
 Each run is started as `LAUNCHER -n -x SCRIPT DIR/<name> KEY=VALUE ...`; LAUNCHER is --launcher, else the
 environment variable YADE_EXT_LAUNCHER, else this repository's scripts/yade-ext.
 
-Resuming: a run whose DONE marker holds the same parameters is never repeated; any other folder of that
-name (killed, failed, or done with other parameters, e.g. at the --quick size) is wiped and run again.
+Resuming: a run whose DONE marker holds the same parameters is never repeated. A run that was killed with these
+parameters after its script had saved a checkpoint (a file checkpoint-* in its folder, as studies/run_shear_box.py
+writes) is started again in its folder, and the script goes on from its checkpoint; its seconds then add the
+killed attempt's time up to its last checkpoint. Killed means stopped from outside: by a signal (Ctrl-C, kill,
+a cluster's time limit) or --timeout; a run that exited with an error is not resumed. Any other folder of that name (killed before a checkpoint,
+failed, or done with other parameters, e.g. at the --quick size) is wiped and run again.
 A failed run leaves a FAILED marker. DIR/runs.csv (one row per table line: name, parameters, status,
 seconds, returncode) is rebuilt from the markers after every finished run, so rows are never lost or
 doubled, whatever was killed. Ctrl-C stops the running YADE processes and starts no queued run.
@@ -116,26 +120,46 @@ def _write_marker(folder, kind, data):
     os.replace(tmp, os.path.join(folder, kind))  # atomic: a run is done (or failed) or it is not
 
 
+def _resumable(folder, params):
+    """The seconds of work a killed attempt of this run with these parameters kept (up to its script's last
+    checkpoint, checkpoint-* in its folder), or None when the folder holds no such attempt."""
+    started, failed = _marker(folder, 'STARTED'), _marker(folder, 'FAILED')
+    if not started or started.get('params') != params or _marker(folder, 'DONE'):
+        return None
+    if failed and failed.get('returncode', 1) >= 0:  # it ended by itself and failed: not resumed (killed: < 0)
+        return None
+    saved = [os.path.getmtime(os.path.join(folder, f)) for f in os.listdir(folder) if f.startswith('checkpoint-')]
+    if not saved:
+        return None
+    return started.get('keptSeconds', 0.0) + max(0.0, max(saved) - started['started'])
+
+
 def run_one(script, out, name, params, timeout=None, yade=None):
     """Run one table line (a YADE process, one OpenMP thread); returns (name, returncode, seconds).
-    A run done with these parameters is not repeated; any other folder of that name (killed, failed,
-    other parameters) is wiped first. DONE is written only on success, FAILED (with the return code)
-    otherwise. yade: the launcher (see launcher())."""
+    A run done with these parameters is not repeated; one killed after a checkpoint is started again in its
+    folder (the script resumes); any other folder of that name (killed, failed, other parameters) is wiped
+    first. DONE is written only on success, FAILED (with the return code) otherwise. yade: the launcher
+    (see launcher())."""
     folder = os.path.join(out, name)
     if is_done(out, name, params):
         return name, 0, _marker(folder, 'DONE')['seconds']
-    shutil.rmtree(folder, ignore_errors=True)
-    os.makedirs(folder)
+    kept = _resumable(folder, params) if os.path.isdir(folder) else None
+    if kept is None:
+        shutil.rmtree(folder, ignore_errors=True)
+        os.makedirs(folder)
+    elif os.path.exists(os.path.join(folder, 'FAILED')):
+        os.remove(os.path.join(folder, 'FAILED'))  # killed (a signal, a timeout): this attempt goes on from its checkpoint
     args = [launcher(yade), '-n', '-x', script, folder] + ['%s=%r' % kv for kv in params.items()]
     env = dict(os.environ, OMP_NUM_THREADS='1')
     t0 = time.time()
-    with open(os.path.join(folder, 'log.txt'), 'w') as log:
+    _write_marker(folder, 'STARTED', dict(params=params, started=t0, keptSeconds=kept or 0.0))
+    with open(os.path.join(folder, 'log.txt'), 'a' if kept is not None else 'w') as log:
         try:
             rc = subprocess.run(args, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=env,
                                 timeout=timeout).returncode
         except subprocess.TimeoutExpired:
             rc = -9
-    seconds = time.time() - t0
+    seconds = time.time() - t0 + (kept or 0.0)
     _write_marker(folder, 'DONE' if rc == 0 else 'FAILED', dict(seconds=seconds, params=params, returncode=rc))
     return name, rc, seconds
 

@@ -38,3 +38,21 @@ def test_consolidation_that_cannot_settle_in_its_bound_stops_with_an_error(tmp_p
     with pytest.raises(RuntimeError, match='consolidation did not settle at 1e\\+05 Pa within'):
         shear_box.consolidate(d, 1e5, rate, max_strain=0.002, verbose=False)
     assert d.shearing and shear_box.engine('newton').damping == 0.0
+
+
+def test_a_set_up_blowing_up_stops_the_consolidation_at_once(tmp_path):
+    """Kinetic energy above p x area x thickness for 5 checks in a row (1000 steps): stopped, saying so, long before
+    the step bound (an unstable coupling otherwise ran 1.65 million steps before its bound stopped it)."""
+    from yade.wrapper import PyRunner
+    from dem import runners
+    d, rate = _loose_box(tmp_path)
+
+    def kick():  # every free disk thrown at 30 m/s each step: about 5 p x area x thickness of kinetic energy
+        for k, i in enumerate(d.free):
+            O.bodies[i].state.vel = (30.0 if k % 2 else -30.0, 0, 0)
+    O.engines = O.engines + [PyRunner(command=runners.command(kick), iterPeriod=1)]
+    start = O.iter
+    with pytest.raises(RuntimeError, match='consolidation is unstable: after \\d+ steps'):
+        shear_box.consolidate(d, 1e5, rate, verbose=False)
+    assert O.iter - start <= 1 + 5 * 200
+    assert d.shearing and shear_box.engine('newton').damping == 0.0  # the shear's settings are back

@@ -359,3 +359,44 @@ def test_the_run_script_imports_without_running_and_checks_its_parameters(tmp_pa
     with pytest.raises(ValueError, match='unknown parameter'):
         run_shear_box.main(['run_shear_box.py', str(tmp_path), 'colour=red'])
     assert len(O.bodies) == 0  # refused before anything was built
+
+
+@pytest.mark.parametrize('setup, strain', [('weakPeriodic', 0.4), ('periodicCell', 2.0)])  # shears of about 8 and 6 s
+def test_a_killed_run_resumes_from_its_checkpoint(tmp_path, setup, strain):
+    """SHEAR_BOX_CHECKPOINT_SECONDS=1: the run saves a checkpoint when its shear starts and every second after; killed
+    mid-shear and started again with the same parameters, it resumes from the latest one (no compaction again), ends
+    at its strain with its frames in order, says where it resumed, and leaves no checkpoint behind."""
+    import signal
+    import time
+    out = str(tmp_path / 'run')
+    args = [os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'), out,
+            'nParticles=200', 'records=20', 'strain=%g' % strain, 'setup=%s' % setup]
+    env = dict(os.environ, SHEAR_BOX_CHECKPOINT_SECONDS='1')
+    first = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
+                             stdin=subprocess.DEVNULL, start_new_session=True)
+
+    def saved():  # the steps of the complete checkpoints (a state file is written after its scene)
+        return sorted(int(f[len('checkpoint-'):-len('.pickle')]) for f in os.listdir(out)
+                      if f.startswith('checkpoint-') and f.endswith('.pickle')) if os.path.isdir(out) else []
+    deadline, start = time.time() + 300, None
+    while time.time() < deadline and first.poll() is None:  # a checkpoint later than the one at the shear's start
+        steps = saved()
+        start = steps[0] if start is None and steps else start
+        if steps and steps[-1] > start:
+            break
+        time.sleep(0.1)
+    assert first.poll() is None, first.communicate()[0][-3000:]
+    os.killpg(first.pid, signal.SIGKILL)
+    log1 = first.communicate()[0]
+    assert 'checkpoint at step' in log1 and 'done in' not in log1, log1[-3000:]
+    assert not os.path.exists(os.path.join(out, 'params.json'))
+    r = subprocess.run(args, capture_output=True, text=True, env=env, timeout=600, stdin=subprocess.DEVNULL)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    assert 'resumed from the checkpoint at step' in r.stdout and 'compacting' not in r.stdout, r.stdout[-3000:]
+    params = json.load(open(os.path.join(out, 'params.json')))
+    assert len(params['resumedAt']) == 1 and params['resumedAt'][0] > 0
+    series = read_csv(os.path.join(out, 'series.csv'))
+    iters = [int(s['iter']) for s in series]
+    assert iters == sorted(set(iters)) and len(series) >= 20  # in order, none twice
+    assert float(series[-1]['strain']) == pytest.approx(strain, abs=0.01)
+    assert not [f for f in os.listdir(out) if f.startswith('checkpoint-')]

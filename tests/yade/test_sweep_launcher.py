@@ -37,3 +37,40 @@ def test_a_missing_launcher_stops_the_sweep_before_any_run(tmp_path, monkeypatch
     with pytest.raises(FileNotFoundError, match='YADE_EXT_LAUNCHER'):
         sweep.sweep(str(table), 'script.py', str(tmp_path / 'out'), jobs=1, verbose=False)
     assert not os.path.exists(tmp_path / 'out' / 'one')
+
+
+def _checkpointing_launcher(path):
+    """Stands in for YADE and a script that checkpoints: the first start writes checkpoint-1 in the run folder after
+    a second and waits to be killed; a start that finds it writes resumed.txt and exits 0."""
+    path.write_text('#!/bin/sh\nif [ -e "$4/checkpoint-1" ]; then echo resumed > "$4/resumed.txt"; exit 0; fi\n'
+                    'echo first; sleep 1; touch "$4/checkpoint-1"; exec sleep 60\n')
+    path.chmod(path.stat().st_mode | stat.S_IEXEC)
+    return str(path)
+
+
+def test_a_run_killed_after_its_checkpoint_resumes_in_its_folder(tmp_path):
+    launcher = _checkpointing_launcher(tmp_path / 'yade')
+    out = str(tmp_path / 'out')
+    os.makedirs(out)
+    name, rc, _ = sweep.run_one('script.py', out, 'r', {'a': 1}, timeout=3, yade=launcher)
+    assert rc == -9 and os.path.exists(os.path.join(out, 'r', 'checkpoint-1'))  # killed by the timeout
+    name, rc, seconds = sweep.run_one('script.py', out, 'r', {'a': 1}, yade=launcher)
+    assert rc == 0 and os.path.exists(os.path.join(out, 'r', 'resumed.txt'))
+    assert 'first' in open(os.path.join(out, 'r', 'log.txt')).read()  # the log goes on
+    assert 1 <= seconds < 2.5  # the killed attempt's work up to its checkpoint (1 s), not its wait after it
+    assert sweep.is_done(out, 'r', {'a': 1})
+    # other parameters: the folder is wiped and the run starts over
+    name, rc, _ = sweep.run_one('script.py', out, 'r', {'a': 2}, timeout=2, yade=launcher)
+    assert rc == -9 and not os.path.exists(os.path.join(out, 'r', 'resumed.txt'))
+
+
+def test_a_run_that_failed_by_itself_is_not_resumed(tmp_path):
+    path = tmp_path / 'yade'
+    path.write_text('#!/bin/sh\nif [ -e "$4/checkpoint-1" ]; then echo resumed > "$4/resumed.txt"; exit 0; fi\n'
+                    'touch "$4/checkpoint-1"; exit 1\n')
+    path.chmod(path.stat().st_mode | stat.S_IEXEC)
+    out = str(tmp_path / 'out')
+    os.makedirs(out)
+    assert sweep.run_one('script.py', out, 'r', {'a': 1}, yade=str(path))[1] == 1
+    assert sweep.run_one('script.py', out, 'r', {'a': 1}, yade=str(path))[1] == 1  # started over, failed again
+    assert not os.path.exists(os.path.join(out, 'r', 'resumed.txt'))
