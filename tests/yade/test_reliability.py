@@ -159,9 +159,9 @@ def test_save_and_resume_is_bit_for_bit_where_yade_is_deterministic(tmp_path):
     assert _state(ids) == reference
 
 
-def _thread_run(threads, tmp_path):
+def _thread_run(threads, tmp_path, job='thread_job.py'):
     r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-j', str(threads), '-n', '-x',
-                        os.path.join(ROOT, 'tests', 'yade', 'thread_job.py')],
+                        os.path.join(ROOT, 'tests', 'yade', job)],
                        capture_output=True, text=True, timeout=300, cwd=str(tmp_path), stdin=subprocess.DEVNULL,
                        env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
     line = [l for l in r.stdout.splitlines() if l.startswith('RESULT ')]
@@ -173,4 +173,10 @@ def test_two_threads_give_the_same_results_as_one(tmp_path):
     one, two = _thread_run(1, tmp_path), _thread_run(2, tmp_path)
     one.pop('threads'), two.pop('threads')
     assert one['status'] == 'ok' and one['boundary']
+    assert one == two
+
+
+def test_the_contact_coupling_reads_a_long_layer_on_two_threads_with_the_serial_result(tmp_path):
+    one, two = _thread_run(1, tmp_path, 'seam_thread_job.py'), _thread_run(2, tmp_path, 'seam_thread_job.py')
+    assert one['layer'] == 300 and one['contacts'] > 0  # long enough for the threads, and coupled
     assert one == two

@@ -244,33 +244,58 @@ void WeakPeriodicEngine::layerDisks(const std::vector<int>& ids, const char* nam
 
 void WeakPeriodicEngine::readLayer(const std::vector<int>& ids, const char* name, std::vector<LayerRef>& refs, std::vector<wpbc::SeamDisk>& disks)
 {
-	// The states are read through the cached pointers; the loads of all disks are started first (a layer's disks
-	// lie anywhere in memory: read one after the other, each waits for its own cache misses).
+	// The states are read through the cached pointers; the loads of a stretch of disks are started first (a
+	// layer's disks lie anywhere in memory: read one after the other, each waits for its own cache misses). A
+	// long layer is read on YADE's OpenMP threads, each thread its own stretch (two static loops of the same
+	// length share out the same stretches), so that their misses overlap too; the result is the serial one.
 	const BodyContainer& bc = *scene->bodies;
 	const size_t         nb = bc.size();
-	for (size_t k = 0; k < refs.size(); ++k) {
-		if (k < ids.size() && size_t(ids[k]) < nb) __builtin_prefetch(&bc[ids[k]]); // the container's entry checked below
-		__builtin_prefetch(refs[k].body.get());
-		__builtin_prefetch(&refs[k].state->pos);
-		__builtin_prefetch(&refs[k].state->angVel);
-	}
-	for (size_t k = 0; k < ids.size(); ++k) {
-		const int   id = ids[k];
-		const Body* b  = size_t(id) < nb ? bc[id].get() : nullptr;
-		if (!b) throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " layer id " + std::to_string(id) + " was deleted");
-		// another body at the id, or a new state of the body: the layer's cache is built again (and checked)
-		if (b != refs[k].body.get() || b->state.get() != refs[k].state) {
-			layerDisks(ids, name, disks, refs);
-			return readLayer(ids, name, refs, disks);
+	const long           n  = long(ids.size());
+	long                 deleted = n, other = n; // the first entry whose body was deleted / is another one (n: none)
+#ifdef _OPENMP
+#pragma omp parallel if (n >= 256) reduction(min : deleted, other)
+#endif
+	{
+#ifdef _OPENMP
+#pragma omp for schedule(static) nowait
+#endif
+		for (long k = 0; k < n; ++k) {
+			if (size_t(ids[k]) < nb) __builtin_prefetch(&bc[ids[k]]); // the container's entry checked below
+			__builtin_prefetch(refs[k].body.get());
+			__builtin_prefetch(&refs[k].state->pos);
+			__builtin_prefetch(&refs[k].state->angVel);
 		}
-		const State&    st = *refs[k].state;
-		wpbc::SeamDisk& d  = disks[k];
-		d.x                = double(st.pos[0]);
-		d.y                = double(st.pos[1]);
-		d.vx               = double(st.vel[0]);
-		d.vy               = double(st.vel[1]);
-		d.w                = double(st.angVel[2]);
+#ifdef _OPENMP
+#pragma omp for schedule(static) nowait
+#endif
+		for (long k = 0; k < n; ++k) {
+			const int   id = ids[k];
+			const Body* b  = size_t(id) < nb ? bc[id].get() : nullptr;
+			if (!b) {
+				deleted = std::min(deleted, k);
+				continue;
+			}
+			if (b != refs[k].body.get() || b->state.get() != refs[k].state) {
+				other = std::min(other, k);
+				continue;
+			}
+			const State&    st = *refs[k].state;
+			wpbc::SeamDisk& d  = disks[k];
+			d.x                = double(st.pos[0]);
+			d.y                = double(st.pos[1]);
+			d.vx               = double(st.vel[0]);
+			d.vy               = double(st.vel[1]);
+			d.w                = double(st.angVel[2]);
+		}
 	}
+	// as read in order: another body at an id, or a new state of a body, first: the layer's cache is built again
+	// (which checks every id); a deleted body first: an error naming it
+	if (other < deleted) {
+		layerDisks(ids, name, disks, refs);
+		return readLayer(ids, name, refs, disks);
+	}
+	if (deleted < n)
+		throw std::invalid_argument(std::string("WeakPeriodicEngine: ") + name + " layer id " + std::to_string(ids[size_t(deleted)]) + " was deleted");
 }
 
 void WeakPeriodicEngine::buildLayers(const std::vector<int>& L, const std::vector<int>& R)
