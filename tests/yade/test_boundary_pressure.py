@@ -497,3 +497,10 @@ def test_docs_trigger_at_scale_numbers_are_the_committed_benchmark():
     assert 'The weak engine takes %s %%, %s %% and %s %% with two threads, %s %%, %s %% and %s %% with one' % (
         share(two, 5) + share(one, 5)) in text
     assert 'misses the 1 %% goal by %.2f point' % (float(two[2][5][:-1]) - 1) in text
+    rows = [l.split() for l in open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-fraction-threads-2026-12-20.txt'))
+            if l.strip() and not l.startswith('#') and not l.strip().startswith('N ')]
+    assert [r[0] for r in rows] == ['2000', '8000', '18000']
+    assert 'it takes %s %%, %s %% and %s %% at N = 2000, 8000 and 18 000 (layers of %s, %s and %s disks' % (
+        share(rows, 5) + tuple(r[7] for r in rows)) in text
+    assert 'the identifier there took %s %%' % rows[2][4][:-1] in text
+    assert float(rows[2][5][:-1]) <= 1.0 and int(rows[0][7]) < 256 <= int(rows[2][7])
