@@ -499,8 +499,10 @@ def test_docs_trigger_at_scale_numbers_are_the_committed_benchmark():
     assert 'misses the 1 %% goal by %.2f point' % (float(two[2][5][:-1]) - 1) in text
     rows = [l.split() for l in open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-fraction-threads-2026-12-20.txt'))
             if l.strip() and not l.startswith('#') and not l.strip().startswith('N ')]
-    assert [r[0] for r in rows] == ['2000', '8000', '18000']
+    assert [r[0] for r in rows] == ['2000', '8000', '18000', '50000']
     assert 'it takes %s %%, %s %% and %s %% at N = 2000, 8000 and 18 000 (layers of %s, %s and %s disks' % (
-        share(rows, 5) + tuple(r[7] for r in rows)) in text
+        share(rows[:3], 5) + tuple(r[7] for r in rows[:3])) in text
+    assert 'the engine takes %s %% and the identifier %s %% with two threads, identifying %s times in 3000 steps' % (
+        rows[3][5][:-1], rows[3][4][:-1], rows[3][8].split('/')[0]) in text
     assert 'the identifier there took %s %%' % rows[2][4][:-1] in text
     assert float(rows[2][5][:-1]) <= 1.0 and int(rows[0][7]) < 256 <= int(rows[2][7])
