@@ -103,3 +103,18 @@ def two_columns(n=10, gap=2.5, width=20.0, radius=1.0, left_vel=1.0, right_vel=-
             b.state.vel = (v, 0, 0)
             ids.append(O.bodies.append(b))
     return left, right
+
+
+def seam_columns(n, period, materials):
+    """Two interleaved columns of n disks of 1 mm radius, 2.1 mm apart vertically, the right one at x = period +
+    1.8 mm, so that each overlaps the other's images across a seam of that period [m]; small varied velocities
+    [m/s], no contact between them directly. materials: (left, right) material ids or objects. Returns (left_ids,
+    right_ids)."""
+    ids = []
+    for k in range(n):
+        for x, mat in ((0.0, materials[0]), (period + 1.8e-3, materials[1])):
+            b = utils.sphere((x + 1e-4 * (k % 3), 2.1e-3 * k, 0), 1e-3, material=mat)
+            b.state.blockedDOFs = 'zXY'
+            b.state.vel = (0.01 * (k % 2), 0.02 * (k % 3 - 1), 0)
+            ids.append(O.bodies.append(b))
+    return ids[0::2], ids[1::2]

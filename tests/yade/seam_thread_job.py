@@ -2,16 +2,11 @@
 # seam only (no contact loop, whose sums depend on the thread order), so that the whole result is the engine's and
 # its layers are long enough (at least 256 disks) to be read on the OpenMP threads.
 import json
-from yade import utils
+from dem.scenes import seam_columns
 mat = O.materials.append(FrictMat(young=1e8, poisson=0.3, frictionAngle=0.5, density=2600))
-period, ids = 0.05, []
-for k in range(300):
-    for x in (0.0, period + 1.8e-3):
-        b = utils.sphere((x + 1e-4 * (k % 3), 2.1e-3 * k, 0), 1e-3, material=mat)
-        b.state.blockedDOFs = 'zXY'
-        b.state.vel = (0.01 * (k % 2), 0.02 * (k % 3 - 1), 0)
-        ids.append(O.bodies.append(b))
-left, right = ids[0::2], ids[1::2]
+period = 0.05
+left, right = seam_columns(300, period, (mat, mat))
+ids = left + right
 wp = WeakPeriodicEngine(coupling='contact', leftIds=left, rightIds=right, period=period, layerDepth=0)
 O.engines = [ForceResetter(), wp, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
 O.dt = 1e-6

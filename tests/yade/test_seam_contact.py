@@ -6,6 +6,7 @@ import pytest
 from yade import O, utils
 
 from dem import packing, shear_box
+from dem.scenes import seam_columns
 from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom,
                           Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator,
                           FrictMat, WeakPeriodicEngine)
@@ -69,15 +70,8 @@ def test_a_pair_across_the_seam_moves_exactly_as_the_same_pair_in_direct_contact
 
 
 def test_seam_forces_sum_to_zero_and_leave_the_layers_momentum_unchanged():
-    mats = _materials()
-    ids = []
-    for k in range(8):  # a left column and a right column that overlaps its images across the seam
-        for x, mat in ((0.0, mats[0]), (PERIOD + 1.8e-3, mats[1])):
-            b = utils.sphere((x + 1e-4 * (k % 3), 2.1e-3 * k, 0), 1e-3, material=mat)
-            b.state.blockedDOFs = 'zXY'
-            b.state.vel = (0.01 * (k % 2), 0.02 * (k % 3 - 1), 0)
-            ids.append(O.bodies.append(b))
-    left, right = ids[0::2], ids[1::2]
+    left, right = seam_columns(8, PERIOD, _materials())  # each column overlaps the other's images across the seam
+    ids = left + right
     wp = WeakPeriodicEngine(coupling='contact', leftIds=left, rightIds=right, period=PERIOD, layerDepth=0)
     O.engines = [ForceResetter(), wp, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
     O.dt = 1e-7
