@@ -42,11 +42,13 @@ Parameters (defaults in readParamsFromTable below):
 Every run is first consolidated at `pressure` with no shear (shear_box.consolidate); strain and dilatancy count
 from there. Resuming: a run saves a checkpoint into OUT_DIR (checkpoint-ITER.yade.gz, the scene, and
 checkpoint-ITER.pickle, the driver's state) when its shear starts and every CHECKPOINT_SECONDS (30 min; the
-environment variable SHEAR_BOX_CHECKPOINT_SECONDS sets another) of wall time after; started again into the same OUT_DIR with the same parameters, it resumes from the latest one instead of
-compacting and consolidating again (params.json's resumedAt lists the iterations it resumed at, and its times add
-up the work kept). A resumed run is a continuation of the same experiment but not bit for bit the uninterrupted one:
-YADE rebuilds its collider and interaction order on loading, and the round-off that changes grows in a dense
-packing (studies/benchmarks/resume-divergence-2026-12-15.txt). The checkpoints are removed once the run ends. A mistake in the parameters or the packing: one line on stderr, exit code 2. A run that stops (more
+environment variable SHEAR_BOX_CHECKPOINT_SECONDS sets another) of wall time after; started again into the same
+OUT_DIR with the same parameters, it resumes from the latest one instead of compacting and consolidating again
+(params.json's resumedAt lists the iterations it resumed at, and its times add up the work kept). A resumed run is
+a continuation of the same experiment but not bit for bit the uninterrupted one: YADE rebuilds its collider and
+interaction order on loading, and the round-off that changes grows in a dense packing
+(studies/benchmarks/resume-divergence-2026-12-15.txt). The checkpoints are removed once the run ends.
+A mistake in the parameters or the packing: one line on stderr, exit code 2. A run that stops (more
 than 1 % of its disks lost, dem.health) or breaks down: what was recorded is written, exit code 1.
 
 Writes tidy CSV (pandas reads them; comment lines start with '#'):

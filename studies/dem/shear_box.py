@@ -103,8 +103,9 @@ class Drive:
 
     def attach(self):
         """After unpickling, with the saved scene loaded: the engines it drives, found by their labels."""
-        self.topEngine = engine('topLayer') if self.setup != 'periodicCell' else None
-        self.weakEngine = engine('weak') if self.setup == 'weakPeriodic' else None
+        labels = [e.label for e in O.engines]
+        for attr, label in self.ENGINES.items():
+            setattr(self, attr, engine(label) if label in labels else None)
 
     def recut(self):
         """A PyRunner's command, before ForceResetter (label 'recut'): when the left or right side has a disk

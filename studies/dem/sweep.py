@@ -15,8 +15,9 @@ Resuming: a run whose DONE marker holds the same parameters is never repeated. A
 parameters after its script had saved a checkpoint (a file checkpoint-* in its folder, as studies/run_shear_box.py
 writes) is started again in its folder, and the script goes on from its checkpoint; its seconds then add the
 killed attempt's time up to its last checkpoint. Killed means stopped from outside: by a signal (Ctrl-C, kill,
-a cluster's time limit) or --timeout; a run that exited with an error is not resumed. Any other folder of that name (killed before a checkpoint,
-failed, or done with other parameters, e.g. at the --quick size) is wiped and run again.
+a cluster's time limit) or --timeout; a run that exited with an error is not resumed. Any other folder of that
+name (killed before a checkpoint, failed, or done with other parameters, e.g. at the --quick size) is wiped and
+run again.
 A failed run leaves a FAILED marker. DIR/runs.csv (one row per table line: name, parameters, status,
 seconds, returncode) is rebuilt from the markers after every finished run, so rows are never lost or
 doubled, whatever was killed. Ctrl-C stops the running YADE processes and starts no queued run.
