@@ -1,6 +1,6 @@
 """Benchmark (not a test): CPU cost per unit shear strain of each shear set-up, against YADE's periodic cell.
 
-Run:  scripts/yade-ext -n -x studies/benchmarks/bench_shear_cost.py [N ...]   (default N = 400 1600)
+Run:  scripts/yade-ext [-jT] -n -x studies/benchmarks/bench_shear_cost.py [N ...]   (default N = 400 1600; T threads, default 1)
 For each N: one compacted packing (seed 1); each set-up is built on it and sheared (I = 1e-2, normal
 stress servo) for a warm-up, then timed over `steps` steps with no recording. All set-ups run the same
 number of steps per unit strain (same dt and shear rate), so CPU per step is cost per strain. The set-ups
@@ -60,8 +60,10 @@ def shares(n, setup, coupling, steps):
 
 
 def main(ns):
-    print('# CPU cost per unit shear strain, shear box set-ups against the periodic cell; %s; YADE %s; one thread'
-          % (time.strftime('%Y-%m-%d %H:%M'), yade.config.version))
+    threads = O.numThreads
+    print('# CPU cost per unit shear strain, shear box set-ups against the periodic cell; %s; YADE %s; %s'
+          % (time.strftime('%Y-%m-%d %H:%M'), yade.config.version, 'one thread' if threads == 1 else
+             '%d threads (CPU time summed over them)' % threads))
     print('%6s %-28s %14s %16s %10s %12s %12s' % ('N', 'set-up', 'us per step', 'CPU s per strain', 'vs cell', 'identifier', 'weak engine'))
     for n in ns:
         steps = max(6000, int(2e6 / n))  # several identifications of the moved variant (every 1000 steps at the longest)

@@ -398,15 +398,25 @@ def test_docs_scale_table_is_the_committed_benchmark():
     assert block == rows and len(rows) == 10  # two tables: a header and four sizes each
 
 
-def test_docs_shear_cost_numbers_are_the_committed_benchmark():
+def _shear_cost_rows(name):
+    """{(N, set-up): (us per step, vs cell, identifier, weak engine)} of a bench_shear_cost.py table."""
     import re
-    doc = open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read()
-    text = ' '.join(doc.split('**Shear set-ups against the periodic cell**')[1].split("**Where an identification")[0].split())
     rows = {}
-    for line in open(os.path.join(ROOT, 'studies', 'benchmarks', 'shear-cost-fraction-2026-12-20.txt')):
-        m = re.match(r'\s*(\d+) (\S+(?: \([a-z ]+\))?)\s+[\d.]+\s+[\d.]+\s+([\d.]+)x\s+(\S+)\s+(\S+)', line)
+    for line in open(os.path.join(ROOT, 'studies', 'benchmarks', name)):
+        m = re.match(r'\s*(\d+) (\S+(?: \([a-z ]+\))?)\s+([\d.]+)\s+[\d.]+\s+([\d.]+)x\s+(\S+)\s+(\S+)', line)
         if m:
-            rows[(int(m.group(1)), m.group(2))] = m.group(3, 4, 5)
+            rows[(int(m.group(1)), m.group(2))] = m.group(4, 5, 6) + (m.group(3),)
+    return rows
+
+
+def _benchmarks_doc_between(start, end):
+    doc = open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read()
+    return ' '.join(doc.split(start)[1].split(end)[0].split())
+
+
+def test_docs_shear_cost_numbers_are_the_committed_benchmark():
+    text = _benchmarks_doc_between('**Shear set-ups against the periodic cell**', '**Two threads at N = 400**')
+    rows = _shear_cost_rows('shear-cost-fraction-2026-12-20.txt')
     box, moved, vel = 'weakPeriodic (contact)', 'weakPeriodic (contact moved)', 'weakPeriodic (velocity)'
     assert len(rows) == 10
     assert '%s %% of the step at N = 400 and %s %% at N = 2000' % (rows[(400, box)][2][:-1], rows[(2000, box)][2][:-1]) in text
@@ -417,6 +427,19 @@ def test_docs_shear_cost_numbers_are_the_committed_benchmark():
     assert 'takes %s %% of the step at N = 400 and %s %% at 2000; identified on deformation, %s %% and %s %%' % (
         rows[(400, box)][1][:-1], rows[(2000, box)][1][:-1], rows[(400, moved)][1][:-1], rows[(2000, moved)][1][:-1]) in text
 
+
+
+def test_docs_two_thread_shear_cost_numbers_are_the_committed_benchmark():
+    text = _benchmarks_doc_between('**Two threads at N = 400**', '**Where an identification')
+    rows = _shear_cost_rows('shear-cost-threads-2026-12-20.txt')
+    one = _shear_cost_rows('shear-cost-fraction-2026-12-20.txt')
+    box, moved = rows[(400, 'weakPeriodic (contact)')], rows[(400, 'weakPeriodic (contact moved)')]
+    assert len(rows) == 5 and '2 threads' in open(os.path.join(ROOT, 'studies', 'benchmarks', 'shear-cost-threads-2026-12-20.txt')).readline()
+    assert 'takes %s %% of the step identified every 100 steps and %s %% identified on deformation' % (box[2][:-1], moved[2][:-1]) in text
+    assert '%.2f and %.2f point above a 5 %% budget' % (float(box[2][:-1]) - 5, float(moved[2][:-1]) - 5) in text
+    assert 'costs %s× and %s× the cell' % (box[0], moved[0]) in text
+    assert 'identifier %s %% and %s %%' % (box[1][:-1], moved[1][:-1]) in text
+    assert 'is %s µs against %s µs on one thread' % (rows[(400, 'periodicCell')][3], one[(400, 'periodicCell')][3]) in text
 
 def test_a_refused_value_is_put_back_and_a_partial_constructor_fails_at_the_first_step():
     bp = BoundaryPressure(pressure=1e5)  # the thickness is missing: not refused until the engine runs
