@@ -351,6 +351,32 @@ def _block(path, marker):
     return text.split('<!-- %s -->\n' % marker)[1].split('<!-- /%s -->' % marker)[0]
 
 
+
+def test_the_docs_boundary_study_numbers_are_the_committed_sweep():
+    doc = open(os.path.join(ROOT, 'docs', 'studies.md')).read()
+    part = doc.split('**Tolerance × disorder × method**')[1].split('**Stability where the methods fail**')[0]
+    text = ' '.join(part.split())
+    res = os.path.join(ROOT, 'studies', 'results', 'boundary-study')
+    summary = pd.read_csv(os.path.join(res, 'boundary-summary.csv'))
+    for setting, g in summary.groupby('setting'):
+        small = g[g.tolInRadii <= 0.5]
+        row = '| %s | %.1f %% | %.1f %% | %.1f %% | %.1f %% |' % (
+            setting.replace('+', ' + '), 100 * g.failureRate.mean(), 100 * g.exactRate.mean(),
+            100 * small.failureRate.mean(), 100 * small.exactRate.mean())
+        assert row in part, row
+    mr = summary[summary.setting == 'mostRight'].set_index('tolInRadii')
+    assert 'at 1.0 r it reports ok but is exact in only %d %% of the cases, and at 1.5 r in %d %%' % (
+        round(100 * mr.exactRate[1.0]), round(100 * mr.exactRate[1.5])) in text
+    sweep_csv = pd.read_csv(os.path.join(res, 'boundary-sweep.csv'))
+    ok = sweep_csv.pivot_table(index=['run', 'tolInRadii'], columns='setting', values='ok')
+    only_sd = int(((ok.smallestDeviation == 0) & (ok.mostRight == 1)).sum())
+    both = int(((ok.smallestDeviation == 0) & (ok.mostRight == 0)).sum())
+    reverse = int(((ok.smallestDeviation == 1) & (ok.mostRight == 0)).sum())
+    assert 'In %d cases smallestDeviation failed where mostRight succeeded' % only_sd in text
+    assert reverse == 0 and 'both failed in %d' % both in text
+    seconds = sweep_csv[sweep_csv.setting == 'mostRight'].seconds.median()
+    assert 'takes %.2f ms (median over the mostRight cases' % (1e3 * seconds) in text
+
 def test_the_comparison_tables_are_generated_from_the_committed_results():
     import comparison_table
     block = _block(os.path.join('docs', 'shear-box.md'), 'comparison-table')
