@@ -16,7 +16,7 @@ number 1e-2, strain 1; quick: N = 200, strain 0.4), in two parts:
 Writes into DIR:
   stability.csv   one row per run: part, setting, tolerance, iterPeriod, outcome (completed, aborted at start and
                   why, or failed during the run and why), strain reached, identifications, primary failures per
-                  kind, actions taken, disks lost (max), seam contacts lost (cumulative), kinetic energy (mean,
+                  kind, actions taken, re-cuts of the sides (events 'recut', not failures), disks lost (max), seam contacts lost (cumulative), kinetic energy (mean,
                   max) [J], weak-periodic mismatch / V (mean), stress ratio (mean over the second half), and
                   identicalTo: the first run whose mechanics (shear and normal stress, height, kinetic energy,
                   spins, seam force, disks lost, at every frame) are the same to the last digit, or empty
@@ -80,8 +80,10 @@ def collect(out, rows):
             continue
         series = pd.read_csv(os.path.join(folder, 'series.csv'), comment='#')
         events = pd.read_csv(os.path.join(folder, 'events.csv'), comment='#')
+        recuts = events[events.event == 'recut']  # a re-cut of the sides is not a failure of an identification
+        events = events[events.event != 'recut']
         rec.update(outcome='completed', strainReached=float(series.strain.iloc[-1]), identifications=int(series.nIdentify.iloc[-1]),
-                   primaryFailures=len(events), maxLost=int(series.nLost.max()), meanKineticEnergy=series.kineticEnergy.mean(),
+                   primaryFailures=len(events), recuts=len(recuts), maxLost=int(series.nLost.max()), meanKineticEnergy=series.kineticEnergy.mean(),
                    maxKineticEnergy=series.kineticEnergy.max(), meanMismatchOverV=series.mismatchOverV.mean(),
                    lostSeamContacts=int(series.nLostContacts.max()),
                    meanStressRatio=series.stressRatio[series.strain >= 0.5 * series.strain.iloc[-1]].mean())
@@ -112,7 +114,7 @@ def main(argv=None):
     table_path = write_table(os.path.join(a.out, 'runs.table'), n, strain, QUICK_PERIODS if a.quick else PERIODS)
     sweep.sweep(table_path, os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'), a.out, jobs=a.jobs, backend=a.backend)
     table = collect(a.out, sweep.read_table(table_path))
-    cols = [c for c in ['run', 'outcome', 'strainReached', 'identifications', 'primaryFailures', 'action_fallback',
+    cols = [c for c in ['run', 'outcome', 'strainReached', 'identifications', 'primaryFailures', 'recuts', 'action_fallback',
                         'action_keptPrevious', 'action_keptSides', 'maxLost', 'lostSeamContacts', 'meanStressRatio',
                         'identicalTo'] if c in table]
     with pd.option_context('display.width', 220, 'display.max_colwidth', 90):
