@@ -377,6 +377,47 @@ def test_the_docs_boundary_study_numbers_are_the_committed_sweep():
     seconds = sweep_csv[sweep_csv.setting == 'mostRight'].seconds.median()
     assert 'takes %.2f ms (median over the mostRight cases' % (1e3 * seconds) in text
 
+
+def test_the_docs_stability_numbers_are_the_committed_ones():
+    doc = open(os.path.join(ROOT, 'docs', 'studies.md')).read()
+    text = ' '.join(doc.split('**Stability where the methods fail**')[1].split('**Speed against accuracy**')[0].split())
+    t = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'boundary-stability', 'stability.csv')).set_index('run')
+    mr = t.loc['mostRight-t1.5']
+    assert 'With mostRight at 1.5 r, %d of the %d identifications fail' % (mr.primaryFailures, mr.identifications) in text
+    assert mr.fail_selfCrossing == mr.primaryFailures == mr.action_keptPrevious
+    pair = t.loc[['smallestDeviation+mostRight-t0.3', 'smallestDeviation+mostRight-t1', 'smallestDeviation+mostRight-t1.5']]
+    assert (pair.primaryFailures == pair.identifications).all()  # every primary fails
+    assert (pair.action_fallback.iloc[:2] == pair.identifications.iloc[:2]).all()
+    assert pair.action_keptPrevious.iloc[2] == mr.primaryFailures and 'all but the %d that mostRight fails too' % mr.primaryFailures in text
+    contact = t[(t.outcome == 'completed') & (t.coupling == 'contact')]
+    assert (contact.drop('mostRight-t0.3').identicalTo == 'mostRight-t0.3').all()
+    assert '6400 steps, %d in the whole run)' % t.loc['mostRight-t0.3-p6400', 'identifications'] in text
+    drop = 1 - t.loc['velocity-t0.3-p6400', 'meanStressRatio'] / t.loc['velocity-t0.3-p100', 'meanStressRatio']
+    assert 'second half by %d %% against every 100 steps' % round(100 * drop) in text
+    assert t.maxLost.fillna(0).max() == 0 and 'No run lost a disk' in text
+    assert (contact.recuts == 1).all() and (t[t.coupling == 'velocity'].recuts == 0).all()
+    assert 'Each run with contacts re-cut its sides once' in text and 'velocity coupling needed none' in text
+    assert (t.outcome.str.startswith('aborted at start')).sum() == 3
+
+
+def test_the_stability_table_counts_a_recut_apart_from_the_failures(tmp_path):
+    import json
+    import shutil
+    import boundary_stability
+    res = os.path.join(ROOT, 'studies', 'results', 'boundary-stability')
+    rows = dict(sweep.read_table(os.path.join(res, 'runs.table')))
+    name = 'mostRight-t0.3'
+    os.makedirs(str(tmp_path / name))
+    for f in ('series.csv', 'events.csv'):
+        shutil.copy(os.path.join(res, name, f), str(tmp_path / name / f))
+    with open(str(tmp_path / name / 'DONE'), 'w') as f:
+        json.dump(dict(seconds=1.0, params=rows[name], returncode=0), f)
+    events = pd.read_csv(os.path.join(res, name, 'events.csv'), comment='#')
+    assert list(events.event) == ['recut']  # the committed run re-cut once and never failed
+    table = boundary_stability.collect(str(tmp_path), [(name, rows[name])])
+    assert table.primaryFailures.iloc[0] == 0 and table.recuts.iloc[0] == 1
+    assert not [c for c in table if c.startswith('action_recut')]
+
 def test_the_comparison_tables_are_generated_from_the_committed_results():
     import comparison_table
     block = _block(os.path.join('docs', 'shear-box.md'), 'comparison-table')
