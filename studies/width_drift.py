@@ -1,11 +1,14 @@
 """Width drift of the weak-periodic shear box with and without WeakPeriodicEngine's position term.
 
-Run:  scripts/yade-ext -n -x studies/width_drift.py [OUT_DIR [STRAIN]]   (default out/width-drift, strain 0.6, about 40 s)
+Run:  scripts/yade-ext -n -x studies/width_drift.py [OUT_DIR [STRAIN]]   (default out/width-drift, strain 0.6)
 Runs studies/run_shear_box.py (400 disks, inertial number 1e-3, p0 = 100 kPa, the top's height fixed:
 constant volume, horizontal coupling only as in the paper) for positionStiffness 0 (the paper's
 velocity-only coupling), 0.001 and 0.01, each in its own YADE process, and prints the
-relative width change and the normal stress at strain 0.15, 0.3, 0.45 and the end. Writes
-OUT_DIR/width-drift.csv (tidy: one row per setting and strain) and each run in OUT_DIR/ps<value>/.
+relative width change and the normal stress at strain 0.15, 0.3, 0.45 and the end. Each run is first
+consolidated at p0 with no shear (as every shear box run): a setting whose coupling cannot hold the layer at
+rest stops there, recorded as 'not consolidated' with the normal stress it held [Pa]; 'blew up' records the
+strain of a blow-up. Writes OUT_DIR/width-drift.csv (tidy: one row per setting and strain) and each run in
+OUT_DIR/ps<value>/ (with its output in log.txt). Exits 1 if a run failed otherwise.
 """
 import csv
 import os
@@ -14,23 +17,29 @@ import subprocess
 import sys
 import time
 
-from dem import cli  # noqa: E402  (studies/ is on the path; under YADE __file__ names YADE's launcher, not this script)
-root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(cli.__file__)), '..'))
+from dem import sweep  # studies/ is on the path; under YADE __file__ names YADE's launcher, not this script
 out_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join('out', 'width-drift')
 strain = float(sys.argv[2]) if len(sys.argv) > 2 else 0.6
 rows = []
 for ps in (0.0, 0.001, 0.01):
     out = os.path.join(out_dir, 'ps%g' % ps)
     t = time.time()
-    r = subprocess.run([os.path.join(root, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(root, 'studies', 'run_shear_box.py'),
-                        out, 'positionStiffness=%r' % ps, 'inertial=1e-3', 'strain=%r' % strain, 'normalControl=fixed',
+    r = subprocess.run([sweep.launcher(), '-n', '-x', os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'),
+                        out, 'positionStiffness=%r' % ps, 'inertial=1e-3', 'strain=%r' % strain, 'normalControl=fixed', 'coupling=velocity',
                         'vertical=0'], capture_output=True, text=True, stdin=subprocess.DEVNULL)
-    if r.returncode != 0:  # a setting that blows up is a result too
-        why = re.findall(r'blew up at strain ([0-9.]+)', r.stdout + r.stderr)
-        rows.append(dict(positionStiffness=ps, strain=float(why[-1]) if why else float('nan'), widthChangePercent=float('nan'),
-                         normalStress=float('nan'), stressRatio=float('nan'), mismatchOverV=float('nan'),
-                         wallSeconds=time.time() - t, outcome='blew up' if why else 'failed (rc %d)' % r.returncode))
-        print('width-drift: positionStiffness %g %s' % (ps, rows[-1]['outcome'] + (' at strain %s' % why[-1] if why else '')), flush=True)
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, 'log.txt'), 'w') as f:  # the run's own output, for a failure's reason
+        f.write(r.stdout + r.stderr)
+    if r.returncode != 0:  # a setting that blows up, or cannot be consolidated, is a result too
+        text = r.stdout + r.stderr
+        why = re.findall(r'blew up at strain ([0-9.]+)', text)
+        settle = re.findall(r'consolidation did not settle at [^:]*: normal stress ([0-9.e+-]+) Pa', text)
+        outcome = 'blew up' if why else 'not consolidated' if settle else 'failed (rc %d)' % r.returncode
+        rows.append(dict(positionStiffness=ps, strain=float(why[-1]) if why else 0.0 if settle else float('nan'),
+                         widthChangePercent=float('nan'), normalStress=float(settle[-1]) if settle else float('nan'),
+                         stressRatio=float('nan'), mismatchOverV=float('nan'), wallSeconds=time.time() - t, outcome=outcome))
+        print('width-drift: positionStiffness %g %s' % (ps, outcome + (' at strain %s' % why[-1] if why else '')
+                                                          + (' (normal stress %s Pa at the end)' % settle[-1] if settle else '')), flush=True)
         continue
     series = list(csv.DictReader(line for line in open(os.path.join(out, 'series.csv')) if not line.startswith('#')))
     w0 = float(series[0]['width'])
@@ -51,3 +60,7 @@ print('%18s %8s %14s %16s %12s %12s  %s' % ('positionStiffness', 'strain', 'widt
 for r in rows:
     print('%18g %8.3f %14.2f %16.4g %12.3f %12.3f  %s' % (r['positionStiffness'], r['strain'], r['widthChangePercent'],
                                                        r['normalStress'], r['stressRatio'], r['mismatchOverV'], r['outcome']))
+failed = [r for r in rows if r['outcome'].startswith('failed')]
+if failed:  # a run that did not blow up but failed is not a result: say so and exit non-zero
+    print('width-drift: %d setting(s) failed; see %s/ps*/log.txt' % (len(failed), out_dir), flush=True)
+    sys.exit(1)

@@ -556,3 +556,35 @@ def test_the_study_tier_names_tests_that_exist():
         text = open(os.path.join(ROOT, 'tests', 'yade', file)).read()
         for name in names or []:
             assert re.search(r'^def %s\(' % name, text, re.M), (file, name)
+
+
+FAKE_SHEAR = r'''#!/bin/bash
+# a stand-in for YADE running run_shear_box.py: $4 is the run's folder, $5 positionStiffness=...
+case "$5" in
+  positionStiffness=0.0) echo "RuntimeError: consolidation did not settle at 1e+05 Pa within 1300000 steps: normal stress 2.5e+04 Pa, kinetic energy 2e-06 of p x area x thickness"; exit 1 ;;
+  positionStiffness=0.001) mkdir -p "$4"; printf '# header\nstrain,width,normalStress,stressRatio,mismatchOverV\n0,1.0,1e5,0.3,0.1\n0.15,1.001,9e4,0.3,0.1\n0.3,1.02,8e4,0.3,0.1\n0.45,1.03,7e4,0.3,0.1\n0.6,0.9,1e3,0.1,0.2\n' > "$4/series.csv"; exit 0 ;;
+  positionStiffness=0.01) echo "shear-box: blew up at strain 0.55"; exit 1 ;;
+esac
+echo "ImportError: $FAIL"; exit ${FAIL:+1}
+'''
+
+
+@pytest.mark.parametrize('fail', ['', 'something else'])
+def test_width_drift_records_each_outcome_and_fails_on_an_unexplained_one(tmp_path, fail):
+    fake = tmp_path / 'fake-yade'
+    fake.write_text(FAKE_SHEAR if not fail else FAKE_SHEAR.replace('positionStiffness=0.01)', 'positionStiffness=never)'))
+    fake.chmod(0o755)
+    env = dict(os.environ, YADE_EXT_LAUNCHER=str(fake), PYTHONPATH=os.path.join(ROOT, 'studies'), FAIL=fail)
+    out = tmp_path / 'wd'
+    r = subprocess.run(['/usr/bin/python3.11', os.path.join(ROOT, 'studies', 'width_drift.py'), str(out), '0.6'], env=env,
+                       capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
+    t = pd.read_csv(str(out / 'width-drift.csv'), comment='#')
+    by = dict(zip(t.positionStiffness, t.outcome))
+    assert by[0.0] == 'not consolidated' and t[t.positionStiffness == 0.0].normalStress.iloc[0] == 2.5e4
+    assert (t[t.positionStiffness == 0.001].outcome == 'completed').sum() == 4
+    assert (out / 'ps0' / 'log.txt').read_text().startswith('RuntimeError: consolidation did not settle')
+    if not fail:
+        assert r.returncode == 0, r.stdout + r.stderr
+        assert by[0.01] == 'blew up' and t[t.positionStiffness == 0.01].strain.iloc[0] == 0.55
+    else:  # a run that failed for another reason is no result: the study says so and exits 1
+        assert r.returncode == 1 and by[0.01] == 'failed (rc 1)' and '1 setting(s) failed' in r.stdout
