@@ -6,8 +6,9 @@ constant volume, horizontal coupling only as in the paper) for positionStiffness
 velocity-only coupling), 0.001 and 0.01, each in its own YADE process, and prints the
 relative width change and the normal stress at strain 0.15, 0.3, 0.45 and the end. Each run is first
 consolidated at p0 with no shear (as every shear box run): a setting whose coupling cannot hold the layer at
-rest stops there, recorded as 'not consolidated' with the normal stress it held [Pa]; 'blew up' records the
-strain of a blow-up. Writes OUT_DIR/width-drift.csv (tidy: one row per setting and strain) and each run in
+rest stops there, recorded as 'not consolidated' with the normal stress it held [Pa]; a run stopped during
+the shear (blown up, or its disks lost: the run's health check) keeps the frames recorded up to there, its
+outcome 'stopped at strain X: why'. Writes OUT_DIR/width-drift.csv (tidy: one row per setting and strain) and each run in
 OUT_DIR/ps<value>/ (with its output in log.txt). Exits 1 if a run failed otherwise.
 """
 import csv
@@ -30,25 +31,33 @@ for ps in (0.0, 0.001, 0.01):
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, 'log.txt'), 'w') as f:  # the run's own output, for a failure's reason
         f.write(r.stdout + r.stderr)
-    if r.returncode != 0:  # a setting that blows up, or cannot be consolidated, is a result too
-        text = r.stdout + r.stderr
-        why = re.findall(r'blew up at strain ([0-9.]+)', text)
-        settle = re.findall(r'consolidation did not settle at [^:]*: normal stress ([0-9.e+-]+) Pa', text)
-        outcome = 'blew up' if why else 'not consolidated' if settle else 'failed (rc %d)' % r.returncode
-        rows.append(dict(positionStiffness=ps, strain=float(why[-1]) if why else 0.0 if settle else float('nan'),
-                         widthChangePercent=float('nan'), normalStress=float(settle[-1]) if settle else float('nan'),
-                         stressRatio=float('nan'), mismatchOverV=float('nan'), wallSeconds=time.time() - t, outcome=outcome))
-        print('width-drift: positionStiffness %g %s' % (ps, outcome + (' at strain %s' % why[-1] if why else '')
-                                                          + (' (normal stress %s Pa at the end)' % settle[-1] if settle else '')), flush=True)
+    text = r.stdout + r.stderr
+    stopped = re.findall(r'FAILED at strain ([0-9.e+-]+): (?:[\w.]+: )?(.*?); what was recorded is in', text)
+    settle = re.findall(r'consolidation did not settle at [^:]*: normal stress ([0-9.e+-]+) Pa', text)
+    if r.returncode != 0 and not (stopped and os.path.exists(os.path.join(out, 'series.csv'))):
+        # a coupling that cannot hold the layer at rest is a result too; any other failure is not
+        outcome = 'not consolidated' if settle else 'failed (rc %d)' % r.returncode
+        rows.append(dict(positionStiffness=ps, strain=0.0 if settle else float('nan'), widthChangePercent=float('nan'),
+                         normalStress=float(settle[-1]) if settle else float('nan'), stressRatio=float('nan'),
+                         mismatchOverV=float('nan'), wallSeconds=time.time() - t, outcome=outcome))
+        print('width-drift: positionStiffness %g %s' % (ps, outcome + (' (normal stress %s Pa at the end)' % settle[-1]
+                                                                       if settle else '')), flush=True)
         continue
+    # sheared to the end, or stopped on the way (blew up, lost its disks): the frames recorded up to there
+    outcome = 'completed' if r.returncode == 0 else 'stopped at strain %s: %s' % stopped[-1]
     series = list(csv.DictReader(line for line in open(os.path.join(out, 'series.csv')) if not line.startswith('#')))
     w0 = float(series[0]['width'])
-    for target in (0.15, 0.3, 0.45, strain):
-        r = min(series, key=lambda r: abs(float(r['strain']) - target))
-        rows.append(dict(positionStiffness=ps, strain=float(r['strain']), widthChangePercent=100 * (float(r['width']) / w0 - 1),
-                         normalStress=float(r['normalStress']), stressRatio=float(r['stressRatio']),
-                         mismatchOverV=float(r['mismatchOverV']), wallSeconds=time.time() - t, outcome='completed'))
-    print('width-drift: positionStiffness %g done in %.0f s' % (ps, time.time() - t), flush=True)
+    end = float(series[-1]['strain'])
+    picked = []
+    for target in [g for g in (0.15, 0.3, 0.45) if g < end] + [strain if r.returncode == 0 else end]:
+        row = min(series, key=lambda x: abs(float(x['strain']) - target))
+        if row in picked:  # a stop between two targets: its last frame once
+            continue
+        picked.append(row)
+        rows.append(dict(positionStiffness=ps, strain=float(row['strain']), widthChangePercent=100 * (float(row['width']) / w0 - 1),
+                         normalStress=float(row['normalStress']), stressRatio=float(row['stressRatio']),
+                         mismatchOverV=float(row['mismatchOverV']), wallSeconds=time.time() - t, outcome=outcome))
+    print('width-drift: positionStiffness %g %s in %.0f s' % (ps, outcome, time.time() - t), flush=True)
 os.makedirs(out_dir, exist_ok=True)
 with open(os.path.join(out_dir, 'width-drift.csv'), 'w', newline='') as f:
     f.write('# width drift, shear box N=400, I=1e-3, p0=1e5 Pa, height fixed, horizontal coupling, %s\n' % time.strftime('%Y-%m-%d'))

@@ -563,7 +563,8 @@ FAKE_SHEAR = r'''#!/bin/bash
 case "$5" in
   positionStiffness=0.0) echo "RuntimeError: consolidation did not settle at 1e+05 Pa within 1300000 steps: normal stress 2.5e+04 Pa, kinetic energy 2e-06 of p x area x thickness"; exit 1 ;;
   positionStiffness=0.001) mkdir -p "$4"; printf '# header\nstrain,width,normalStress,stressRatio,mismatchOverV\n0,1.0,1e5,0.3,0.1\n0.15,1.001,9e4,0.3,0.1\n0.3,1.02,8e4,0.3,0.1\n0.45,1.03,7e4,0.3,0.1\n0.6,0.9,1e3,0.1,0.2\n' > "$4/series.csv"; exit 0 ;;
-  positionStiffness=0.01) echo "shear-box: blew up at strain 0.55"; exit 1 ;;
+  positionStiffness=0.01) mkdir -p "$4"; printf 'strain,width,normalStress,stressRatio,mismatchOverV\n0,1.0,1e5,0.3,0.1\n0.15,1.05,9e4,0.3,0.1\n0.3,1.1,8e4,0.3,0.1\n0.55,1.3,1e3,0.1,0.2\n' > "$4/series.csv"
+    echo "shear-box [weakPeriodic]: FAILED at strain 0.55: dem.health.RunStopped: 6 of 338 disks lost by strain 0.55 (more than 1 %): the box no longer holds its material; what was recorded is in $4"; exit 1 ;;
 esac
 echo "ImportError: $FAIL"; exit ${FAIL:+1}
 '''
@@ -585,6 +586,10 @@ def test_width_drift_records_each_outcome_and_fails_on_an_unexplained_one(tmp_pa
     assert (out / 'ps0' / 'log.txt').read_text().startswith('RuntimeError: consolidation did not settle')
     if not fail:
         assert r.returncode == 0, r.stdout + r.stderr
-        assert by[0.01] == 'blew up' and t[t.positionStiffness == 0.01].strain.iloc[0] == 0.55
+        stopped = t[t.positionStiffness == 0.01]
+        assert list(stopped.strain) == [0.15, 0.3, 0.55] and list(stopped.widthChangePercent.round(6)) == [5.0, 10.0, 30.0]
+        assert (stopped.outcome == 'stopped at strain 0.55: 6 of 338 disks lost by strain 0.55 (more than 1 %): the box no '
+                'longer holds its material').all()
     else:  # a run that failed for another reason is no result: the study says so and exits 1
         assert r.returncode == 1 and by[0.01] == 'failed (rc 1)' and '1 setting(s) failed' in r.stdout
+        assert (t.positionStiffness == 0.01).sum() == 1
