@@ -593,3 +593,27 @@ def test_width_drift_records_each_outcome_and_fails_on_an_unexplained_one(tmp_pa
     else:  # a run that failed for another reason is no result: the study says so and exits 1
         assert r.returncode == 1 and by[0.01] == 'failed (rc 1)' and '1 setting(s) failed' in r.stdout
         assert (t.positionStiffness == 0.01).sum() == 1
+
+
+def test_the_docs_width_drift_numbers_are_the_committed_ones():
+    doc = open(os.path.join(ROOT, 'docs', 'weak-periodic.md')).read()
+    text = ' '.join(doc.split('- **Width drift**')[1].split('- **Cost**')[0].split())
+    res = os.path.join(ROOT, 'studies', 'results', 'width-drift')
+    t = pd.read_csv(os.path.join(res, 'width-drift.csv'), comment='#')
+    none, soft, stiff = (t[t.positionStiffness == ps] for ps in (0.0, 0.001, 0.01))
+    assert list(none.outcome) == ['not consolidated']
+    log = open(os.path.join(res, 'ps0', 'log.txt')).read()
+    m = re.search(r'did not settle at 1e\+05 Pa within (\d+) steps: normal stress ([0-9.e+-]+) Pa, kinetic energy ([0-9.e+-]+) of', log)
+    assert float(m.group(2)) == none.normalStress.iloc[0]
+    assert 'after %s steps the normal stress is %s Pa' % (format(int(m.group(1)), ',').replace(',', ' '), m.group(2)) in text
+    assert 'kinetic energy %s of p × area × thickness' % m.group(3) in text
+    w = dict(zip(soft.strain.round(2), soft.widthChangePercent))
+    assert (soft.outcome == 'completed').all()
+    assert 'within %.2f %% at strain 0.15 and %.2f %% at 0.3 (%.2f %% at 0.45)' % (w[0.15], w[0.3], w[0.45]) in text
+    assert '%.1f–%.1fe5 Pa of constant-volume dilatancy stress' % (
+        soft[soft.strain < 0.5].normalStress.min() / 1e5, soft[soft.strain < 0.5].normalStress.max() / 1e5) in text
+    assert 'normal stress has fallen to %.0f Pa' % soft.normalStress.iloc[-1] in text
+    ws = list(stiff.widthChangePercent)
+    assert 'grows faster (%.2f, %.2f and %.2f %% at strain 0.15, 0.3 and 0.45)' % tuple(ws[:3]) in text
+    m = re.match(r'stopped at strain ([0-9.]+): (\d+) of (\d+) disks lost', stiff.outcome.iloc[0])
+    assert 'by strain %.3f the box has lost %s of its %s free disks' % (float(m.group(1)), m.group(2), m.group(3)) in text
