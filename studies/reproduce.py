@@ -105,7 +105,18 @@ def docs_tables():
          lambda: tables.vortex_table(os.path.join(RESULTS, 'vortex-study', 'summary.csv'))),
         (os.path.join('docs', 'vortices.md'), 'vortex-scan-table',
          lambda: tables.scan_table(os.path.join(RESULTS, 'vortex-scan', 'scan.csv'))),
+        (os.path.join('docs', 'studies.md'), 'rebuilt', rebuilt_table),
     ]
+
+
+def rebuilt_table(results=RESULTS):
+    """Markdown table of the committed results that --status lists as current: study, commit, wall time [s]."""
+    lines = ['| study | commit | wall time [s] |', '|---|---|---|']
+    for r in status_rows(results):
+        if r['state'] == 'current':
+            prov = json.load(open(os.path.join(results, r['study'], 'provenance.json')))
+            lines.append('| %s | %s | %.0f |' % (r['study'], r['commits'], prov['wallSeconds']))
+    return '\n'.join(lines) + '\n'
 
 
 def rewrite_block(path, marker, block):

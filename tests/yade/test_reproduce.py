@@ -54,3 +54,31 @@ def test_help_describes_every_option(capsys):
     for opt in ('--quick', '--out ROOT', '--jobs N', '--list', '--status', '--docs-only'):
         line = next(l for l in text.splitlines() if l.strip().startswith(opt))
         assert len(line.strip()) > len(opt) + 10, line  # a description follows the option
+
+
+def test_the_docs_list_of_rebuilt_results_matches_their_provenance():
+    doc = open(os.path.join(reproduce.ROOT, 'docs', 'studies.md')).read()
+    block = doc.split('<!-- rebuilt -->\n')[1].split('<!-- /rebuilt -->')[0]
+    rows = [l.strip('|').split('|') for l in block.splitlines()[2:]]
+    listed = {}
+    for study, commit, seconds in ([c.strip() for c in r] for r in rows):
+        prov = json.load(open(os.path.join(reproduce.RESULTS, study, 'provenance.json')))
+        assert 'invocation' in prov and not prov['uncommittedChanges'] and prov['returncode'] == 0, study
+        assert prov['commit'].startswith(commit) and '%.0f' % prov['wallSeconds'] == seconds, study
+        listed[study] = commit
+    others = ' '.join(doc.split('<!-- /rebuilt -->')[1].split('`--status` lists them as')[0].split())
+    named = {s for s in reproduce.STUDIES if s in others.split('(')[1].split(')')[0].replace(',', ' ').split()}
+    assert len(listed) >= 7 and not set(listed) & named and set(listed) | named == set(reproduce.STUDIES)
+    known = all(subprocess.run(['git', 'cat-file', '-t', c], capture_output=True, cwd=reproduce.ROOT).returncode == 0
+                for c in listed.values())
+    if known:  # with the history at hand (not in a shallow clone): the table is what --status says is current
+        assert block == reproduce.rebuilt_table()
+
+
+def test_the_full_rebuild_time_in_the_docs_is_the_sum_of_the_listed_times():
+    unit = {'s': 1 / 3600, 'min': 1 / 60, 'h': 1.0}
+    hours = sum(float(t.split()[0]) * unit[t.split()[1]] for _, _, t, _ in reproduce.STUDIES.values())
+    studies = ' '.join(open(os.path.join(reproduce.ROOT, 'docs', 'studies.md')).read().split())
+    readme = ' '.join(open(os.path.join(reproduce.ROOT, 'README.md')).read().split())
+    assert 'The full rebuild takes about %d hours on 2 cores (the sum of `--list`\'s times)' % round(hours) in studies
+    assert 'rebuilds every committed result (about %d h on 2 cores)' % round(hours) in readme
