@@ -11,7 +11,7 @@ from yade.wrapper import (BoundaryIdentifier, BoundaryPressure, FrictMat, ForceR
                           Bo1_Sphere_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
                           Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, WeakPeriodicEngine)
 
-from conftest import ROOT
+from conftest import ROOT, doc_section
 from helpers import lattice
 
 P, T = 1e5, 2e-3  # pressure [Pa], thickness [m]
@@ -409,13 +409,8 @@ def _shear_cost_rows(name):
     return rows
 
 
-def _benchmarks_doc_between(start, end):
-    doc = open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read()
-    return ' '.join(doc.split(start)[1].split(end)[0].split())
-
-
 def test_docs_shear_cost_numbers_are_the_committed_benchmark():
-    text = _benchmarks_doc_between('**Shear set-ups against the periodic cell**', '**Two threads at N = 400**')
+    text = doc_section(os.path.join('docs', 'benchmarks.md'), '**Shear set-ups against the periodic cell**', '**Two threads at N = 400**')
     rows = _shear_cost_rows('shear-cost-fraction-2026-12-20.txt')
     box, moved, vel = 'weakPeriodic (contact)', 'weakPeriodic (contact moved)', 'weakPeriodic (velocity)'
     assert len(rows) == 10
@@ -430,7 +425,7 @@ def test_docs_shear_cost_numbers_are_the_committed_benchmark():
 
 
 def test_docs_two_thread_shear_cost_numbers_are_the_committed_benchmark():
-    text = _benchmarks_doc_between('**Two threads at N = 400**', '**Where an identification')
+    text = doc_section(os.path.join('docs', 'benchmarks.md'), '**Two threads at N = 400**', '**Where an identification')
     rows = _shear_cost_rows('shear-cost-threads-2026-12-20.txt')
     one = _shear_cost_rows('shear-cost-fraction-2026-12-20.txt')
     box, moved = rows[(400, 'weakPeriodic (contact)')], rows[(400, 'weakPeriodic (contact moved)')]

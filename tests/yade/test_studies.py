@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT, assert_saved_as_drawn
+from conftest import ROOT, assert_saved_as_drawn, doc_section
 from dem import referee
 from dem import sweep
 
@@ -353,9 +353,8 @@ def _block(path, marker):
 
 
 def test_the_docs_boundary_study_numbers_are_the_committed_sweep():
-    doc = open(os.path.join(ROOT, 'docs', 'studies.md')).read()
-    part = doc.split('**Tolerance × disorder × method**')[1].split('**Stability where the methods fail**')[0]
-    text = ' '.join(part.split())
+    text = doc_section(os.path.join('docs', 'studies.md'), '**Tolerance × disorder × method**',
+                        '**Stability where the methods fail**')
     res = os.path.join(ROOT, 'studies', 'results', 'boundary-study')
     summary = pd.read_csv(os.path.join(res, 'boundary-summary.csv'))
     for setting, g in summary.groupby('setting'):
@@ -363,7 +362,7 @@ def test_the_docs_boundary_study_numbers_are_the_committed_sweep():
         row = '| %s | %.1f %% | %.1f %% | %.1f %% | %.1f %% |' % (
             setting.replace('+', ' + '), 100 * g.failureRate.mean(), 100 * g.exactRate.mean(),
             100 * small.failureRate.mean(), 100 * small.exactRate.mean())
-        assert row in part, row
+        assert row in text, row
     mr = summary[summary.setting == 'mostRight'].set_index('tolInRadii')
     assert 'at 1.0 r it reports ok but is exact in only %d %% of the cases, and at 1.5 r in %d %%' % (
         round(100 * mr.exactRate[1.0]), round(100 * mr.exactRate[1.5])) in text
@@ -379,8 +378,7 @@ def test_the_docs_boundary_study_numbers_are_the_committed_sweep():
 
 
 def test_the_docs_stability_numbers_are_the_committed_ones():
-    doc = open(os.path.join(ROOT, 'docs', 'studies.md')).read()
-    text = ' '.join(doc.split('**Stability where the methods fail**')[1].split('**Speed against accuracy**')[0].split())
+    text = doc_section(os.path.join('docs', 'studies.md'), '**Stability where the methods fail**', '**Speed against accuracy**')
     t = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'boundary-stability', 'stability.csv')).set_index('run')
     mr = t.loc['mostRight-t1.5']
     assert 'With mostRight at 1.5 r, %d of the %d identifications fail' % (mr.primaryFailures, mr.identifications) in text
@@ -596,8 +594,7 @@ def test_width_drift_records_each_outcome_and_fails_on_an_unexplained_one(tmp_pa
 
 
 def test_the_docs_width_drift_numbers_are_the_committed_ones():
-    doc = open(os.path.join(ROOT, 'docs', 'weak-periodic.md')).read()
-    text = ' '.join(doc.split('- **Width drift**')[1].split('- **Cost**')[0].split())
+    text = doc_section(os.path.join('docs', 'weak-periodic.md'), '- **Width drift**', '- **Cost**')
     res = os.path.join(ROOT, 'studies', 'results', 'width-drift')
     t = pd.read_csv(os.path.join(res, 'width-drift.csv'), comment='#')
     none, soft, stiff = (t[t.positionStiffness == ps] for ps in (0.0, 0.001, 0.01))
