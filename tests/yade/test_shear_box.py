@@ -361,9 +361,9 @@ def test_the_run_script_imports_without_running_and_checks_its_parameters(tmp_pa
     assert len(O.bodies) == 0  # refused before anything was built
 
 
-@pytest.mark.parametrize('setup, strain', [('weakPeriodic', 0.4), ('periodicCell', 2.0)])  # shears of about 8 and 6 s
+@pytest.mark.parametrize('setup, strain', [('weakPeriodic', 0.4), ('periodicCell', 2.0)])  # shears of 1 to 8 s
 def test_a_killed_run_resumes_from_its_checkpoint(tmp_path, setup, strain):
-    """SHEAR_BOX_CHECKPOINT_SECONDS=1: the run saves a checkpoint when its shear starts and every second after; killed
+    """SHEAR_BOX_CHECKPOINT_SECONDS=0.2: the run saves a checkpoint when its shear starts and every 0.2 s after; killed
     mid-shear and started again with the same parameters, it resumes from the latest one (no compaction again), ends
     at its strain with its frames in order, says where it resumed, and leaves no checkpoint behind."""
     import signal
@@ -371,7 +371,7 @@ def test_a_killed_run_resumes_from_its_checkpoint(tmp_path, setup, strain):
     out = str(tmp_path / 'run')
     args = [os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'), out,
             'nParticles=200', 'records=20', 'strain=%g' % strain, 'setup=%s' % setup]
-    env = dict(os.environ, SHEAR_BOX_CHECKPOINT_SECONDS='1')
+    env = dict(os.environ, SHEAR_BOX_CHECKPOINT_SECONDS='0.2')  # a shear here takes 1 s on a fast machine
     first = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
                              stdin=subprocess.DEVNULL, start_new_session=True)
 
@@ -384,7 +384,7 @@ def test_a_killed_run_resumes_from_its_checkpoint(tmp_path, setup, strain):
         start = steps[0] if start is None and steps else start
         if steps and steps[-1] > start:
             break
-        time.sleep(0.1)
+        time.sleep(0.02)
     assert first.poll() is None, first.communicate()[0][-3000:]
     os.killpg(first.pid, signal.SIGKILL)
     log1 = first.communicate()[0]
