@@ -265,6 +265,30 @@ def test_the_docs_vortex_table_is_generated_from_the_committed_results():
     assert re.search(r'not run', open(summary).readline()) is None
 
 
+def test_the_vortex_study_prose_quotes_its_summary():
+    """The numbers of 'What it shows' in docs/vortices.md, recomputed from the committed summary.csv at Δγ = 0.05."""
+    from conftest import doc_section
+    text = doc_section(os.path.join('docs', 'vortices.md'), 'What it shows:', '## The size scan')
+    t = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'summary.csv'), comment='#')
+    t = t[np.isclose(t.dgamma, 0.05)].set_index(['setup', 'inertial'])
+    size, cell = t.correlationSizeOverD, t.loc['periodicCell'].correlationSizeOverD
+    low, high = int(np.floor(size.min() / 5) * 5), int(np.ceil(size.max() / 5) * 5)
+    assert 'lies between %d and %d diameters in every run' % (low, high) in text
+    assert 'by about %d %% over a decade in I' % (round((cell[0.001] / cell[0.01] - 1) * 10) * 10) in text
+    prefactor = cell[0.01] * 0.01 ** 0.5  # the cell's size at I = 1e-2 in units of d·I^(-1/2)
+    assert 'about %.1f d·I^(−1/2)' % prefactor in text
+    assert 'at I = 1e-3 would be about %d diameters across' % round(prefactor * 1e-3 ** -0.5) in text
+    per = t.perAreaTimesD2 * 1000
+    assert '(%.2f–%.1f per 1000 d², in the table), %.1f–%.1f diameters across' % (
+        per.min(), per.max(), t.meanDiameterOverD.min(), t.meanDiameterOverD.max()) in text
+    weak, cell1 = t.loc[('weakContact', 0.001)], t.loc[('periodicCell', 0.001)]
+    assert 'Its correlation size is then smaller, and it has more census vortices than the cell' in text
+    assert weak.correlationSizeOverD < cell1.correlationSizeOverD and weak.perAreaTimesD2 > cell1.perAreaTimesD2
+    every = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'summary.csv'), comment='#')
+    spread = every.groupby(['setup', 'inertial']).correlationSizeOverD.apply(lambda s: (s - s.mean()).abs().max() / s.mean())
+    assert "each run's correlation size stays within %d %% of its mean" % round(spread.max() * 100) in text
+
+
 def test_the_docs_scan_table_is_generated_from_the_committed_scan():
     from dem import tables
     doc = open(os.path.join(ROOT, 'docs', 'vortices.md')).read()
