@@ -149,7 +149,7 @@ def main(argv=None):
     runs.to_csv(os.path.join(a.out, 'runs-summary.csv'), index=False)
     summary = summarise(runs)
     with open(os.path.join(a.out, 'summary.csv'), 'w') as f:
-        run_seconds = sweep.run_seconds(a.out, res)
+        run_seconds = sweep.run_seconds(a.out, [name for name, _ in sweep.read_table(table)])  # runs of earlier calls too
         f.write('# biaxial study: N = %d, seeds %s, axial strain %g; the runs took %.0f s in all (sum over runs, one '
                 'thread each); this invocation %.0f s\n' % (n, ','.join(map(str, seeds)), strain, run_seconds, time.time() - t0))
         summary.to_csv(f, index=False)

@@ -188,7 +188,7 @@ def main(argv=None):
     runs.sort(key=lambda r: (-r[1], r[2], r[0] != 'periodicCell'))
     t0 = time.time()
     table = write_table(os.path.join(a.out, 'runs.table'), runs, strain, field_from, records)
-    res, failed = sweep.study_runs(table, a.out, a.jobs, a.backend, no_run, 'vortex scan')
+    _, failed = sweep.study_runs(table, a.out, a.jobs, a.backend, no_run, 'vortex scan')
     if no_run:  # runs.csv from the runs' markers: the table's runs not yet done are listed as pending
         sweep.write_index(a.out, sweep.read_table(table))
     largest = max((n for v, n, i, s in runs if v == 'weakContact' and i == max(r[2] for r in runs)), default=None)
@@ -218,7 +218,7 @@ def main(argv=None):
     with open(os.path.join(a.out, 'scan.csv'), 'w') as f:
         f.write('# vortex size scan: parts %s, fields from strain %g to %g, increments of strain %g; standard deviations '
                 'over seeds; the runs took %.0f s in all (one thread each)%s\n'
-                % (','.join(parts), field_from, strain, DGAMMA, sweep.run_seconds(a.out, res),
+                % (','.join(parts), field_from, strain, DGAMMA, sweep.run_seconds(a.out, list(info)),
                    '; not run: ' + ', '.join(failed) if failed else ''))
         over_seeds(scan_runs).to_csv(f, index=False)
     from dem.plots import vortices as plots

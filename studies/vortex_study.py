@@ -87,7 +87,7 @@ def main(argv=None):
         n, inertials, strain, field_from, records, seeds = 4000, [1e-2, 3e-3, 1e-3], 1.5, 1.0, 150, [1]
     t0 = time.time()
     table = write_table(os.path.join(a.out, 'runs.table'), n, inertials, strain, field_from, records, seeds)
-    res, failed = sweep.study_runs(table, a.out, a.jobs, a.backend, no_run, 'vortex study')
+    _, failed = sweep.study_runs(table, a.out, a.jobs, a.backend, no_run, 'vortex study')
     missing = failed
     rows, corr_rows, areas, dmean = [], [], {}, None
     fig_extra = {}
@@ -110,7 +110,7 @@ def main(argv=None):
     corr.to_csv(os.path.join(a.out, 'correlation.csv'), index=False)
     summary = summarise(census, corr, areas, dmean)
     with open(os.path.join(a.out, 'summary.csv'), 'w') as f:
-        run_seconds = sweep.run_seconds(a.out, res)
+        run_seconds = sweep.run_seconds(a.out, [name for name, _ in sweep.read_table(table) if name not in missing])
         f.write('# vortex study: N = %d, inertial numbers %s, fields from strain %g to %g, mean diameter %.6g m; the runs '
                 'took %.0f s in all (one thread each); this invocation %.0f s%s\n'
                 % (n, ','.join('%g' % i for i in inertials), field_from, strain, dmean, run_seconds, time.time() - t0,

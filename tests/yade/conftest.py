@@ -39,6 +39,16 @@ STUDY_TESTS = {
 }
 
 
+def assert_header_counts_every_run(header_file, out):
+    """A study's header line 'the runs took S s in all' sums every finished run of runs.csv, those done by an
+    earlier call of the driver too (each run's DONE seconds, one thread each)."""
+    import re
+    import pandas as pd
+    runs = pd.read_csv(os.path.join(out, 'runs.csv'))
+    took = re.search(r'the runs took (\d+) s in all', open(header_file).readline())
+    assert took and int(took.group(1)) == round(runs[runs.status == 'done'].seconds.sum()) > 0
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         file = os.path.basename(str(item.fspath))
