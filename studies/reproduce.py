@@ -55,7 +55,7 @@ STUDIES = {
                        ['speed-accuracy.png', 'speed-accuracy.csv']),
     'biaxial': (_py('biaxial_study.py') + ['--out', 'OUT'], ['--quick'], '15 min',
                 ['biaxial-curves.png', 'biaxial-localisation.png', 'summary.csv', 'runs-summary.csv']),
-    'vortex-study': (_py('vortex_study.py') + ['--out', 'OUT'], ['--quick'], '50 min',
+    'vortex-study': (_py('vortex_study.py') + ['--out', 'OUT'], ['--quick'], '1.8 h',
                      ['vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png', 'summary.csv', 'census.csv',
                       'correlation.csv', 'fig6b-field.csv', 'fig6b-vortices.csv']),
     'vortex-scan': (_py('vortex_scan.py') + ['--out', 'OUT'], ['--quick'], '3 h',
@@ -109,13 +109,30 @@ def docs_tables():
     ]
 
 
+def runs_seconds(folder):
+    """The summed `seconds` of the finished runs in every sweep index (runs.csv) under `folder`: each run's own
+    time on one thread, a resumed run's killed attempt included up to its checkpoint; None without an index."""
+    import csv
+    total, found = 0.0, False
+    for d, _, files in os.walk(folder):
+        if 'runs.csv' in files:
+            with open(os.path.join(d, 'runs.csv')) as f:
+                for row in csv.DictReader(f):
+                    found = True
+                    total += float(row['seconds']) if row.get('status') == 'done' else 0.0
+    return total if found else None
+
+
 def rebuilt_table(results=RESULTS):
-    """Markdown table of the committed results that --status lists as current: study, commit, wall time [s]."""
-    lines = ['| study | commit | wall time [s] |', '|---|---|---|']
+    """Markdown table of the committed results that --status lists as current: study, commit, the wall time of the
+    invocation that finished it [s], and its runs' summed time [s] (runs_seconds; '-' for a study without a sweep)."""
+    lines = ['| study | commit | wall time [s] | runs\' time [s] |', '|---|---|---|---|']
     for r in status_rows(results):
         if r['state'] == 'current':
             prov = json.load(open(os.path.join(results, r['study'], 'provenance.json')))
-            lines.append('| %s | %s | %.0f |' % (r['study'], r['commits'], prov['wallSeconds']))
+            runs = runs_seconds(os.path.join(results, r['study']))
+            lines.append('| %s | %s | %.0f | %s |' % (r['study'], r['commits'], prov['wallSeconds'],
+                                                   '-' if runs is None else '%.0f' % runs))
     return '\n'.join(lines) + '\n'
 
 

@@ -94,9 +94,10 @@ def test_the_docs_biaxial_table_is_generated_from_the_committed_results():
     summary = os.path.join(ROOT, 'studies', 'results', 'biaxial', 'summary.csv')
     assert block == biaxial_study.markdown(summary)
     import re
-    m = re.search(r'the runs took (\d+) s in all .*; this invocation (\d+) s', open(summary).readline())
+    m = re.search(r'the runs took (\d+) s in all', open(summary).readline())
     text = ' '.join(doc.split())
-    assert 'the runs took %s s in all, %d min of wall time two at a time' % (m.group(1), round(float(m.group(2)) / 60)) in text
+    assert ('the runs took %s s in all (one thread each), as the first line of `summary.csv` says, about %d min two at a '
+            'time' % (m.group(1), round(float(m.group(1)) / 2 / 60))) in text
 
 
 def test_escaped_disks_are_those_far_from_every_other():

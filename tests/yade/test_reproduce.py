@@ -1,8 +1,10 @@
 """scripts/reproduce's options and its --status table (no study is run here)."""
+import glob
 import json
 import os
 import subprocess
 
+import pandas as pd
 import pytest
 
 import reproduce
@@ -61,10 +63,13 @@ def test_the_docs_list_of_rebuilt_results_matches_their_provenance():
     block = doc.split('<!-- rebuilt -->\n')[1].split('<!-- /rebuilt -->')[0]
     rows = [l.strip('|').split('|') for l in block.splitlines()[2:]]
     listed = {}
-    for study, commit, seconds in ([c.strip() for c in r] for r in rows):
+    for study, commit, seconds, runs in ([c.strip() for c in r] for r in rows):
         prov = json.load(open(os.path.join(reproduce.RESULTS, study, 'provenance.json')))
         assert 'invocation' in prov and not prov['uncommittedChanges'] and prov['returncode'] == 0, study
         assert prov['commit'].startswith(commit) and '%.0f' % prov['wallSeconds'] == seconds, study
+        indexes = glob.glob(os.path.join(reproduce.RESULTS, study, '**', 'runs.csv'), recursive=True)
+        done = [t[t.status == 'done'].seconds.sum() for t in map(pd.read_csv, indexes)]
+        assert runs == ('%.0f' % sum(done) if indexes else '-'), study
         listed[study] = commit
     others = ' '.join(doc.split('<!-- /rebuilt -->')[1].split('`--status` lists them as')[0].split())
     named = {s for s in reproduce.STUDIES if s in others.split('(')[1].split(')')[0].replace(',', ' ').split()}

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT, assert_saved_as_drawn
+from conftest import ROOT, assert_header_counts_every_run, assert_saved_as_drawn
 from dem import vortices
 
 D = 1e-3  # particle diameter [m]
@@ -223,6 +223,8 @@ def test_vortex_study_quick(tmp_path, drawn):
     import vortex_study
     out = str(tmp_path)
     assert vortex_study.main(['--quick', '--out', out]) == 0
+    assert vortex_study.main(['--quick', '--out', out]) == 0  # every run done: analysed again, none rerun
+    assert_header_counts_every_run(os.path.join(out, 'summary.csv'), out)
     s = pd.read_csv(os.path.join(out, 'summary.csv'), comment='#')
     assert set(s.setup) == {'weakContact', 'periodicCell'} and set(s.inertial) == {1e-2, 3e-3}
     assert set(s.dgamma) == set(vortex_study.DGAMMAS)
@@ -266,27 +268,46 @@ def test_the_docs_vortex_table_is_generated_from_the_committed_results():
 
 
 def test_the_vortex_study_prose_quotes_its_summary():
-    """The numbers of 'What it shows' in docs/vortices.md, recomputed from the committed summary.csv at Δγ = 0.05."""
+    """The numbers of 'What it shows' in docs/vortices.md, recomputed from the committed summary.csv at Δγ = 0.05,
+    and where the history is at hand, the earlier build's numbers from its summary.csv (git show)."""
     from conftest import doc_section
     text = doc_section(os.path.join('docs', 'vortices.md'), 'What it shows:', '## The size scan')
-    t = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'summary.csv'), comment='#')
-    t = t[np.isclose(t.dgamma, 0.05)].set_index(['setup', 'inertial'])
+    path = os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'summary.csv')
+    every = pd.read_csv(path, comment='#')
+    t = every[np.isclose(every.dgamma, 0.05)].set_index(['setup', 'inertial'])
     size, cell = t.correlationSizeOverD, t.loc['periodicCell'].correlationSizeOverD
     low, high = int(np.floor(size.min() / 5) * 5), int(np.ceil(size.max() / 5) * 5)
     assert 'lies between %d and %d diameters in every run' % (low, high) in text
-    assert 'by about %d %% over a decade in I' % (round((cell[0.001] / cell[0.01] - 1) * 10) * 10) in text
+    change = cell[0.001] / cell[0.01] - 1
+    assert 'In the periodic cell it %s by %d %% from I = 1e-2 to 1e-3' % ('falls' if change < 0 else 'grows',
+                                                                         round(abs(change) * 100)) in text
     prefactor = cell[0.01] * 0.01 ** 0.5  # the cell's size at I = 1e-2 in units of d·I^(-1/2)
     assert 'about %.1f d·I^(−1/2)' % prefactor in text
-    assert 'at I = 1e-3 would be about %d diameters across' % round(prefactor * 1e-3 ** -0.5) in text
+    wide = round(prefactor * 1e-3 ** -0.5, -1)
+    assert 'I = 1e-3 would be about %d diameters across' % wide in text and wide > 63
     per = t.perAreaTimesD2 * 1000
-    assert '(%.2f–%.1f per 1000 d², in the table), %.1f–%.1f diameters across' % (
-        per.min(), per.max(), t.meanDiameterOverD.min(), t.meanDiameterOverD.max()) in text
-    weak, cell1 = t.loc[('weakContact', 0.001)], t.loc[('periodicCell', 0.001)]
-    assert 'Its correlation size is then smaller, and it has more census vortices than the cell' in text
-    assert weak.correlationSizeOverD < cell1.correlationSizeOverD and weak.perAreaTimesD2 > cell1.perAreaTimesD2
-    every = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'summary.csv'), comment='#')
+    assert '(%.2f–%.1f per 1000 d², in the table)' % (per.min(), per.max()) in text
+    weak = t.loc['weakContact']
+    assert 'In the weak box they are %.1f–%.1f diameters across' % (weak.meanDiameterOverD.min(), weak.meanDiameterOverD.max()) in text
+    assert 'The cell has %d or %d cores per run' % (t.loc['periodicCell'].vortices.min(), t.loc['periodicCell'].vortices.max()) in text
+    ratio = weak.perAreaTimesD2 / t.loc['periodicCell'].perAreaTimesD2
+    assert 'has %d to %d times the cell\'s census vortices per area' % (np.floor(ratio.min()), round(ratio.max())) in text
     spread = every.groupby(['setup', 'inertial']).correlationSizeOverD.apply(lambda s: (s - s.mean()).abs().max() / s.mean())
     assert "each run's correlation size stays within %d %% of its mean" % round(spread.max() * 100) in text
+    runs = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'runs.csv'))
+    assert 'about %.1f h with two at a time' % (runs.seconds.sum() / 2 / 3600) in ' '.join(
+        open(os.path.join(ROOT, 'docs', 'vortices.md')).read().split())
+    old = subprocess.run(['git', 'show', 'f0d6614:studies/results/vortex-study/summary.csv'], capture_output=True,
+                         text=True, cwd=ROOT)
+    if old.returncode == 0:  # not in a shallow clone
+        o = pd.read_csv(io.StringIO(old.stdout), comment='#')
+        o = o[np.isclose(o.dgamma, 0.05)].set_index(['setup', 'inertial']).correlationSizeOverD
+        assert 'gave the cell %.1f, %.1f and %.1f d at I = 1e-2, 3e-3 and 1e-3' % tuple(
+            o.loc['periodicCell'][[0.01, 0.003, 0.001]]) in text
+        moved = (o - size).abs()
+        at = moved.idxmax()
+        assert at == ('weakContact', 0.001) and 'moves by up to %.1f d (the weak box at I = 1e-3: %.1f against %.1f d)' % (
+            moved.max(), o[at], size[at]) in text
 
 
 def test_the_docs_scan_table_is_generated_from_the_committed_scan():
@@ -310,6 +331,8 @@ def test_vortex_scan_quick(tmp_path, drawn):
     with pytest.raises(SystemExit, match='unknown part'):
         vortex_scan.main(['--quick', '--out', out, '--parts', 'colour'])
     assert vortex_scan.main(['--quick', '--out', out, '--jobs', '1']) == 0
+    assert vortex_scan.main(['--quick', '--out', out, '--jobs', '1']) == 0  # every run done: analysed again, none rerun
+    assert_header_counts_every_run(os.path.join(out, 'scan.csv'), out)
     runs = pd.read_csv(os.path.join(out, 'scan-runs.csv'))
     assert sorted(zip(runs.setup, runs.nParticles, runs.seed)) == [
         ('periodicCell', 400, 1), ('weakContact', 200, 1), ('weakContact', 200, 2), ('weakContact', 400, 1), ('weakContact', 400, 2)]
