@@ -295,8 +295,8 @@ def test_the_vortex_study_prose_quotes_its_summary():
     spread = every.groupby(['setup', 'inertial']).correlationSizeOverD.apply(lambda s: (s - s.mean()).abs().max() / s.mean())
     assert "each run's correlation size stays within %d %% of its mean" % round(spread.max() * 100) in text
     runs = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'runs.csv'))
-    assert 'about %.1f h with two at a time' % (runs.seconds.sum() / 2 / 3600) in ' '.join(
-        open(os.path.join(ROOT, 'docs', 'vortices.md')).read().split())
+    assert 'about %.1f h with two at a time' % (runs.seconds.sum() / 2 / 3600) in doc_section(
+        os.path.join('docs', 'vortices.md'), 'Results (`studies/results/vortex-study/`)', 'What it shows:')
     old = subprocess.run(['git', 'show', 'f0d6614:studies/results/vortex-study/summary.csv'], capture_output=True,
                          text=True, cwd=ROOT)
     if old.returncode == 0:  # not in a shallow clone
