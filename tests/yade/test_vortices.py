@@ -377,19 +377,14 @@ def test_vortex_scan_quick(tmp_path, drawn):
         vortex_scan.main(['--quick', '--out', out, '--no-run'])
 
 
-def _scan_files():
-    base = os.path.join(ROOT, 'studies', 'results', 'vortex-scan')
-    scan = pd.read_csv(os.path.join(base, 'scan.csv'), comment='#').set_index(['setup', 'nParticles', 'inertial'])
-    runs = pd.read_csv(os.path.join(base, 'scan-runs.csv'))
-    return base, scan, runs
-
-
 def test_the_vortex_scan_prose_quotes_its_results():
     """The numbers of 'What the scan shows' in docs/vortices.md, recomputed from the committed scan.csv,
     scan-runs.csv and the runs' scan-profile.csv."""
     from conftest import doc_section
     text = doc_section(os.path.join('docs', 'vortices.md'), 'What the scan shows', 'Run time:')
-    base, scan, runs = _scan_files()
+    base = os.path.join(ROOT, 'studies', 'results', 'vortex-scan')
+    scan = pd.read_csv(os.path.join(base, 'scan.csv'), comment='#').set_index(['setup', 'nParticles', 'inertial'])
+    runs = pd.read_csv(os.path.join(base, 'scan-runs.csv'))
     weak = scan.loc['weakContact'].xs(0.01, level='inertial')
     over = weak.correlationSizeOverD / weak.boxOverD
     cell = scan.loc[('periodicCell', 16000, 0.01)]
