@@ -257,7 +257,6 @@ def test_vortex_study_quick(tmp_path, drawn):
 
 
 def test_the_docs_vortex_table_is_generated_from_the_committed_results():
-    import re
     import vortex_study
     doc = open(os.path.join(ROOT, 'docs', 'vortices.md')).read()
     block = doc.split('<!-- vortex-table -->\n')[1].split('<!-- /vortex-table -->')[0]
