@@ -58,7 +58,7 @@ STUDIES = {
     'vortex-study': (_py('vortex_study.py') + ['--out', 'OUT'], ['--quick'], '1.8 h',
                      ['vortex-sizes.png', 'vortex-scaling.png', 'fig6b-vortices.png', 'summary.csv', 'census.csv',
                       'correlation.csv', 'fig6b-field.csv', 'fig6b-vortices.csv']),
-    'vortex-scan': (_py('vortex_scan.py') + ['--out', 'OUT'], ['--quick'], '3 h',
+    'vortex-scan': (_py('vortex_scan.py') + ['--out', 'OUT'], ['--quick'], '3.6 h',
                     ['vortex-scan.png', 'fig6b-vortices.png', 'scan.csv', 'scan-runs.csv', 'census.csv', 'correlation.csv',
                      'fig6b-field.csv', 'fig6b-vortices.csv']),
     'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '10 h',

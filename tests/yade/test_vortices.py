@@ -462,7 +462,8 @@ def test_the_vortex_scan_run_times_are_those_of_its_runs():
     assert '(%s steps, %s)' % (spaced(steps2), phi2) in text
     for name in t.name:
         commit[name] = json.load(open(os.path.join(base, name, 'params.json')))['commit'][:7]
-    late = commit.pop('weakContact-N16000-I0.003-s2')
-    assert len(set(commit.values())) == 1
-    assert 'seed 2 at I = 3e-3 at %s and the others at %s' % (late, commit.popitem()[1]) in text
-    assert not os.path.exists(os.path.join(base, 'provenance.json'))
+    run_commit, = set(commit.values())  # one commit for every run
+    assert 'All nine runs ran at %s' % run_commit in text and len(commit) == 9
+    provenance = json.load(open(os.path.join(base, 'provenance.json')))
+    assert provenance['invocation'].startswith('scripts/reproduce') and not provenance['uncommittedChanges']
+    assert '`scripts/reproduce` analysed them at %s' % provenance['commit'][:7] in text
