@@ -2,10 +2,12 @@
 YADE_PREFIX and PYTHONPATH); ``import yade`` boots YADE with the yade_ext plugin loaded.
 
 Two tiers: the tests named in STUDY_TESTS carry the marker ``study`` (registered in pytest.ini); they run
-whole studies, long shear runs or scripts/reproduce, a minute or more each on 2 cores.
+whole studies, long shear runs, runs killed and resumed, the cluster launchers (Dask, yade-batch) or
+scripts/reproduce, ten seconds to minutes each on 2 cores.
 ``scripts/test --fast`` deselects them (``-m "not study"``); ``scripts/test`` runs both tiers."""
 import os
 import struct
+import subprocess
 import sys
 
 import pytest
@@ -30,13 +32,37 @@ if not hasattr(yade.wrapper, 'BoundaryIdentifier'):
 # file in tests/yade -> its tests in the study tier (None: every test of the file)
 STUDY_TESTS = {
     'test_studies.py': ['test_boundary_study_quick', 'test_stability_study_quick', 'test_speed_accuracy_quick',
-                        'test_shear_comparison_quick', 'test_reproduce_quick_rebuilds_a_study_from_an_empty_folder'],
+                        'test_shear_comparison_quick', 'test_reproduce_quick_rebuilds_a_study_from_an_empty_folder',
+                        'test_killed_sweep_resumes_without_repeats_or_lost_rows', 'test_sweep_on_a_local_dask_cluster',
+                        'test_a_sweep_table_also_runs_under_yade_batch'],
+    'test_shear_box.py': ['test_a_killed_run_resumes_from_its_checkpoint'],
+    'test_packing_checks.py': ['test_make_packings_quick_writes_packings_that_pass'],
     'test_biaxial.py': ['test_biaxial_study_quick'],
     'test_vortices.py': ['test_vortex_study_quick', 'test_vortex_scan_quick'],
     'test_recut.py': ['test_small_box_to_strain_ten_keeps_its_material_and_sides'],
     # its module fixture runs six 200-disk layers to strain 1.5, which all three tests read
     'test_contact_coupling_science.py': None,
 }
+
+
+def run_shear_box_scripts(argvs, timeout=300):
+    """`scripts/yade-ext -n -x studies/run_shear_box.py ARGS` for each list ARGS of argvs, all started at once (each
+    boots YADE, about 2 s, so refusal tests need not wait for one another); give each its own output folder.
+    Returns one subprocess.CompletedProcess per argv, in order; a run past `timeout` [s] kills them all."""
+    script = [os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py')]
+    procs = [subprocess.Popen(script + [str(a) for a in argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                              stdin=subprocess.DEVNULL) for argv in argvs]
+    done = []
+    try:
+        for p in procs:
+            out, err = p.communicate(timeout=timeout)
+            done.append(subprocess.CompletedProcess(p.args, p.returncode, out, err))
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+    return done
 
 
 def assert_header_counts_every_run(header_file, out):

@@ -1,10 +1,7 @@
 """A run that is no longer the experiment asked for says so (dem.health), and the shear command's exit codes."""
-import os
-import subprocess
-
 import pytest
 
-from conftest import ROOT
+from conftest import run_shear_box_scripts
 from dem import health
 
 
@@ -65,10 +62,10 @@ def test_sides_lost_for_identifications_in_a_row():
 
 
 def test_a_mistake_is_one_line_and_exit_code_2(tmp_path):
-    for arg, message in (('setup=nope', 'setup must be one of'), ('colour=red', 'unknown parameter'),
-                         ('recutOverhang=0.9', 'recutOverhang must be')):
-        r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'),
-                            str(tmp_path / 'out'), arg], capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+    cases = (('setup=nope', 'setup must be one of'), ('colour=red', 'unknown parameter'),
+             ('recutOverhang=0.9', 'recutOverhang must be'))
+    runs = run_shear_box_scripts([tmp_path / str(k), arg] for k, (arg, _) in enumerate(cases))
+    for (arg, message), r in zip(cases, runs):
         assert r.returncode == 2, (arg, r.returncode, r.stdout[-800:], r.stderr[-800:])
         assert 'Traceback' not in r.stdout + r.stderr
         errors = [line for line in r.stderr.splitlines() if line.startswith('shear-box: error:')]

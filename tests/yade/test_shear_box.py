@@ -8,7 +8,7 @@ import pytest
 from yade import O, utils
 from yade.wrapper import WeakPeriodicEngine, ForceResetter, NewtonIntegrator, PyRunner
 
-from conftest import ROOT, assert_saved_as_drawn
+from conftest import ROOT, assert_saved_as_drawn, run_shear_box_scripts
 from dem.scenes import two_columns
 from dem import shear_box
 from dem import packing
@@ -31,8 +31,12 @@ def run_box(out, *args):
 def small_runs(tmp_path_factory):
     """A 200-disk weak-periodic box (strain 0.1, about 2800 steps) and the two references on the same packing."""
     base = tmp_path_factory.mktemp('shear')
-    return {setup: run_box(str(base / setup), 'setup=%s' % setup, 'strain=0.1')
-            for setup in ('weakPeriodic', 'periodicCell', 'walls')}
+    setups = ('weakPeriodic', 'periodicCell', 'walls')
+    runs = run_shear_box_scripts([[base / setup, 'nParticles=200', 'records=20', 'setup=%s' % setup, 'strain=0.1']
+                                  for setup in setups], timeout=600)  # the three at once
+    for r in runs:
+        assert r.returncode == 0 and 'Traceback' not in r.stdout + r.stderr, r.stdout + r.stderr
+    return {setup: str(base / setup) for setup in setups}
 
 
 @pytest.fixture(scope='module')
@@ -217,12 +221,12 @@ def test_figures_from_recorded_data(small_run, drawn):
 
 
 def test_bad_parameters_raise_clear_errors(tmp_path):
-    for arg, message in (('setup=cell', 'setup must be one of'), ('strain=0', 'strain must be > 0'),
-                         ('nParticles=1.5', 'an integer is expected'), ('foo=1', 'unknown parameter'),
-                         ('servoGain=2', 'servoGain must be in'), ('fallback=mostRight', 'fallback none or the other'),
-                         ('layerDepthInRadii=0', 'layerDepthInRadii must be > 0')):
-        r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'),
-                            str(tmp_path), 'nParticles=50', arg], capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+    cases = (('setup=cell', 'setup must be one of'), ('strain=0', 'strain must be > 0'),
+             ('nParticles=1.5', 'an integer is expected'), ('foo=1', 'unknown parameter'),
+             ('servoGain=2', 'servoGain must be in'), ('fallback=mostRight', 'fallback none or the other'),
+             ('layerDepthInRadii=0', 'layerDepthInRadii must be > 0'))
+    runs = run_shear_box_scripts([tmp_path / str(k), 'nParticles=50', arg] for k, (arg, _) in enumerate(cases))
+    for (arg, message), r in zip(cases, runs):
         assert message in r.stdout + r.stderr, (arg, r.stdout[-2000:] + r.stderr[-2000:])
         assert 'compacting' not in r.stdout, arg  # rejected before anything runs
 
@@ -340,11 +344,9 @@ def test_a_packing_that_cannot_be_used_fails_before_anything_runs(tmp_path):
              ('cols.csv', good, 'x,y,radius', 'needs the columns x, y, r'),
              ('3d.csv', [row + (0.001 * k,) for k, row in enumerate(good)], 'x,y,r,z', 'not 2D'),
              ('neg.csv', good[:59] + [(0.5, 0.5, -0.001)], 'x,y,r', 'radius <= 0')]
-    for name, rows, header, message in cases:
-        path = _write_packing(tmp_path / name, rows, header)
-        r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'),
-                            str(tmp_path / 'out'), 'packing=%s' % path], capture_output=True, text=True, timeout=300,
-                           stdin=subprocess.DEVNULL)
+    paths = [_write_packing(tmp_path / name, rows, header) for name, rows, header, _ in cases]
+    runs = run_shear_box_scripts([tmp_path / ('out-' + name), 'packing=%s' % path] for (name, *_), path in zip(cases, paths))
+    for (name, _, _, message), r in zip(cases, runs):
         assert r.returncode != 0 and message in r.stdout + r.stderr, (name, r.stdout[-1500:] + r.stderr[-1500:])
         assert 'compacting' not in r.stdout and 'disks from' not in r.stdout, name
     with pytest.raises(ValueError, match='cannot be read'):
