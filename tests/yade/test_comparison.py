@@ -65,3 +65,106 @@ def test_a_run_without_profile_is_named_and_its_shear_rate_not_counted(tmp_path)
     assert ('shearRateRatio', 'weakContact') not in t.index and np.isfinite(t.loc[('shearRateRatio', 'periodicCell'), 'mean'])
     text = comparison.text_table(table, info, 0.2, 0.6)
     assert 'no velocity profile' in text and 'weak-1' in text
+
+
+def test_the_shear_comparisons_prose_quotes_its_results():
+    """Every number of the comparison's 'What this says' bullets in docs/shear-box.md (but the localisation's, which
+    test_localisation checks) against summary.csv and the runs' params.json: ± is one standard error over seeds."""
+    import glob
+    from conftest import ROOT, doc_section
+    base = os.path.join(ROOT, 'studies', 'results', 'shear-comparison')
+    t = pd.read_csv(os.path.join(base, 'summary.csv'), comment='#')
+    t = t[t.packing.isna()]
+    text = doc_section(os.path.join('docs', 'shear-box.md'), 'What this says:', '**Packings of one')
+    text = text.split('**Where the shear concentrates**')[0] + text.split('**Cost.**')[1]
+
+    def row(n, i, quantity, setup='weakContact', window=2):
+        x = t[(t.nParticles == n) & (t.inertial == i) & (t.quantity == quantity) & (t.setup == setup) & (t.strainFrom == window)]
+        assert len(x) == 1, (n, i, quantity, setup, window)
+        return x.iloc[0]
+
+    def diff(n, i, quantity, setup='weakContact', window=2, digits=1):
+        x = row(n, i, quantity, setup, window)
+        return '%.*f ± %.*f %%' % (digits, abs(x.diffToCellPercent), digits, x.diffStderrPercent)
+
+    def runs(n, i, setup):
+        return [json.load(open(f)) for f in sorted(glob.glob(os.path.join(base, 'N%d-I%g' % (n, i), setup + '-s*', 'params.json')))]
+
+    def span(values):
+        values = list(values)
+        return '%.1f–%.1f' % (min(values), max(values))
+
+    def sides(n, i):  # the left and right sides' mean flow per height, apart
+        return '%.1f %%' % (100 * row(n, i, 'sideMismatchOverV')['mean'])
+
+    assert 'within %s (N = 400) and %s (N = 1600) of the cell\'s stress ratio' % (
+        diff(400, 0.01, 'stressRatio'), diff(1600, 0.01, 'stressRatio')) in text
+    assert 'within %s and %s of its solid fraction' % (diff(400, 0.01, 'solidFraction'), diff(1600, 0.01, 'solidFraction')) in text
+    assert 'at N = 1600 within %s of its dilatancy' % diff(1600, 0.01, 'dilatancy') in text
+    box = runs(400, 0.01, 'weakContact') + runs(1600, 0.01, 'weakContact')
+    assert 'No disk is lost in any of its %d boxes' % len(box) in text and all(p['status'] == 'ok' for p in box)
+    for n in (400, 1600):
+        assert row(n, 0.01, 'nLost')['mean'] == 0 and row(n, 0.01, 'failedIdentifications')['mean'] == 0
+    assert 'is %s (N = 400) and %s (N = 1600) of V apart' % (sides(400, 0.01), sides(1600, 0.01)) in text
+    recuts = [p['nRecuts'] for p in box]
+    assert 're-cut %d–%d times' % (min(recuts), max(recuts)) in text
+    assert 'it is within %s of the cell\'s stress ratio and %s of its solid fraction' % (
+        diff(400, 0.001, 'stressRatio'), diff(400, 0.001, 'solidFraction')) in text
+    assert 'the sides %s of V apart; its dilatancy' % sides(400, 0.001) in text
+    assert 'its dilatancy is %s above the cell\'s' % diff(400, 0.001, 'dilatancy', digits=0) in text
+    assert 'the re-cut box is within %s of the cell\'s stress ratio, %s of its solid fraction and %s of its dilatancy' % (
+        diff(1600, 0.001, 'stressRatio'), diff(1600, 0.001, 'solidFraction'), diff(1600, 0.001, 'dilatancy')) in text
+    assert 'the sides %s of V apart; the walls' % sides(1600, 0.001) in text
+    assert 'the walls are %s above' % diff(1600, 0.001, 'stressRatio', 'walls') in text
+    assert 'broke down by strain %s' % span(p['strainReached'] for p in runs(1600, 0.001, 'weakVelocity')) in text
+    # the box never re-cut
+    never = runs(400, 0.01, 'weakContactNoRecut')
+    reached = row(400, 0.01, 'strainReached', 'weakContactNoRecut')
+    assert 'each of its %d boxes lost more than 1 %% of its disks' % len(never) in text
+    assert 'at strain %s (%.1f ± %.1f)' % (span(p['strainReached'] for p in never), reached['mean'], reached.stderr) in text
+    reached = row(400, 0.001, 'strainReached', 'weakContactNoRecut')
+    assert 'at I = 1e-3 at %.2f ± %.2f' % (reached['mean'], reached.stderr) in text
+    # where it falls short
+    assert 'The dilatancy at N = 400 is %s above' % diff(400, 0.01, 'dilatancy', digits=0) in text
+    assert 'the excess falls to %s' % diff(1600, 0.01, 'dilatancy') in text
+    # the cost, per unit strain against the cell
+    cost = [row(n, 0.01, 'cpuSecondsPerStrain') for n in (400, 1600)]
+    assert 'the weak box costs %.2f ± %.2f × the cell at N = 400 and %.2f ± %.2f × at N = 1600' % (
+        1 + cost[0].diffToCellPercent / 100, cost[0].diffStderrPercent / 100,
+        1 + cost[1].diffToCellPercent / 100, cost[1].diffStderrPercent / 100) in text
+    # the velocity coupling
+    low = [-row(n, 0.01, 'stressRatio', 'weakVelocity', 0.2).diffToCellPercent for n in (400, 1600)]
+    assert 'Its stress ratio is %d–%d %% low in the transient' % (round(min(low)), round(max(low))) in text
+    velocity = runs(400, 0.01, 'weakVelocity') + runs(1600, 0.01, 'weakVelocity')
+    assert all(p['status'] == 'failed' for p in velocity)
+    reached = [p['strainReached'] for p in velocity]
+    assert 'stopped between strain %.1f and %.1f' % (min(reached), max(reached)) in text
+
+
+def test_the_packings_prose_quotes_its_results():
+    """The paragraph on packings of one's own in docs/shear-box.md against summary.csv and the runs' params.json."""
+    import glob
+    from conftest import ROOT, doc_section
+    base = os.path.join(ROOT, 'studies', 'results', 'shear-comparison')
+    t = pd.read_csv(os.path.join(base, 'summary.csv'), comment='#')
+    text = doc_section(os.path.join('docs', 'shear-box.md'), '<!-- /packing-table -->', '![')
+
+    def diff(packing, quantity):
+        x = t[(t.packing == packing) & (t.quantity == quantity) & (t.setup == 'weakContact') & (t.strainFrom == 2)]
+        assert len(x) == 1
+        return abs(x.iloc[0].diffToCellPercent)
+
+    assert "The gravity-settled packing's steady stress ratio is %.1f %% below the compacted cell's and its solid " \
+           "fraction %.1f %% below" % (diff('gravity-settled', 'stressRatio'), diff('gravity-settled', 'solidFraction')) in text
+    assert "the bidisperse one's %.1f %% above and %.1f %% below" % (diff('bidisperse', 'stressRatio'),
+                                                                   diff('bidisperse', 'solidFraction')) in text
+    params = {os.path.basename(os.path.dirname(f)): json.load(open(f)) for f in glob.glob(os.path.join(base, 'packings', '*', 'params.json'))}
+    walls = params['bidisperse-walls']
+    assert walls['status'] == 'failed' and 'by strain %.1f and was stopped' % walls['strainReached'] in text
+    assert all(p['status'] == 'ok' and p['strainReached'] >= 10 for name, p in params.items() if name != 'bidisperse-walls')
+
+    def spaced(steps):
+        return '%s–%s' % tuple(format(k, ',').replace(',', ' ') for k in (min(steps), max(steps)))
+    compacted = [json.load(open(f))['consolidation']['steps'] for f in glob.glob(os.path.join(base, 'N400-I0.01', '*', 'params.json'))]
+    assert 'Consolidation took %s steps for these packings at rest, against %s for the compacted ones' % (
+        spaced([p['consolidation']['steps'] for p in params.values()]), spaced(compacted)) in text
