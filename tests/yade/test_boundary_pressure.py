@@ -1,5 +1,4 @@
 """BoundaryPressure and the contour geometry of BoundaryIdentifier; the guards against silent mistakes."""
-import math
 import os
 import random
 import subprocess
@@ -421,6 +420,12 @@ def test_docs_shear_cost_numbers_are_the_committed_benchmark():
         rows[(400, box)][0], rows[(2000, box)][0], rows[(400, moved)][0], rows[(2000, moved)][0]) in text
     assert 'takes %s %% of the step at N = 400 and %s %% at 2000; identified on deformation, %s %% and %s %%' % (
         rows[(400, box)][1][:-1], rows[(2000, box)][1][:-1], rows[(400, moved)][1][:-1], rows[(2000, moved)][1][:-1]) in text
+    alone = _shear_cost_rows('shear-cost-2026-12-20.txt')  # the same set-ups' steps, alone on another machine
+    slower = {key: float(rows[key][3]) / float(alone[key][3]) for key in alone}
+    low = sorted(key for key in slower if '%.1f' % slower[key] == '%.1f' % min(slower.values()))
+    assert len(slower) == 8 and low == [(400, 'periodicCell'), (2000, box)] and max(slower, key=slower.get) == (2000, vel)
+    assert '%.1f× (the cell at N = 400 and the contact coupling at 2000) to %.1f× (the velocity coupling at 2000) ' \
+           'slower per step' % (min(slower.values()), max(slower.values())) in text
 
 
 
@@ -524,3 +529,20 @@ def test_docs_trigger_at_scale_numbers_are_the_committed_benchmark():
         rows[3][5][:-1], rows[3][4][:-1], rows[3][8].split('/')[0]) in text
     assert 'the identifier there took %s %%' % rows[2][4][:-1] in text
     assert float(rows[2][5][:-1]) <= 1.0 and int(rows[0][7]) < 256 <= int(rows[2][7])
+
+
+def test_docs_weak_periodic_cost_numbers_are_the_committed_benchmarks():
+    """docs/weak-periodic.md's Cost bullet against weak-periodic-2026-12-12.txt and shear-cost-moved-2026-12-20.txt."""
+    import re
+    text = doc_section(os.path.join('docs', 'weak-periodic.md'), '- **Cost**', 'bit for bit')
+    rows = [line.split() for line in open(os.path.join(ROOT, 'studies', 'benchmarks', 'weak-periodic-2026-12-12.txt'))
+            if re.match(r'\s+\d+\s+[\d.]+\s+[\d.]+\s+[\d.]+\s+\d+x$', line)]
+    assert [int(r[0]) for r in rows] == [10, 30, 100, 300, 1000]
+    per_disk = [float(r[2]) for r in rows]
+    assert '%.0f–%.0f ns per coupled disk and step' % (min(per_disk), max(per_disk)) in text
+    assert 'it is %s and %s cheaper at 10, 30, 100, 300 and 1000 disks per side' % (
+        ', '.join(r[4].replace('x', '×') for r in rows[:-1]), rows[-1][4].replace('x', '×')) in text
+    moved = _shear_cost_rows('shear-cost-moved-2026-12-20.txt')
+    box, vel = moved[(400, 'weakPeriodic (contact)')], moved[(400, 'weakPeriodic (velocity)')]
+    assert 'the engine takes %s %% of the step and the identifier %s %%, and with the velocity coupling %s %% and %s %%' % (
+        box[2][:-1], box[1][:-1], vel[2][:-1], vel[1][:-1]) in text

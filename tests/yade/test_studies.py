@@ -453,6 +453,26 @@ def test_the_docs_identification_counts_are_the_committed_speed_accuracy_ones():
     assert len(set('%.4f' % e for e in r.loc[[s for s in r.index if s.startswith('weak-') and r.loc[s, 'knob'] != 'N'], 'errorPercent'])) == 1
 
 
+
+def test_the_docs_speed_accuracy_errors_are_the_committed_ones():
+    text = doc_section(os.path.join('docs', 'studies.md'), '- **The errors carry', '- **The re-identification period')
+    base = os.path.join(ROOT, 'studies', 'results', 'speed-accuracy')
+    r = pd.read_csv(os.path.join(base, 'speed-accuracy.csv')).set_index('setting')
+    done = r[(r.outcome == 'completed') & ~r.index.str.startswith('walls')]
+    spread = done[['stressRatioErrorStderr', 'dilatancyErrorStderr']].values
+    assert 'standard errors of %d–%d %%' % (round(spread.min()), round(spread.max())) in text
+    assert 'dilatancy error at N = 400 is %.0f ± %.0f %%' % tuple(r.loc['weak-default', ['dilatancyErrorPercent', 'dilatancyErrorStderr']]) in text
+    assert 'dilatancy at the default stiffness is %.0f ± %.0f %% off' % tuple(
+        r.loc['weakVelocity-stiffness0.05', ['dilatancyErrorPercent', 'dilatancyErrorStderr']]) in text
+    assert '%.0f ± %.0f %% on the stress ratio' % tuple(
+        r.loc['weakVelocity-stiffness0.01', ['stressRatioErrorPercent', 'stressRatioErrorStderr']]) in text
+    runs = pd.read_csv(os.path.join(base, 'runs.csv'))
+    stiff = runs[runs.name.str.startswith('weakVelocity-stiffness0.2-')]
+    words = {2: 'two', 3: 'three'}
+    assert 'at stiffness 0.2 %s of its %d boxes failed' % (words[(stiff.status == 'failed').sum()], len(stiff)) in text
+    assert r.loc['weakVelocity-stiffness0.2', 'outcome'].startswith('unstable') and 'marked unstable' in text
+
+
 # ---------------------------------------------------------------- scripts/reproduce
 
 
