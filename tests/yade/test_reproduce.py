@@ -2,6 +2,7 @@
 import glob
 import json
 import os
+import re
 import subprocess
 
 import pandas as pd
@@ -85,5 +86,23 @@ def test_the_full_rebuild_time_in_the_docs_is_the_sum_of_the_listed_times():
     hours = sum(float(t.split()[0]) * unit[t.split()[1]] for _, _, t, _ in reproduce.STUDIES.values())
     studies = ' '.join(open(os.path.join(reproduce.ROOT, 'docs', 'studies.md')).read().split())
     readme = ' '.join(open(os.path.join(reproduce.ROOT, 'README.md')).read().split())
-    assert 'The full rebuild takes about %d hours on 2 cores (the sum of `--list`\'s times)' % round(hours) in studies
+    assert 'The full rebuild takes about %d hours on 2 cores (the sum of `--list`\'s times,' % round(hours) in studies
     assert 'rebuilds every committed result (about %d h on 2 cores)' % round(hours) in readme
+
+
+def test_each_listed_time_is_that_of_the_committed_build():
+    """A study's `--list` time is the longer of its provenance's wall time and half its runs' summed time (two
+    runs at a time), within 25 %: the committed build is the measurement it quotes."""
+    unit = {'s': 1, 'min': 60, 'h': 3600}
+    for name, (_, _, listed, _) in reproduce.STUDIES.items():
+        folder = os.path.join(reproduce.ROOT, 'studies', 'results', name)
+        wall = json.load(open(os.path.join(folder, 'provenance.json')))['wallSeconds']
+        runs = sum(pd.read_csv(f).seconds.sum() for f in glob.glob(os.path.join(folder, '**', 'runs.csv'), recursive=True))
+        measured = max(wall, runs / 2)
+        seconds = float(listed.split()[0]) * unit[listed.split()[1]]
+        assert measured / 1.25 <= seconds <= measured * 1.25, (name, listed, wall, runs)
+    # where the docs give a driver's run time beside its command, it is the listed one
+    docs = ' '.join(open(os.path.join(reproduce.ROOT, 'docs', 'studies.md')).read().split())
+    quoted = re.findall(r'\(`python3.11 studies/([a-z_]+)\.py`, (?:about )?([0-9.]+ (?:s|min|h))', docs)
+    drivers = {os.path.basename(full[1]): listed for full, _, listed, _ in reproduce.STUDIES.values() if len(full) > 1}
+    assert len(quoted) >= 3 and all(drivers[script + '.py'] == time for script, time in quoted), (quoted, drivers)
