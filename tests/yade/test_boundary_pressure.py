@@ -492,6 +492,14 @@ def test_docs_identification_costs_are_the_committed_benchmark():
     for n_ in (400, 2000):  # what new positions add, and what the steps add on top
         assert '%.0f µs' % (us[(n_, 'perturbed')] - us[(n_, 'repeated')]) in text
         assert '%.0f µs' % (us[(n_, 'after steps')] - us[(n_, 'perturbed')]) in text
+    # fewer calls: the identifications per unit strain (speed-accuracy) against the identifier's share of the step
+    import pandas as pd
+    counts = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')).set_index('setting')
+    moved, fixed = (counts.loc[s, 'identificationsPerStrain'] for s in ('weak-neighbourFraction0.1', 'weak-default'))
+    assert 'calls it %.0f times per unit strain against %.0f every 100 steps' % (moved, fixed) in text and round(fixed / moved) == 8
+    share = _shear_cost_rows('shear-cost-fraction-2026-12-20.txt')
+    fixed, moved = (float(share[(400, s)][1][:-1]) for s in ('weakPeriodic (contact)', 'weakPeriodic (contact moved)'))
+    assert 'falls from %.2f %% to %.2f %%' % (fixed, moved) in text and 'by a factor %.1f' % (fixed / moved) in text
 
 
 def test_docs_trigger_at_scale_numbers_are_the_committed_benchmark():
