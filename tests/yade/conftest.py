@@ -37,6 +37,7 @@ STUDY_TESTS = {
                         'test_a_sweep_table_also_runs_under_yade_batch'],
     'test_shear_box.py': ['test_a_killed_run_resumes_from_its_checkpoint'],
     'test_packing_checks.py': ['test_make_packings_quick_writes_packings_that_pass'],
+    'test_boundary_pressure.py': ['test_the_docs_weight_share_of_a_settled_packing'],
     'test_biaxial.py': ['test_biaxial_study_quick'],
     'test_vortices.py': ['test_vortex_study_quick', 'test_vortex_scan_quick'],
     'test_recut.py': ['test_small_box_to_strain_ten_keeps_its_material_and_sides'],

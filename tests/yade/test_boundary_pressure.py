@@ -554,3 +554,27 @@ def test_docs_weak_periodic_cost_numbers_are_the_committed_benchmarks():
     box, vel = moved[(400, 'weakPeriodic (contact)')], moved[(400, 'weakPeriodic (velocity)')]
     assert 'the engine takes %s %% of the step and the identifier %s %%, and with the velocity coupling %s %% and %s %%' % (
         box[2][:-1], box[1][:-1], vel[2][:-1], vel[1][:-1]) in text
+
+
+def _weight_share(ids):
+    bi = BoundaryIdentifier(relativeTolerance=0.5, initRun=True)
+    O.engines = [bi]
+    bi.identify()
+    assert bi.status == 'ok' and set(bi.boundary) <= set(ids)
+    return sum(bi.weights) / bi.perimeter
+
+
+def test_the_docs_weight_share_of_a_zig_zag_contour():
+    """docs/boundary-pressure.md: the share of the perimeter that the weights carry, on a staggered lattice of 20 x 20
+    disks (instant) and on 400 disks settled under gravity (about 15 s, so in the study tier)."""
+    text = doc_section(os.path.join('docs', 'boundary-pressure.md'), 'Σ weights ≤ perimeter', 'Special entries')
+    lattice_share = _weight_share(loose_packing(20))
+    assert '%.2f of its perimeter for a staggered lattice of 20 × 20 disks' % lattice_share in text
+
+
+def test_the_docs_weight_share_of_a_settled_packing():
+    from dem import scenes
+    text = doc_section(os.path.join('docs', 'boundary-pressure.md'), 'Σ weights ≤ perimeter', 'Special entries')
+    share = _weight_share(scenes.settled_packing(400, seed=1)[0])
+    assert 'and %.2f for 400 disks settled under gravity (`dem.scenes.settled_packing`, seed 1)' % share in text
+    assert share < 0.9
