@@ -395,6 +395,13 @@ def test_docs_scale_table_is_the_committed_benchmark():
     bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-2026-12-20.txt')).read().splitlines()
     rows = [l.strip() for l in bench if l.strip() and not l.startswith('#')]
     assert block == rows and len(rows) == 10  # two tables: a header and four sizes each
+    # the identifier's time per step at N = 2000, one thread and two: the step's wall time times the identifier's share
+    one, two = (r.split() for r in rows if r.startswith('2000 '))
+    per_step = [float(r[1]) * float(r[4][:-1]) / 100 for r in (one, two)]
+    text = ' '.join(doc.split())
+    assert 'about %.1f µs per step with one thread and with two (%s µs × %s, %s µs × %s)' % (
+        sum(per_step) / 2, one[1], one[4].replace('%', ' %'), two[1], two[4].replace('%', ' %')) in text
+    assert abs(per_step[0] - per_step[1]) < 0.05 * per_step[0]
 
 
 def _shear_cost_rows(name):
