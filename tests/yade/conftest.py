@@ -51,10 +51,11 @@ def run_shear_box_scripts(argvs, timeout=300):
     boots YADE, about 2 s, so refusal tests need not wait for one another); give each its own output folder.
     Returns one subprocess.CompletedProcess per argv, in order; a run past `timeout` [s] kills them all."""
     script = [os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py')]
-    procs = [subprocess.Popen(script + [str(a) for a in argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                              stdin=subprocess.DEVNULL) for argv in argvs]
-    done = []
+    procs, done = [], []
     try:
+        for argv in argvs:
+            procs.append(subprocess.Popen(script + [str(a) for a in argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                          text=True, stdin=subprocess.DEVNULL))
         for p in procs:
             out, err = p.communicate(timeout=timeout)
             done.append(subprocess.CompletedProcess(p.args, p.returncode, out, err))

@@ -572,8 +572,8 @@ def _weight_share(ids):
 
 
 def test_the_docs_weight_share_of_a_zig_zag_contour():
-    """docs/boundary-pressure.md: the share of the perimeter that the weights carry, on a staggered lattice of 20 x 20
-    disks (instant) and on 400 disks settled under gravity (about 15 s, so in the study tier)."""
+    """docs/boundary-pressure.md: the share of the perimeter that the weights carry on a staggered lattice of 20 x 20
+    disks (instant; the settled packing's, about 15 s, is the next test, in the study tier)."""
     text = doc_section(os.path.join('docs', 'boundary-pressure.md'), 'Σ weights ≤ perimeter', 'Special entries')
     lattice_share = _weight_share(loose_packing(20))
     assert '%.2f of its perimeter for a staggered lattice of 20 × 20 disks' % lattice_share in text
@@ -582,6 +582,8 @@ def test_the_docs_weight_share_of_a_zig_zag_contour():
 def test_the_docs_weight_share_of_a_settled_packing():
     from dem import scenes
     text = doc_section(os.path.join('docs', 'boundary-pressure.md'), 'Σ weights ≤ perimeter', 'Special entries')
+    """The same share on 400 disks settled under gravity: lower than the lattice's, its surface being rougher."""
     share = _weight_share(scenes.settled_packing(400, seed=1)[0])
     assert 'and %.2f for 400 disks settled under gravity (`dem.scenes.settled_packing`, seed 1)' % share in text
-    assert share < 0.9
+    O.reset()
+    assert share < _weight_share(loose_packing(20))

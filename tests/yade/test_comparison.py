@@ -112,10 +112,12 @@ def test_the_shear_comparisons_prose_quotes_its_results():
         diff(400, 0.001, 'stressRatio'), diff(400, 0.001, 'solidFraction')) in text
     assert 'the sides %s of V apart; its dilatancy' % sides(400, 0.001) in text
     assert 'its dilatancy is %s above the cell\'s' % diff(400, 0.001, 'dilatancy', digits=0) in text
+    assert row(400, 0.001, 'dilatancy').diffToCellPercent > 0 and row(400, 0.01, 'dilatancy').diffToCellPercent > 0  # above
     assert 'the re-cut box is within %s of the cell\'s stress ratio, %s of its solid fraction and %s of its dilatancy' % (
         diff(1600, 0.001, 'stressRatio'), diff(1600, 0.001, 'solidFraction'), diff(1600, 0.001, 'dilatancy')) in text
     assert 'the sides %s of V apart; the walls' % sides(1600, 0.001) in text
     assert 'the walls are %s above' % diff(1600, 0.001, 'stressRatio', 'walls') in text
+    assert row(1600, 0.001, 'stressRatio', 'walls').diffToCellPercent > 0
     assert 'broke down by strain %s' % span(p['strainReached'] for p in runs(1600, 0.001, 'weakVelocity')) in text
     # the box never re-cut
     never = runs(400, 0.01, 'weakContactNoRecut')
@@ -138,7 +140,7 @@ def test_the_shear_comparisons_prose_quotes_its_results():
     velocity = runs(400, 0.01, 'weakVelocity') + runs(1600, 0.01, 'weakVelocity')
     assert all(p['status'] == 'failed' for p in velocity)
     reached = [p['strainReached'] for p in velocity]
-    assert 'stopped between strain %.1f and %.1f' % (min(reached), max(reached)) in text
+    assert 'stopped between strain %.2f and %.2f' % (min(reached), max(reached)) in text
 
 
 def test_the_packings_prose_quotes_its_results():
@@ -158,6 +160,9 @@ def test_the_packings_prose_quotes_its_results():
            "fraction %.1f %% below" % (diff('gravity-settled', 'stressRatio'), diff('gravity-settled', 'solidFraction')) in text
     assert "the bidisperse one's %.1f %% above and %.1f %% below" % (diff('bidisperse', 'stressRatio'),
                                                                    diff('bidisperse', 'solidFraction')) in text
+    signs = {(p, q): t[(t.packing == p) & (t.quantity == q) & (t.setup == 'weakContact') & (t.strainFrom == 2)].iloc[0].diffToCellPercent
+             for p in ('gravity-settled', 'bidisperse') for q in ('stressRatio', 'solidFraction')}
+    assert [k for k, v in signs.items() if v > 0] == [('bidisperse', 'stressRatio')]  # above; the other three below
     params = {os.path.basename(os.path.dirname(f)): json.load(open(f)) for f in glob.glob(os.path.join(base, 'packings', '*', 'params.json'))}
     walls = params['bidisperse-walls']
     assert walls['status'] == 'failed' and 'by strain %.1f and was stopped' % walls['strainReached'] in text
