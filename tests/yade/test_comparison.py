@@ -173,3 +173,33 @@ def test_the_packings_prose_quotes_its_results():
     compacted = [json.load(open(f))['consolidation']['steps'] for f in glob.glob(os.path.join(base, 'N400-I0.01', '*', 'params.json'))]
     assert 'Consolidation took %s steps for these packings at rest, against %s for the compacted ones' % (
         spaced([p['consolidation']['steps'] for p in params.values()]), spaced(compacted)) in text
+
+
+def test_the_shear_comparisons_costs_and_run_times_are_its_files():
+    """docs/shear-box.md's CPU time per unit strain and run times of the comparison against summary.csv, the runs'
+    params.json and runs.csv."""
+    from conftest import ROOT, doc_section
+    base = os.path.join(ROOT, 'studies', 'results', 'shear-comparison')
+    text = doc_section(os.path.join('docs', 'shear-box.md'), 'A weak box of N = 400 at I = 1e-2', 'The table is generated')
+    t = pd.read_csv(os.path.join(base, 'summary.csv'), comment='#')
+    cpu = {(n, i): t[t.packing.isna() & (t.quantity == 'cpuSecondsPerStrain') & (t.setup == 'weakContact') & (t.strainFrom == 2)
+                     & (t.nParticles == n) & (t.inertial == i)].iloc[0]['mean'] for n in (400, 1600) for i in (0.01, 0.001)}
+    assert 'takes %.1f CPU s per unit strain, one of N = 1600 %.1f times as much' % (
+        cpu[(400, 0.01)], cpu[(1600, 0.01)] / cpu[(400, 0.01)]) in text
+    assert '%.1f (N = 400) and %.1f (N = 1600) times the CPU time per unit strain' % (
+        cpu[(400, 0.001)] / cpu[(400, 0.01)], cpu[(1600, 0.001)] / cpu[(1600, 0.01)]) in text
+    for n in (400, 1600):
+        steps = [json.load(open(os.path.join(base, 'N%d-I%g' % (n, i), 'weakContact-s1', 'params.json')))['steps'] for i in (0.01, 0.001)]
+        assert round(steps[1] / steps[0]) == 10 and 'ten times as many steps' in text
+
+    def spaced(x):
+        return format(round(x), ',').replace(',', ' ')
+    runs = pd.read_csv(os.path.join(base, 'N1600-I0.001', 'runs.csv'))
+    assert (runs.groupby(runs.name.str.split('-').str[0]).size() == 3).all() and len(runs) == 12  # 4 set-ups, 3 seeds
+    velocity = runs[runs.name.str.startswith('weakVelocity')]
+    others = runs[~runs.name.str.startswith('weakVelocity')]
+    assert (velocity.status == 'failed').all() and (others.status == 'done').all()
+    assert 'A run took %s–%s s (`runs.csv`, two at a time), the velocity coupling %s–%s s' % (
+        spaced(others.seconds.min()), spaced(others.seconds.max()), spaced(velocity.seconds.min()), spaced(velocity.seconds.max())) in text
+    small = pd.read_csv(os.path.join(base, 'N400-I0.001', 'runs.csv'))
+    assert 'at N = 400 and I = 1e-3 the %d runs took %s s in all' % (len(small), spaced(small.seconds.sum())) in text
