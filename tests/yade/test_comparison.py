@@ -77,6 +77,8 @@ def test_the_shear_comparisons_prose_quotes_its_results():
     t = t[t.packing.isna()]
     text = doc_section(os.path.join('docs', 'shear-box.md'), 'What this says:', '**Packings of one')
     text = text.split('**Where the shear concentrates**')[0] + text.split('**Cost.**')[1]
+    readme = ' '.join(open(os.path.join(ROOT, 'README.md')).read().split())
+    assert (t.runs == 3).all() and 'with 3 seeds per set-up, every run consolidated' in readme
 
     def row(n, i, quantity, setup='weakContact', window=2):
         x = t[(t.nParticles == n) & (t.inertial == i) & (t.quantity == quantity) & (t.setup == setup) & (t.strainFrom == window)]
