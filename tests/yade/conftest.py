@@ -46,6 +46,11 @@ STUDY_TESTS = {
 }
 
 
+def spaced(x):
+    """A number rounded to an integer with its thousands spaced, as the docs print it: 26115.3 -> '26 115'."""
+    return format(round(x), ',').replace(',', ' ')
+
+
 def run_shear_box_scripts(argvs, timeout=300):
     """`scripts/yade-ext -n -x studies/run_shear_box.py ARGS` for each list ARGS of argvs, all started at once (each
     boots YADE, about 2 s, so refusal tests need not wait for one another); give each its own output folder.

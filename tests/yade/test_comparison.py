@@ -148,7 +148,7 @@ def test_the_shear_comparisons_prose_quotes_its_results():
 def test_the_packings_prose_quotes_its_results():
     """The paragraph on packings of one's own in docs/shear-box.md against summary.csv and the runs' params.json."""
     import glob
-    from conftest import ROOT, doc_section
+    from conftest import ROOT, doc_section, spaced
     base = os.path.join(ROOT, 'studies', 'results', 'shear-comparison')
     t = pd.read_csv(os.path.join(base, 'summary.csv'), comment='#')
     text = doc_section(os.path.join('docs', 'shear-box.md'), '<!-- /packing-table -->', '![')
@@ -170,17 +170,17 @@ def test_the_packings_prose_quotes_its_results():
     assert walls['status'] == 'failed' and 'by strain %.1f and was stopped' % walls['strainReached'] in text
     assert all(p['status'] == 'ok' and p['strainReached'] >= 10 for name, p in params.items() if name != 'bidisperse-walls')
 
-    def spaced(steps):
-        return '%s–%s' % tuple(format(k, ',').replace(',', ' ') for k in (min(steps), max(steps)))
+    def span(steps):
+        return '%s–%s' % (spaced(min(steps)), spaced(max(steps)))
     compacted = [json.load(open(f))['consolidation']['steps'] for f in glob.glob(os.path.join(base, 'N400-I0.01', '*', 'params.json'))]
     assert 'Consolidation took %s steps for these packings at rest, against %s for the compacted ones' % (
-        spaced([p['consolidation']['steps'] for p in params.values()]), spaced(compacted)) in text
+        span([p['consolidation']['steps'] for p in params.values()]), span(compacted)) in text
 
 
 def test_the_shear_comparisons_costs_and_run_times_are_its_files():
     """docs/shear-box.md's CPU time per unit strain and run times of the comparison against summary.csv, the runs'
     params.json and runs.csv."""
-    from conftest import ROOT, doc_section
+    from conftest import ROOT, doc_section, spaced
     base = os.path.join(ROOT, 'studies', 'results', 'shear-comparison')
     text = doc_section(os.path.join('docs', 'shear-box.md'), 'A weak box of N = 400 at I = 1e-2', 'The table is generated')
     t = pd.read_csv(os.path.join(base, 'summary.csv'), comment='#')
@@ -193,9 +193,6 @@ def test_the_shear_comparisons_costs_and_run_times_are_its_files():
     for n in (400, 1600):
         steps = [json.load(open(os.path.join(base, 'N%d-I%g' % (n, i), 'weakContact-s1', 'params.json')))['steps'] for i in (0.01, 0.001)]
         assert round(steps[1] / steps[0]) == 10 and 'ten times as many steps' in text
-
-    def spaced(x):
-        return format(round(x), ',').replace(',', ' ')
     runs = pd.read_csv(os.path.join(base, 'N1600-I0.001', 'runs.csv'))
     assert (runs.groupby(runs.name.str.split('-').str[0]).size() == 3).all() and len(runs) == 12  # 4 set-ups, 3 seeds
     velocity = runs[runs.name.str.startswith('weakVelocity')]

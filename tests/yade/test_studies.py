@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT, assert_saved_as_drawn, doc_section
+from conftest import ROOT, assert_saved_as_drawn, doc_section, spaced
 from dem import referee
 from dem import sweep
 
@@ -622,7 +622,7 @@ def test_the_docs_width_drift_numbers_are_the_committed_ones():
     log = open(os.path.join(res, 'ps0', 'log.txt')).read()
     m = re.search(r'did not settle at 1e\+05 Pa within (\d+) steps: normal stress ([0-9.e+-]+) Pa, kinetic energy ([0-9.e+-]+) of', log)
     assert float(m.group(2)) == none.normalStress.iloc[0]
-    assert 'after %s steps the normal stress is %s Pa' % (format(int(m.group(1)), ',').replace(',', ' '), m.group(2)) in text
+    assert 'after %s steps the normal stress is %s Pa' % (spaced(int(m.group(1))), m.group(2)) in text
     assert 'kinetic energy %s of p × area × thickness' % m.group(3) in text
     w = dict(zip(soft.strain.round(2), soft.widthChangePercent))
     assert (soft.outcome == 'completed').all()

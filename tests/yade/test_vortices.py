@@ -436,14 +436,11 @@ def test_the_vortex_scan_prose_quotes_its_results():
 def test_the_vortex_scan_run_times_are_those_of_its_runs():
     """The scan's 'Run time' paragraph in docs/vortices.md against runs.csv and the runs' log.txt and params.json."""
     import json
-    from conftest import doc_section
+    from conftest import doc_section, spaced
     text = doc_section(os.path.join('docs', 'vortices.md'), 'Run time: the scan', '`--quick` (N = 200')
     base = os.path.join(ROOT, 'studies', 'results', 'vortex-scan')
     t = pd.read_csv(os.path.join(base, 'runs.csv'))
     assert (t.status == 'done').all()
-
-    def spaced(x):
-        return format(round(x), ',').replace(',', ' ')
     assert "'s runs took %s s in all" % spaced(t.seconds.sum()) in text
     assert 'about %.1f h two at a time' % (t.seconds.sum() / 2 / 3600) in text
     big = t[t.nParticles == 16000]
