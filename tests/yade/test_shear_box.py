@@ -300,7 +300,8 @@ def test_a_run_stopped_from_inside_a_step_returns_only_after_the_step():
     for how, label in ((shear_box.stop_after_this_step, 'shear_box.stop_after_this_step'), (O.pause, 'O.pause')):
         __main__._how = how
         O.engines = [ForceResetter(), PyRunner(command='_stop_at(%d, _how)' % (O.iter + 5), iterPeriod=1),
-                     PyRunner(command='_time.sleep(0.05)', iterPeriod=1), NewtonIntegrator()]
+                     PyRunner(command='_time.sleep(0.5 if O.iter == %d else 0)' % (O.iter + 5), iterPeriod=1),
+                     NewtonIntegrator()]  # the step that stops sleeps 0.5 s: the race holds on a loaded machine too
         start = O.iter
         if label == 'O.pause':  # the race, made certain by the sleeping engine after the stop
             with pytest.raises(RuntimeError, match='inside a step'):
