@@ -159,7 +159,9 @@ def main(argv):
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(biaxial.__file__))))  # dem's repository
     commit = subprocess.run(['git', '-C', root, 'rev-parse', '--short', 'HEAD'], capture_output=True,
                             text=True).stdout.strip() or 'unknown'
-    if subprocess.run(['git', '-C', root, 'status', '--porcelain', '--untracked-files=no', '--', 'yade_ext', 'studies'], capture_output=True, text=True).stdout.strip():
+    if subprocess.run(['git', '-C', root, 'status', '--porcelain', '--untracked-files=no',
+                       '--', 'yade_ext', 'studies'],
+                      capture_output=True, text=True).stdout.strip():
         commit += ' (work tree modified)'  # in the code this measurement runs
     cpu = next((l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name')),
                platform.processor())

@@ -42,7 +42,9 @@ def main():
     rows.append(dict(stage='total', wallSeconds=wall, cpuSeconds=cpu_children()))
     commit = subprocess.run(['git', '-C', ROOT, 'rev-parse', '--short', 'HEAD'], capture_output=True,
                             text=True).stdout.strip() or 'unknown'
-    if subprocess.run(['git', '-C', ROOT, 'status', '--porcelain', '--untracked-files=no', '--', 'yade_ext', 'studies', 'scripts'], capture_output=True, text=True).stdout.strip():
+    if subprocess.run(['git', '-C', ROOT, 'status', '--porcelain', '--untracked-files=no',
+                       '--', 'yade_ext', 'studies', 'scripts'],
+                      capture_output=True, text=True).stdout.strip():
         commit += ' (work tree modified)'  # in the code this measurement runs
     cpu = next((l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name')),
                platform.processor())

@@ -448,6 +448,32 @@ def test_docs_two_thread_shear_cost_numbers_are_the_committed_benchmark():
     assert 'identifier %s %% and %s %%' % (box[1][:-1], moved[1][:-1]) in text
     assert 'is %s µs against %s µs on one thread' % (rows[(400, 'periodicCell')][3], one[(400, 'periodicCell')][3]) in text
 
+def test_docs_platen_designs_are_the_committed_measurement():
+    import pandas as pd
+    name = 'biaxial-platens-2026-12-21.txt'
+    path = os.path.join(ROOT, 'studies', 'benchmarks', name)
+    head = open(path).readline()
+    assert 'N = 400, seeds 1-3, axial strain 0.06' in head and 'work tree modified' not in head
+    df = pd.read_csv(path, comment='#', sep=r'\s+')
+    assert sorted(df.groupby('design').seed.apply(sorted).to_dict().items()) == [
+        (d, [1, 2, 3]) for d in ('corners', 'drivenLayers', 'gluedDisks')]
+    span = lambda design, col, fmt='%.2f–%.2f', scale=1: fmt % tuple(
+        scale * df[df.design == design][col].agg(f) for f in ('min', 'max'))
+    text = doc_section(os.path.join('docs', 'boundary-pressure.md'), 'Two other designs do worse', '## Mistakes')
+    assert name in text and 'N = 400, seeds 1–3' in text and 'axial strain 0.06' in text
+    assert 'a few disks only: %s %% of the end disks' % span('drivenLayers', 'endTouching', '%.0f–%.0f', 100) in text
+    assert "the contacts' axial stress is %s σ₃, against %s σ₃ with the ends split by corners" % (
+        span('drivenLayers', 'axialLW'), span('corners', 'axialLW')) in text
+    assert "the contacts' lateral stress is %s σ₃, against %s σ₃ with flat platens" % (
+        span('gluedDisks', 'lateralLWLoaded'), span('corners', 'lateralLWLoaded')) in text
+    # what the prose concludes: each rejected design is off by more than the spread of the chosen one
+    corners, driven, glued = (df[df.design == d] for d in ('corners', 'drivenLayers', 'gluedDisks'))
+    assert driven.axialLW.min() > corners.axialLW.max() + 0.1
+    assert glued.lateralLWLoaded.min() > corners.lateralLWLoaded.max() + 0.1
+    assert driven.endTouching.max() < corners.endTouching.min()
+    assert 'over axial strain 0.02–0.06' in text  # lateralLWLoaded: the mean from a third of the final strain on
+
+
 def test_a_refused_value_is_put_back_and_a_partial_constructor_fails_at_the_first_step():
     bp = BoundaryPressure(pressure=1e5)  # the thickness is missing: not refused until the engine runs
     with pytest.raises(ValueError, match='thickness'):
