@@ -8,6 +8,7 @@ Run:  scripts/reproduce [--quick] [--out ROOT] [--jobs N] [--list] [--status] [-
   --list        name each study with its run time at full size, its outputs, and exit
   --status      for each committed result: the commit its provenance.json names, and whether the code it
                 depends on (the engines, the library, the run scripts, its driver: DEPENDS) changed since
+                (a Python file changed in its docstrings or comments only has not)
                 ('no provenance': results committed part-done, not yet rebuilt by this tool)
   --docs-only   only rewrite the docs' generated tables from the committed results
 Each study runs its table through studies/dem/sweep.py, which skips runs already done with the same parameters: a
@@ -206,9 +207,46 @@ def run_study(name, out, quick, jobs=2, invocation=''):
     return rc
 
 
+def code_of(source):
+    """The code of a Python source, without its docstrings and comments: ast.dump of its syntax tree with every
+    docstring (a string statement first in a module, class or function) removed. None if it does not parse."""
+    import ast
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return None
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body \
+                and isinstance(node.body[0], ast.Expr) and isinstance(node.body[0].value, ast.Constant) \
+                and isinstance(node.body[0].value.value, str):
+            node.body = node.body[1:] or [ast.Pass()]
+    return ast.dump(tree)
+
+
+def changed_code(commit, paths):
+    """The files under `paths` whose code differs between `commit` and HEAD. A Python file that differs in its
+    docstrings and comments only (code_of equal) is not a change: what a study computes cannot depend on them."""
+    out = []
+    for f in git('diff', '--name-only', commit, 'HEAD', '--', *paths).splitlines():
+        before = git_show('%s:%s' % (commit, f)) if f.endswith('.py') else None
+        if before is not None and os.path.exists(os.path.join(ROOT, f)):
+            old = code_of(before)
+            if old is not None and old == code_of(open(os.path.join(ROOT, f)).read()):
+                continue
+        out.append(f)
+    return out
+
+
+def git_show(spec):
+    """The content of `spec` (commit:path) as git stores it, unstripped; None if git has no such file."""
+    r = subprocess.run(['git', 'show', spec], capture_output=True, text=True, cwd=ROOT)
+    return r.stdout if r.returncode == 0 else None
+
+
 def status_rows(results=RESULTS):
     """Per study: the commits its provenance.json names, whether that file was written by this tool (it holds
-    `invocation`), and the files of its code (COMMON + DEPENDS) that changed between each commit and HEAD."""
+    `invocation`), and the files of its code (COMMON + DEPENDS) that changed between each commit and HEAD
+    (changed_code: a Python file changed in its docstrings or comments only is not)."""
     rows = []
     for name in STUDIES:
         path = os.path.join(results, name, 'provenance.json')
@@ -227,8 +265,7 @@ def status_rows(results=RESULTS):
             if not git('cat-file', '-t', c):  # a commit this clone does not have
                 changed.add('(commit %s unknown here)' % c[:7])
                 continue
-            out = git('diff', '--name-only', c, 'HEAD', '--', *(COMMON + DEPENDS[name]))
-            changed.update(l for l in out.splitlines() if l)
+            changed.update(changed_code(c, COMMON + DEPENDS[name]))
         written = 'invocation' in prov
         state = 'current' if commits and not changed and written and not prov.get('uncommittedChanges') else 'stale'
         rows.append(dict(study=name, commits=','.join(c[:7] for c in commits), byReproduce=written, changed=sorted(changed),

@@ -40,6 +40,30 @@ def test_status_tells_a_result_at_this_commit_from_stale_ones(tmp_path):
     assert {r['study']: r for r in reproduce.status_rows(str(tmp_path))}['boundary-study']['state'] == 'no provenance'
 
 
+def test_a_change_of_docstrings_or_comments_only_leaves_a_result_current(tmp_path, monkeypatch):
+    repo = str(tmp_path)
+    run = lambda *a: subprocess.run(['git', '-c', 'user.name=t', '-c', 'user.email=t@t'] + list(a), cwd=repo,
+                                    check=True, capture_output=True)
+    def commit(files):
+        for name, text in files.items():
+            open(os.path.join(repo, name), 'w').write(text)
+        run('add', '-A')
+        run('commit', '-q', '-m', 'x')
+        return subprocess.run(['git', 'rev-parse', 'HEAD'], cwd=repo, capture_output=True, text=True).stdout.strip()
+    run('init', '-q')
+    monkeypatch.setattr(reproduce, 'ROOT', repo)
+    first = commit({'a.py': '"""Module."""\ndef f(x):\n    """Twice x [m]."""\n    return 2 * x  # doubled\n',
+                    'b.cpp': 'int f() { return 1; }\n', 'c.py': 'y = 1\n'})
+    commit({'a.py': '"""The module, reworded."""\ndef f(x):\n    return 2 * x\n', 'b.cpp': '// a comment\nint f() { return 1; }\n'})
+    assert reproduce.changed_code(first, ['.']) == ['b.cpp']  # C++ is compared as text
+    commit({'a.py': 'def f(x):\n    """Twice x."""\n    return x + x\n'})
+    os.remove(os.path.join(repo, 'c.py'))
+    run('commit', '-qam', 'x')
+    assert reproduce.changed_code(first, ['.']) == ['a.py', 'b.cpp', 'c.py']  # code changed; a file removed
+    assert reproduce.code_of('x = "a"\n') != reproduce.code_of('x = "b"\n')  # a string that is not a docstring
+    assert reproduce.code_of('def f(:\n') is None
+
+
 def test_jobs_reaches_the_studies_that_run_tables_and_only_those():
     cmd = reproduce.command('speed-accuracy', '/tmp/x', False, jobs=3)
     assert cmd[cmd.index('--jobs') + 1] == '3'
