@@ -14,9 +14,10 @@ I = rate * d * sqrt(rho / sigma3) (d the mean diameter). The identifier splits t
 (segmentMode 'corners'): the whole end surfaces, touching the platen or in a hollow under it, are the top and
 bottom segments, and the membrane acts on the left and right ones only. (Splitting by contact with the platens,
 segmentMode 'drivenLayers', fails here: a flat wall touches a cut packing's rough end at a few disks only, the rest
-of the end surface falls into the sides, and a membrane there added about a third of sigma3 to the axial stress of
-a 400-disk sample, measured. Platens of glued disks make every end disk touch, but their bumps restrain the ends
-laterally: the Love-Weber lateral stress then rose 40-60 % above sigma3, measured.)
+of the end surface falls into the sides, and the membrane there adds 20-50 % of sigma3 to the axial stress of a
+400-disk sample. Platens made of the end disks, glued, touch the whole end, but their bumps restrain it laterally:
+the Love-Weber lateral stress under load is 24-64 % above sigma3. Both measured by
+studies/benchmarks/bench_biaxial_platens.py, table biaxial-platens-2026-12-21.txt.)
 Stresses, compression positive: sigma1 and sigma3 are the principal values of the Love-Weber average of the
 disk-disk contacts over the contour's area times t (t = d, the thickness), the stress the material carries,
 measured the same way in both set-ups. Recorded too: platenStress (the platens' mean force over the sample's
