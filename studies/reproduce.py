@@ -208,8 +208,9 @@ def run_study(name, out, quick, jobs=2, invocation=''):
 
 
 def code_of(source):
-    """The code of a Python source, without its docstrings and comments: ast.dump of its syntax tree with every
-    docstring (a string statement first in a module, class or function) removed. None if it does not parse."""
+    """The code of a Python source, without its docstrings' text and its comments: ast.dump of its syntax tree with
+    every docstring (a string statement first in a module, class or function) emptied, so that adding or removing
+    one still counts (drivers pass __doc__ to argparse). None if it does not parse."""
     import ast
     try:
         tree = ast.parse(source)
@@ -219,7 +220,7 @@ def code_of(source):
         if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body \
                 and isinstance(node.body[0], ast.Expr) and isinstance(node.body[0].value, ast.Constant) \
                 and isinstance(node.body[0].value.value, str):
-            node.body = node.body[1:] or [ast.Pass()]
+            node.body[0].value.value = ''  # kept, emptied: a module that loses its docstring has changed (__doc__)
     return ast.dump(tree)
 
 
@@ -229,9 +230,10 @@ def changed_code(commit, paths):
     out = []
     for f in git('diff', '--name-only', commit, 'HEAD', '--', *paths).splitlines():
         before = git_show('%s:%s' % (commit, f)) if f.endswith('.py') else None
-        if before is not None and os.path.exists(os.path.join(ROOT, f)):
+        after = git_show('HEAD:%s' % f) if before is not None else None
+        if after is not None:
             old = code_of(before)
-            if old is not None and old == code_of(open(os.path.join(ROOT, f)).read()):
+            if old is not None and old == code_of(after):
                 continue
         out.append(f)
     return out

@@ -21,7 +21,7 @@ strain STRAIN at the study's inertial number 1e-3. Columns, one row per design a
                    end of the consolidation [-]; the platens then carry sigma3
   lateralLWLoaded  the Love-Weber lateral stress over sigma3, mean over axial strain STRAIN/3 to STRAIN [-]
   peakFriction     the largest (s1 - s3)/(s1 + s3) up to STRAIN [-]
-  cpuSeconds       of the consolidation and compression
+  cpuSeconds       of the design's build, consolidation and compression (not the packing's compaction)
 """
 import math
 import os
@@ -58,12 +58,10 @@ class GluedPlatens(biaxial.Test):
         return (self._y('top') - self.r) - (self._y('bottom') + self.r)
 
     def wall_force(self, name):
-        """Magnitude of the contact force on platen `name` [N]: the sum of its disks' forces of the last step, in
-        which the contacts between two of its disks cancel."""
-        f = np.zeros(3)
-        for b in self.rows[name]:
-            f += np.array(O.forces.f(b))
-        return float(np.linalg.norm(f))
+        """Axial (y) contact force on platen `name` [N], magnitude: the sum of its disks' forces of the last step, in
+        which the contacts between two of its disks cancel; a sideways resultant is left out, as a flat
+        frictionless platen carries none."""
+        return abs(sum(O.forces.f(b)[1] for b in self.rows[name]))
 
     def set_platens(self, rate):
         h = self.platen_gap()

@@ -4,8 +4,8 @@ a flexible membrane (BoundaryPressure on the identified left and right sides) or
 Both set-ups start from the same packing (isotropic compaction in YADE's periodic cell at sigma3, cut to a
 rectangle) and share everything but the lateral boundary:
   membrane   BoundaryPressure(pressure=sigma3, segments=['left', 'right']) on the contour of a
-             BoundaryIdentifier with segmentMode='drivenLayers' whose driven layers are the platens: the
-             membrane follows every bulge and lets a shear band cross the side.
+             BoundaryIdentifier split by its corners (segmentMode 'corners', see below): the membrane follows
+             every bulge and lets a shear band cross the side.
   walls      two frictionless rigid walls, each a piston free in x, pushed by the force that puts sigma3 on the
              sample (sigma3 t A / (wall gap - d), A the contour area, updated every 10 steps): the sides stay
              straight and vertical.
@@ -15,8 +15,8 @@ I = rate * d * sqrt(rho / sigma3) (d the mean diameter). The identifier splits t
 bottom segments, and the membrane acts on the left and right ones only. (Splitting by contact with the platens,
 segmentMode 'drivenLayers', fails here: a flat wall touches a cut packing's rough end at a few disks only, the rest
 of the end surface falls into the sides, and the membrane there adds 20-50 % of sigma3 to the axial stress of a
-400-disk sample. Platens made of the end disks, glued, touch the whole end, but their bumps restrain it laterally:
-the Love-Weber lateral stress under load is 24-64 % above sigma3. Both measured by
+400-disk sample. Platens made of the end disks, glued, restrain the rest laterally with their bumps: the Love-Weber
+lateral stress under load is 24-64 % above sigma3. Both measured by
 studies/benchmarks/bench_biaxial_platens.py, table biaxial-platens-2026-12-21.txt.)
 Stresses, compression positive: sigma1 and sigma3 are the principal values of the Love-Weber average of the
 disk-disk contacts over the contour's area times t (t = d, the thickness), the stress the material carries,

@@ -54,12 +54,17 @@ def test_a_change_of_docstrings_or_comments_only_leaves_a_result_current(tmp_pat
     monkeypatch.setattr(reproduce, 'ROOT', repo)
     first = commit({'a.py': '"""Module."""\ndef f(x):\n    """Twice x [m]."""\n    return 2 * x  # doubled\n',
                     'b.cpp': 'int f() { return 1; }\n', 'c.py': 'y = 1\n'})
-    commit({'a.py': '"""The module, reworded."""\ndef f(x):\n    return 2 * x\n', 'b.cpp': '// a comment\nint f() { return 1; }\n'})
+    commit({'a.py': '"""The module, reworded."""\ndef f(x):\n    """2 x [m]."""\n    return 2 * x\n', 'b.cpp': '// a comment\nint f() { return 1; }\n'})
     assert reproduce.changed_code(first, ['.']) == ['b.cpp']  # C++ is compared as text
     commit({'a.py': 'def f(x):\n    """Twice x."""\n    return x + x\n'})
     os.remove(os.path.join(repo, 'c.py'))
     run('commit', '-qam', 'x')
     assert reproduce.changed_code(first, ['.']) == ['a.py', 'b.cpp', 'c.py']  # code changed; a file removed
+    third = subprocess.run(['git', 'rev-parse', 'HEAD'], cwd=repo, capture_output=True, text=True).stdout.strip()
+    commit({'a.py': 'def f(x):\n    return x + x\n'})  # a function's docstring removed
+    assert reproduce.changed_code(third, ['.']) == ['a.py']
+    open(os.path.join(repo, 'a.py'), 'w').write('def f(x):\n    """Twice x."""\n    return x + x\n')
+    assert reproduce.changed_code(third, ['.']) == ['a.py']  # HEAD is compared, not the work tree
     assert reproduce.code_of('x = "a"\n') != reproduce.code_of('x = "b"\n')  # a string that is not a docstring
     assert reproduce.code_of('def f(:\n') is None
 
