@@ -16,7 +16,7 @@ bottom segments, and the membrane acts on the left and right ones only. (Splitti
 segmentMode 'drivenLayers', fails here: a flat wall touches a cut packing's rough end at a few disks only, the rest
 of the end surface falls into the sides, and the membrane there adds 20-50 % of sigma3 to the axial stress of a
 400-disk sample. Platens made of the end disks, glued, restrain the rest laterally with their bumps: the Love-Weber
-lateral stress under load is 24-64 % above sigma3. Both measured by
+lateral stress under load is 27-60 % above sigma3. Both measured by
 studies/benchmarks/bench_biaxial_platens.py, table biaxial-platens-2026-12-21.txt.)
 Stresses, compression positive: sigma1 and sigma3 are the principal values of the Love-Weber average of the
 disk-disk contacts over the contour's area times t (t = d, the thickness), the stress the material carries,

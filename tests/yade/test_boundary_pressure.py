@@ -1,6 +1,7 @@
 """BoundaryPressure and the contour geometry of BoundaryIdentifier; the guards against silent mistakes."""
 import os
 import random
+import re
 import subprocess
 
 import numpy as np
@@ -471,7 +472,15 @@ def test_docs_platen_designs_are_the_committed_measurement():
     assert driven.axialLW.min() > corners.axialLW.max() + 0.1
     assert glued.lateralLWLoaded.min() > corners.lateralLWLoaded.max() + 0.1
     assert driven.endTouching.max() < corners.endTouching.min()
-    assert 'over axial strain 0.02–0.06' in text  # lateralLWLoaded: the mean from a third of the final strain on
+    strain = float(re.search(r'axial strain ([\d.]+)', head).group(1))  # lateralLWLoaded: from a third of it on
+    assert 'over axial strain %g–%g' % (strain / 3, strain) in text
+    from dem import biaxial  # its docstring quotes the same table, in per cent of sigma3
+    doc = ' '.join(biaxial.__doc__.split())
+    assert name in doc
+    assert 'adds %.0f-%.0f %% of sigma3 to the axial stress' % (
+        100 * driven.axialLW.min() - 100, 100 * driven.axialLW.max() - 100) in doc
+    assert 'lateral stress under load is %.0f-%.0f %% above sigma3' % (
+        100 * glued.lateralLWLoaded.min() - 100, 100 * glued.lateralLWLoaded.max() - 100) in doc
 
 
 def test_a_refused_value_is_put_back_and_a_partial_constructor_fails_at_the_first_step():
