@@ -25,8 +25,6 @@ strain STRAIN at the study's inertial number 1e-3. Columns, one row per design a
 """
 import math
 import os
-import platform
-import subprocess
 import sys
 import time
 
@@ -37,6 +35,7 @@ from yade.wrapper import FrictMat
 
 from dem import biaxial
 from dem import packing
+from benchmarks import stamp
 
 DESIGNS = ('corners', 'drivenLayers', 'gluedDisks')
 SIGMA3, FRICTION, INERTIAL = 1e5, 0.5, 1e-3
@@ -149,25 +148,19 @@ def main(argv):
     n = int(argv[1]) if len(argv) > 1 else 400
     seeds = int(argv[2]) if len(argv) > 2 else 3
     strain = float(argv[3]) if len(argv) > 3 else 0.06
+    if n < 150:  # at N = 100 the contour of seed 1 loses its area during the consolidation (ZeroDivisionError)
+        raise ValueError('N must be at least 150, got %d' % n)
     rows = []
     for seed in range(1, seeds + 1):
         for design in DESIGNS:
             comp = packing.compact_periodic(n=n, seed=seed, rel_fuzz=0.3, friction=FRICTION, pressure=SIGMA3)
             rows.append(dict(seed=seed, **run(design, comp, strain)))
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(biaxial.__file__))))  # dem's repository
-    commit = subprocess.run(['git', '-C', root, 'rev-parse', '--short', 'HEAD'], capture_output=True,
-                            text=True).stdout.strip() or 'unknown'
-    if subprocess.run(['git', '-C', root, 'status', '--porcelain', '--untracked-files=no',
-                       '--', 'yade_ext', 'studies'],
-                      capture_output=True, text=True).stdout.strip():
-        commit += ' (work tree modified)'  # in the code this measurement runs
-    cpu = next((l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name')),
-               platform.processor())
-    head = ('# biaxial test, three platen designs with the membrane; %s; commit %s; machine: %d cores, %s; N = %d, '
+    head = ('# biaxial test, three platen designs with the membrane; %s; commit %s; machine: %s; N = %d, '
             'seeds 1-%d, axial strain %g, inertial number %g, sigma3 %g Pa\n'
-            % (time.strftime('%Y-%m-%d %H:%M'), commit, os.cpu_count(), cpu, n, seeds, strain, INERTIAL, SIGMA3))
+            % (time.strftime('%Y-%m-%d %H:%M'), stamp.commit(('yade_ext', 'studies')), stamp.machine(), n, seeds,
+               strain, INERTIAL, SIGMA3))
     table = pd.DataFrame(rows).to_string(index=False, float_format=lambda v: '%.4g' % v)
-    path = os.path.join(root, 'studies', 'benchmarks', 'biaxial-platens-%s.txt' % time.strftime('%Y-%m-%d'))
+    path = os.path.join(stamp.ROOT, 'studies', 'benchmarks', 'biaxial-platens-%s.txt' % time.strftime('%Y-%m-%d'))
     with open(path, 'w') as f:
         f.write(head + table + '\n')
     print(head + table)

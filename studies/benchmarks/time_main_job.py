@@ -7,7 +7,6 @@ run, since other processes on the machine stretch the wall time), then a one-row
 comment='#', sep=r'\\s+'): wallSeconds and cpuSeconds (user + system time of all the job's processes).
 """
 import os
-import platform
 import resource
 import subprocess
 import sys
@@ -16,7 +15,10 @@ import time
 
 import pandas as pd
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # studies/
+from benchmarks import stamp  # noqa: E402
+
+ROOT = stamp.ROOT
 
 
 def cpu_children():
@@ -40,17 +42,9 @@ def main():
         if rc:
             raise SystemExit('main-job failed (rc %d)' % rc)
     rows.append(dict(stage='total', wallSeconds=wall, cpuSeconds=cpu_children()))
-    commit = subprocess.run(['git', '-C', ROOT, 'rev-parse', '--short', 'HEAD'], capture_output=True,
-                            text=True).stdout.strip() or 'unknown'
-    if subprocess.run(['git', '-C', ROOT, 'status', '--porcelain', '--untracked-files=no',
-                       '--', 'yade_ext', 'studies', 'scripts'],
-                      capture_output=True, text=True).stdout.strip():
-        commit += ' (work tree modified)'  # in the code this measurement runs
-    cpu = next((l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name')),
-               platform.processor())
-    head = ('# scripts/main-job, the main job on the default scenes; %s; commit %s; machine: %d cores, %s; '
+    head = ('# scripts/main-job, the main job on the default scenes; %s; commit %s; machine: %s; '
             'load average before the run %.2f; OMP_NUM_THREADS %s\n'
-            % (time.strftime('%Y-%m-%d %H:%M'), commit, os.cpu_count(), cpu, load,
+            % (time.strftime('%Y-%m-%d %H:%M'), stamp.commit(), stamp.machine(), load,
                os.environ.get('OMP_NUM_THREADS', '1 (main-job default)')))
     table = pd.DataFrame(rows).to_string(index=False, float_format=lambda v: '%.1f' % v)
     path = os.path.join(ROOT, 'studies', 'benchmarks', 'main-job-%s.txt' % time.strftime('%Y-%m-%d'))
