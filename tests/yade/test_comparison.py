@@ -198,7 +198,14 @@ def test_the_shear_comparisons_costs_and_run_times_are_its_files():
     velocity = runs[runs.name.str.startswith('weakVelocity')]
     others = runs[~runs.name.str.startswith('weakVelocity')]
     assert (velocity.status == 'failed').all() and (others.status == 'done').all()
-    assert 'A run took %s–%s s (`runs.csv`, two at a time), the velocity coupling %s–%s s' % (
-        spaced(others.seconds.min()), spaced(others.seconds.max()), spaced(velocity.seconds.min()), spaced(velocity.seconds.max())) in text
+    def cpu_seconds(combo, names):
+        return [json.load(open(os.path.join(base, combo, name, 'params.json')))['cpuSeconds'] for name in names]
+    cpu = cpu_seconds('N1600-I0.001', others.name)
+    assert 'A run took %s–%s s of wall time (`runs.csv`, two at a time) and %s–%s s of CPU (`cpuSeconds` in its ' \
+           '`params.json`), the velocity coupling %s–%s s of wall time' % (
+               spaced(others.seconds.min()), spaced(others.seconds.max()), spaced(min(cpu)), spaced(max(cpu)),
+               spaced(velocity.seconds.min()), spaced(velocity.seconds.max())) in text
     small = pd.read_csv(os.path.join(base, 'N400-I0.001', 'runs.csv'))
-    assert 'at N = 400 and I = 1e-3 the %d runs took %s s in all' % (len(small), spaced(small.seconds.sum())) in text
+    assert 'at N = 400 and I = 1e-3 the %d runs took %s s of wall time and %s s of CPU in all' % (
+        len(small), spaced(small.seconds.sum()), spaced(sum(cpu_seconds('N400-I0.001', small.name)))) in text
+    assert max(cpu) <= others.seconds.max() and sum(cpu_seconds('N400-I0.001', small.name)) <= small.seconds.sum()
