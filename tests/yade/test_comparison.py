@@ -2,6 +2,7 @@
 window values of the per-frame files (no YADE needed)."""
 import json
 import os
+import re
 import shutil
 
 import numpy as np
@@ -114,6 +115,19 @@ def test_the_shear_comparisons_prose_quotes_its_results():
         diff(400, 0.001, 'stressRatio'), diff(400, 0.001, 'solidFraction')) in text
     assert 'the sides %s of V apart; its dilatancy' % sides(400, 0.001) in text
     assert 'its dilatancy is %s above the cell\'s' % diff(400, 0.001, 'dilatancy', digits=0) in text
+    for n, i in ((400, 0.01), (1600, 0.01)):  # 'no run is degraded'
+        assert row(n, i, 'degraded')['mean'] == 0
+    slow = {p['seed']: p for p in runs(400, 0.001, 'weakContact')}
+    assert sorted(s for s, p in slow.items() if p['status'] != 'ok') == [3] and slow[3]['status'] == 'degraded'
+    m = re.match(r'stress at strain ([\d.]+): normal stress ([\d.e+]+) Pa over the last 0.2 of strain, more than 20 % off '
+                 r'the target 1e\+05 Pa$', slow[3]['statusReason'])
+    series = pd.read_csv(os.path.join(base, 'N400-I0.001', 'weakContact-s3', 'series.csv'), comment='#')
+    steady = series[(series.strain >= 2) & (series.strain <= 10)].normalStress.mean()
+    assert 'One of its runs (seed 3) is flagged degraded' in text
+    assert 'its normal stress averaged %.1f kPa over the 0.2 of strain before strain %.2f, more than 20 %% below the ' \
+           'target, and came back; its mean over strain 2–10 is %.1f kPa' % (
+               float(m.group(2)) / 1e3, float(m.group(1)), steady / 1e3) in text
+    assert float(m.group(2)) < 0.8e5 and abs(steady / 1e5 - 1) < 0.05  # below the target then; near it over the window
     assert row(400, 0.001, 'dilatancy').diffToCellPercent > 0 and row(400, 0.01, 'dilatancy').diffToCellPercent > 0  # above
     assert 'the re-cut box is within %s of the cell\'s stress ratio, %s of its solid fraction and %s of its dilatancy' % (
         diff(1600, 0.001, 'stressRatio'), diff(1600, 0.001, 'solidFraction'), diff(1600, 0.001, 'dilatancy')) in text
