@@ -1,6 +1,7 @@
 """The comparison's run-folder readers: a folder that keeps only the averaged velocity profiles gives the
 window values of the per-frame files (no YADE needed)."""
 import json
+import math
 import os
 import re
 import shutil
@@ -157,6 +158,11 @@ def test_the_shear_comparisons_prose_quotes_its_results():
     assert all(p['status'] == 'failed' for p in velocity)
     reached = [p['strainReached'] for p in velocity]
     assert 'stopped between strain %.2f and %.2f' % (min(reached), max(reached)) in text
+    every = [p for f in sorted(glob.glob(os.path.join(base, 'N*-I*', 'weakVelocity-s*', 'params.json')))
+             for p in [json.load(open(f))]]
+    assert len(every) == 12 and all(p['status'] == 'failed' for p in every)
+    assert 'every such box lost its disks and was stopped by strain %.1f.' % (
+        math.ceil(10 * max(p['strainReached'] for p in every)) / 10) in readme
 
 
 def test_the_packings_prose_quotes_its_results():
