@@ -165,6 +165,20 @@ def test_the_shear_comparisons_prose_quotes_its_results():
         math.ceil(10 * max(p['strainReached'] for p in every)) / 10) in readme
 
 
+def test_the_servos_normal_stress_in_the_docs_is_the_comparisons():
+    from conftest import ROOT, doc_section
+    t = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'shear-comparison', 'summary.csv'), comment='#')
+    t = t[t.packing.isna() & (t.quantity == 'normalStress') & (t.strainFrom == 2) & (t.inertial == 0.01)]
+    off = lambda setup: 100 * (t[t.setup == setup]['mean'] / 1e5 - 1)  # per cent of the target, 100 kPa
+    text = doc_section(os.path.join('docs', 'shear-box.md'), '- **Normal stress**', '- **weakPeriodic**')
+    assert len(off('periodicCell')) == 2 and len(off('weakContact')) == 2  # N = 400 and 1600
+    assert 'within %.1f %% of the target in the cell' % max(0.1, off('periodicCell').abs().max()) in text
+    box = t[t.setup == 'weakContact'].set_index('nParticles')['mean']
+    assert 'within %.1f %% in the weak box with contacts, whose N = 1600 runs hold it %.1f %% low' % (
+        off('weakContact').abs().max(), 100 * (1 - box[1600] / 1e5)) in text
+    assert box[1600] < 1e5 and off('periodicCell').abs().max() <= 0.1
+
+
 def test_the_packings_prose_quotes_its_results():
     """The paragraph on packings of one's own in docs/shear-box.md against summary.csv and the runs' params.json."""
     import glob
