@@ -101,9 +101,14 @@ def test_the_docs_list_of_rebuilt_results_matches_their_provenance():
         done = [t[t.status == 'done'].seconds.sum() for t in map(pd.read_csv, indexes)]
         assert runs == ('%.0f' % sum(done) if indexes else '-'), study
         listed[study] = commit
-    others = ' '.join(doc.split('<!-- /rebuilt -->')[1].split('`--status` lists them as')[0].split())
-    named = {s for s in reproduce.STUDIES if s in others.split('(')[1].split(')')[0].replace(',', ' ').split()}
-    assert len(listed) >= 7 and not set(listed) & named and set(listed) | named == set(reproduce.STUDIES)
+    after = ' '.join(doc.split('<!-- /rebuilt -->')[1].split())
+    if set(listed) == set(reproduce.STUDIES):  # every committed result current: the docs say so, and name none else
+        assert after.startswith('Every committed result is in the table, rebuilt by the tool: `--status` lists each '
+                                'as `current`.')
+    else:  # the docs name the others, in a parenthesis, and say what --status calls them
+        others = after.split('`--status` lists them as')[0]
+        named = {s for s in reproduce.STUDIES if s in others.split('(')[1].split(')')[0].replace(',', ' ').split()}
+        assert len(listed) >= 7 and not set(listed) & named and set(listed) | named == set(reproduce.STUDIES)
     known = all(subprocess.run(['git', 'cat-file', '-t', c], capture_output=True, cwd=reproduce.ROOT).returncode == 0
                 for c in listed.values())
     if known:  # with the history at hand (not in a shallow clone): the table is what --status says is current
