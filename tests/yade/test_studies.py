@@ -506,7 +506,6 @@ def _matches(rel, pattern):
 NOT_RESULTS = {
     '*/runs.csv': "the sweep runner's record of a study's runs (studies/dem/sweep.py)",
     'packings/*': 'the packings the shear comparison starts from (studies/make_packings.py)',
-    'shear-comparison/about.txt': 'the provenance of runs made before scripts/reproduce (docs/studies.md)',
 }
 # committed results that no rule lists: each needs a rule (an output of reproduce.STUDIES) or a reason above
 WITHOUT_RULE = {}
