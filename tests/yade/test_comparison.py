@@ -177,6 +177,15 @@ def test_the_servos_normal_stress_in_the_docs_is_the_comparisons():
     assert 'within %.1f %% in the weak box with contacts, whose N = 1600 runs hold it %.1f %% low' % (
         off('weakContact').abs().max(), 100 * (1 - box[1600] / 1e5)) in text
     assert box[1600] < 1e5 and off('periodicCell').abs().max() <= 0.1
+    base = os.path.join(ROOT, 'studies', 'results', 'shear-comparison')
+
+    def spread(n, setup):  # standard deviation of the records' normal stress over strain 2-10, 3 seeds pooled
+        d = pd.concat([pd.read_csv(os.path.join(base, 'N%d-I0.01' % n, '%s-s%d' % (setup, s), 'series.csv'), comment='#')
+                       for s in (1, 2, 3)])
+        return '%.1f %%' % (100 * (d[(d.strain >= 2) & (d.strain <= 10)].normalStress / 1e5).std())
+    assert 'is %s of the target at N = 400 and %s at N = 1600 in the weak box and %s and %s between walls, ' \
+           'against %s and %s for the cell' % tuple(spread(n, setup) for setup in ('weakContact', 'walls', 'periodicCell')
+                                                   for n in (400, 1600)) in text
 
 
 def test_the_packings_prose_quotes_its_results():
