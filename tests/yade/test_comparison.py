@@ -129,6 +129,8 @@ def test_the_shear_comparisons_prose_quotes_its_results():
            'target, and came back; its mean over strain 2–10 is %.1f kPa' % (
                float(m.group(2)) / 1e3, float(m.group(1)), steady / 1e3) in text
     assert float(m.group(2)) < 0.8e5 and abs(steady / 1e5 - 1) < 0.05  # below the target then; near it over the window
+    after = series[(series.strain > float(m.group(1))) & (series.strain <= float(m.group(1)) + 0.3)].normalStress.mean()
+    assert after > 0.95e5  # 'came back': in the 0.3 of strain that follow
     assert row(400, 0.001, 'dilatancy').diffToCellPercent > 0 and row(400, 0.01, 'dilatancy').diffToCellPercent > 0  # above
     assert 'the re-cut box is within %s of the cell\'s stress ratio, %s of its solid fraction and %s of its dilatancy' % (
         diff(1600, 0.001, 'stressRatio'), diff(1600, 0.001, 'solidFraction'), diff(1600, 0.001, 'dilatancy')) in text
@@ -143,6 +145,20 @@ def test_the_shear_comparisons_prose_quotes_its_results():
     assert 'at strain %s (%.1f ± %.1f)' % (span(p['strainReached'] for p in never), reached['mean'], reached.stderr) in text
     reached = row(400, 0.001, 'strainReached', 'weakContactNoRecut')
     assert 'at I = 1e-3 at %.2f ± %.2f' % (reached['mean'], reached.stderr) in text
+    r2, n2, r3, n3 = (row(400, i, 'stressRatio', setup, 0.2) for i in (0.01, 0.001)
+                      for setup in ('weakContact', 'weakContactNoRecut'))
+    assert n2.diffToCellPercent < 0 and n3.diffToCellPercent < 0 and r2.diffToCellPercent > 0 and r3.diffToCellPercent < 0
+    assert "Over strain 0.2–0.6 its stress ratio is %s below the cell's at I = 1e-2 and %s below at 1e-3, where the " \
+           "re-cut box's is %s above and %s below" % tuple(diff(400, i, 'stressRatio', setup, 0.2) for setup, i in (
+               ('weakContactNoRecut', 0.01), ('weakContactNoRecut', 0.001), ('weakContact', 0.01), ('weakContact', 0.001))) in text
+    assert 'At N = 400 the shear rate at the centre (`shearRateRatio`) is higher than in the cell by about as much, ' \
+           '%s at I = 1e-2 and %s at 1e-3' % (diff(400, 0.01, 'shearRateRatio'), diff(400, 0.001, 'shearRateRatio')) in text
+    assert 'At N = 1600 (I = 1e-2) it is %s higher' % diff(1600, 0.01, 'shearRateRatio') in text
+    assert all(row(n, i, 'shearRateRatio').diffToCellPercent > 0 for n, i in ((400, 0.01), (400, 0.001), (1600, 0.01)))
+    # 'by about as much' as the dilatancy: within twice the standard errors
+    for i in (0.01, 0.001):
+        a, b = row(400, i, 'shearRateRatio'), row(400, i, 'dilatancy')
+        assert abs(a.diffToCellPercent - b.diffToCellPercent) < 2 * (a.diffStderrPercent + b.diffStderrPercent)
     # where it falls short
     assert 'The dilatancy at N = 400 is %s above' % diff(400, 0.01, 'dilatancy', digits=0) in text
     assert 'the excess falls to %s' % diff(1600, 0.01, 'dilatancy') in text
@@ -153,7 +169,7 @@ def test_the_shear_comparisons_prose_quotes_its_results():
         1 + cost[1].diffToCellPercent / 100, cost[1].diffStderrPercent / 100) in text
     # the velocity coupling
     low = [-row(n, 0.01, 'stressRatio', 'weakVelocity', 0.2).diffToCellPercent for n in (400, 1600)]
-    assert 'Its stress ratio is %d–%d %% low in the transient' % (round(min(low)), round(max(low))) in text
+    assert 'At I = 1e-2 its stress ratio is %d–%d %% low in the transient (strain 0.2–0.6)' % (round(min(low)), round(max(low))) in text
     velocity = runs(400, 0.01, 'weakVelocity') + runs(1600, 0.01, 'weakVelocity')
     assert all(p['status'] == 'failed' for p in velocity)
     reached = [p['strainReached'] for p in velocity]
@@ -182,9 +198,10 @@ def test_the_servos_normal_stress_in_the_docs_is_the_comparisons():
     def spread(n, setup):  # standard deviation of the records' normal stress over strain 2-10, 3 seeds pooled
         d = pd.concat([pd.read_csv(os.path.join(base, 'N%d-I0.01' % n, '%s-s%d' % (setup, s), 'series.csv'), comment='#')
                        for s in (1, 2, 3)])
-        return '%.1f %%' % (100 * (d[(d.strain >= 2) & (d.strain <= 10)].normalStress / 1e5).std())
+        return 100 * (d[(d.strain >= 2) & (d.strain <= 10)].normalStress / 1e5).std()
+    assert spread(1600, 'weakContact') > spread(1600, 'periodicCell') and spread(400, 'weakContact') > spread(400, 'periodicCell')
     assert 'is %s of the target at N = 400 and %s at N = 1600 in the weak box and %s and %s between walls, ' \
-           'against %s and %s for the cell' % tuple(spread(n, setup) for setup in ('weakContact', 'walls', 'periodicCell')
+           'against %s and %s for the cell' % tuple('%.1f %%' % spread(n, setup) for setup in ('weakContact', 'walls', 'periodicCell')
                                                    for n in (400, 1600)) in text
 
 
