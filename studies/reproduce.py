@@ -62,12 +62,12 @@ STUDIES = {
     'vortex-scan': (_py('vortex_scan.py') + ['--out', 'OUT'], ['--quick'], '3.6 h',
                     ['vortex-scan.png', 'fig6b-vortices.png', 'scan.csv', 'scan-runs.csv', 'census.csv', 'correlation.csv',
                      'fig6b-field.csv', 'fig6b-vortices.csv']),
-    'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '6.6 h',
+    'shear-comparison': (_py('shear_comparison.py') + ['--out', 'OUT'], ['--quick'], '7.8 h',
                          ['summary.csv', 'N*-I*/window-*/comparison.txt', 'N*-I*/window-*/compare-series.png',
                           'N*-I*/window-*/compare-profile.png', 'packings/*/window-*/compare-series.png',
                           'packings/*/window-*/compare-profile.png']),
     'localisation': (_py('localisation.py') + ['--from', 'OUT/../shear-comparison', '--out', 'OUT'],
-                     ['--windows', '0.2-0.6,0.6-1.2'], '2 s', ['localisation.csv', 'localisation-summary.csv', 'localisation.png']),
+                     ['--windows', '0.2-0.6,0.6-1.2'], '3 s', ['localisation.csv', 'localisation-summary.csv', 'localisation.png']),
 }
 # after a study: figure steps that read only its CSV
 FIGURES = {'shear-box': [PY, os.path.join(ROOT, 'studies', 'fig_shear_box.py'), 'OUT']}

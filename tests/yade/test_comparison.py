@@ -228,7 +228,10 @@ def test_the_packings_prose_quotes_its_results():
     params = {os.path.basename(os.path.dirname(f)): json.load(open(f)) for f in glob.glob(os.path.join(base, 'packings', '*', 'params.json'))}
     walls = params['bidisperse-walls']
     assert walls['status'] == 'failed' and 'by strain %.1f and was stopped' % walls['strainReached'] in text
-    assert all(p['status'] == 'ok' and p['strainReached'] >= 10 for name, p in params.items() if name != 'bidisperse-walls')
+    lossy = params['bidisperse-weakContact']  # one disk lost: flagged degraded, and said so
+    assert lossy['status'] == 'degraded' and lossy['strainReached'] >= 10 and lossy['statusReason'].startswith('lost at strain 5.5: 1 of 340')
+    assert 'the bidisperse one lost one of its 340 disks at strain 5.5 and is flagged degraded' in text
+    assert all(p['status'] == 'ok' and p['strainReached'] >= 10 for name, p in params.items() if name not in ('bidisperse-walls', 'bidisperse-weakContact'))
 
     def span(steps):
         return '%s–%s' % (spaced(min(steps)), spaced(max(steps)))
@@ -261,7 +264,7 @@ def test_the_shear_comparisons_costs_and_run_times_are_its_files():
     def cpu_seconds(combo, names):
         return [json.load(open(os.path.join(base, combo, name, 'params.json')))['cpuSeconds'] for name in names]
     cpu = cpu_seconds('N1600-I0.001', others.name)
-    assert 'A run took %s–%s s of wall time (`runs.csv`, two at a time) and %s–%s s of CPU (`cpuSeconds` in its ' \
+    assert 'a run took %s–%s s of wall time (`runs.csv`, two at a time) and %s–%s s of CPU (`cpuSeconds` in its ' \
            '`params.json`), the velocity coupling %s–%s s of wall time' % (
                spaced(others.seconds.min()), spaced(others.seconds.max()), spaced(min(cpu)), spaced(max(cpu)),
                spaced(velocity.seconds.min()), spaced(velocity.seconds.max())) in text
