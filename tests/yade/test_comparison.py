@@ -272,3 +272,11 @@ def test_the_shear_comparisons_costs_and_run_times_are_its_files():
     assert 'at N = 400 and I = 1e-3 the %d runs took %s s of wall time and %s s of CPU in all' % (
         len(small), spaced(small.seconds.sum()), spaced(sum(cpu_seconds('N400-I0.001', small.name)))) in text
     assert max(cpu) <= others.seconds.max() and sum(cpu_seconds('N400-I0.001', small.name)) <= small.seconds.sum()
+    # the runs crowded three to the two cores: their CPU seconds, and the cost ratio without the crowded weak box
+    crowd = cpu_seconds('N1600-I0.001', ['walls-s2', 'walls-s3', 'weakContact-s3', 'walls-s1', 'weakContact-s1', 'weakContact-s2'])
+    assert 'took %s, %s and %s s of CPU, against %s s for the walls\' seed 1 and %s–%s s for the weak box\'s seeds 1 and 2' % (
+        tuple(spaced(c) for c in crowd[:4]) + (spaced(min(crowd[4:])), spaced(max(crowd[4:])))) in text
+    per_strain = [json.load(open(os.path.join(base, 'N1600-I0.001', 'weakContact-s%d' % k, 'params.json')))['cpuSecondsPerStrain'] for k in (1, 2)]
+    fast = t[t.packing.isna() & (t.quantity == 'cpuSecondsPerStrain') & (t.setup == 'weakContact') & (t.strainFrom == 2)
+             & (t.nParticles == 1600) & (t.inertial == 0.01)].iloc[0]['mean']
+    assert 'about %.1f without seed 3' % (np.mean(per_strain) / fast) in text
