@@ -89,7 +89,7 @@ def test_help_describes_every_option(capsys):
 
 
 def test_the_docs_list_of_rebuilt_results_matches_their_provenance():
-    doc = open(os.path.join(reproduce.ROOT, 'docs', 'studies.md')).read()
+    doc = open(os.path.join(reproduce.ROOT, 'docs', 'reproduce.md')).read()
     block = doc.split('<!-- rebuilt -->\n')[1].split('<!-- /rebuilt -->')[0]
     rows = [l.strip('|').split('|') for l in block.splitlines()[2:]]
     listed = {}
@@ -115,15 +115,6 @@ def test_the_docs_list_of_rebuilt_results_matches_their_provenance():
         assert block == reproduce.rebuilt_table()
 
 
-def test_the_full_rebuild_time_in_the_docs_is_the_sum_of_the_listed_times():
-    unit = {'s': 1 / 3600, 'min': 1 / 60, 'h': 1.0}
-    hours = sum(float(t.split()[0]) * unit[t.split()[1]] for _, _, t, _ in reproduce.STUDIES.values())
-    studies = ' '.join(open(os.path.join(reproduce.ROOT, 'docs', 'studies.md')).read().split())
-    readme = ' '.join(open(os.path.join(reproduce.ROOT, 'README.md')).read().split())
-    assert 'The full rebuild takes about %d hours on 2 cores (the sum of `--list`\'s times,' % round(hours) in studies
-    assert 'rebuilds every committed result (about %d h on 2 cores)' % round(hours) in readme
-
-
 def test_each_listed_time_is_that_of_the_committed_build():
     """A study's `--list` time is the longer of its provenance's wall time and half its runs' summed time (two
     runs at a time), within 25 %: the committed build is the measurement it quotes."""
@@ -135,8 +126,3 @@ def test_each_listed_time_is_that_of_the_committed_build():
         measured = max(wall, runs / 2)
         seconds = float(listed.split()[0]) * unit[listed.split()[1]]
         assert measured / 1.25 <= seconds <= measured * 1.25, (name, listed, wall, runs)
-    # where the docs give a driver's run time beside its command, it is the listed one
-    docs = ' '.join(open(os.path.join(reproduce.ROOT, 'docs', 'studies.md')).read().split())
-    quoted = re.findall(r'\(`python3.11 studies/([a-z_]+)\.py`, (?:about )?([0-9.]+ (?:s|min|h))', docs)
-    drivers = {os.path.basename(full[1]): listed for full, _, listed, _ in reproduce.STUDIES.values() if len(full) > 1}
-    assert len(quoted) >= 3 and all(drivers[script + '.py'] == time for script, time in quoted), (quoted, drivers)

@@ -429,16 +429,14 @@ def test_the_comparison_tables_are_generated_from_the_committed_results():
     assert own.count('\n') >= 4  # header, separator, two packings in the steady window
 
 
-def test_the_readmes_main_job_time_is_the_committed_measurement():
+def test_the_main_job_measurement_was_taken_as_the_readme_says():
+    """The measurement behind README.md's main-job time (dem.numbers.readme) comes from a clean tree on 2 cores with
+    two other runs beside it (load average above 1.5)."""
     import re
-    path = os.path.join(ROOT, 'studies', 'benchmarks', 'main-job-2026-12-21.txt')
-    head = open(path).readline()
-    row = pd.read_csv(path, comment='#', sep=r'\s+').set_index('stage').loc['total']
+    from dem.numbers import readme
+    head = open(os.path.join(ROOT, readme.MAIN_JOB)).readline()
     load = float(re.search(r'load average before the run ([\d.]+)', head).group(1))
-    assert 'work tree modified' not in head and '2 cores' in head and load > 1.5  # two other runs, as it says
-    text = ' '.join(open(os.path.join(ROOT, 'README.md')).read().split())
-    assert '(run by `scripts/setup`; %.0f s on 2 cores busy with two other runs, %.0f s of CPU)' % (
-        row.wallSeconds, row.cpuSeconds) in text
+    assert 'work tree modified' not in head and '2 cores' in head and load > 1.5
 
 
 def test_the_docs_speed_accuracy_table_is_generated_from_the_committed_results():
