@@ -33,7 +33,7 @@ from dem.catalogue import COMMON, DEPENDS, FIGURES, PY, RESULTS, ROOT, STUDIES, 
 def docs_tables():
     """(file, marker, function returning the block) for every generated table in README.md and docs/ (dem.tables)."""
     sys.path.insert(0, os.path.join(ROOT, 'studies'))
-    from dem import tables
+    from dem import numbers, tables
     return [
         ('README.md', 'brief-comparison', lambda: tables.brief_comparison(tables.COMPARISON_SUMMARY)),
         (os.path.join('docs', 'shear-box.md'), 'comparison-table', lambda: tables.comparison_table(tables.COMPARISON_SUMMARY)),
@@ -47,7 +47,7 @@ def docs_tables():
         (os.path.join('docs', 'vortices.md'), 'vortex-scan-table',
          lambda: tables.scan_table(os.path.join(RESULTS, 'vortex-scan', 'scan.csv'))),
         (os.path.join('docs', 'reproduce.md'), 'rebuilt', rebuilt_table),
-    ]
+    ] + [(os.path.normpath(page), marker, fn) for page, marker, fn in numbers.tables()]
 
 
 def runs_seconds(folder):

@@ -2,7 +2,9 @@
 
 A number in README.md or docs/*.md sits in a marked span, ``<!-- n:NAME -->0.28<!-- /n -->``; NAME is the key of
 a function in one of the page modules below (``NUMBERS = {NAME: function}``), which reads the committed result and
-returns the text between the markers. ``scripts/reproduce --docs-only`` fills every span (``fill_docs``); a test
+returns the text between the markers. A page module may also give whole generated blocks, ``TABLES = {(page,
+marker): function}``, each function returning the lines scripts/reproduce writes between ``<!-- marker -->`` and
+``<!-- /marker -->`` of that page (README.md or docs/NAME.md). ``scripts/reproduce --docs-only`` fills every span (``fill_docs``); a test
 regenerates them in memory and checks that nothing changes. Rendered Markdown hides the markers.
 
 Page modules (one per docs page, or per source of numbers that several pages quote):
@@ -35,16 +37,24 @@ def docs():
     return ['README.md'] + sorted(os.path.relpath(p, ROOT) for p in glob.glob(os.path.join(ROOT, 'docs', '*.md')))
 
 
-def registry():
-    """{NAME: function} over every page module that exists; a NAME defined twice raises ValueError."""
-    out = {}
+def _modules():
     for page in PAGES:
         try:
-            mod = importlib.import_module('%s.%s' % (__name__, page))
+            yield page, importlib.import_module('%s.%s' % (__name__, page))
         except ModuleNotFoundError as e:
             if e.name != '%s.%s' % (__name__, page):
                 raise
-            continue
+
+
+def tables():
+    """[(page, marker, function)] of every page module's TABLES."""
+    return [(page, marker, fn) for _, mod in _modules() for (page, marker), fn in getattr(mod, 'TABLES', {}).items()]
+
+
+def registry():
+    """{NAME: function} over every page module that exists; a NAME defined twice raises ValueError."""
+    out = {}
+    for page, mod in _modules():
         for name, fn in getattr(mod, 'NUMBERS', {}).items():
             if name in out:
                 raise ValueError('number %r is defined twice (the second in dem.numbers.%s)' % (name, page))
