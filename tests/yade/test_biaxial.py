@@ -91,13 +91,11 @@ def test_biaxial_study_quick(tmp_path, drawn):
 def test_the_docs_biaxial_table_is_generated_from_the_committed_results():
     doc = open(os.path.join(ROOT, 'docs', 'boundary-pressure.md')).read()
     block = doc.split('<!-- biaxial-table -->\n')[1].split('<!-- /biaxial-table -->')[0]
-    summary = os.path.join(ROOT, 'studies', 'results', 'biaxial', 'summary.csv')
+    folder = os.path.join(ROOT, 'studies', 'results', 'biaxial')
+    summary = os.path.join(folder, 'summary.csv')
     assert block == biaxial_study.markdown(summary)
-    import re
-    m = re.search(r'the runs took (\d+) s in all', open(summary).readline())
-    text = ' '.join(doc.split())
-    assert ('the runs took %s s in all (one thread each), as the first line of `summary.csv` says, about %d min two at a '
-            'time' % (m.group(1), round(float(m.group(1)) / 2 / 60))) in text
+    # the run time the page quotes (a span) is the header's, and the header sums every run of the sweep's index
+    assert_header_counts_every_run(summary, folder)
 
 
 def test_escaped_disks_are_those_far_from_every_other():

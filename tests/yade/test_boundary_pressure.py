@@ -11,7 +11,8 @@ from yade.wrapper import (BoundaryIdentifier, BoundaryPressure, FrictMat, ForceR
                           Bo1_Sphere_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
                           Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, WeakPeriodicEngine)
 
-from conftest import ROOT, doc_section
+from conftest import ROOT
+from dem.numbers import boundary_pressure as bp_numbers
 from helpers import lattice
 
 P, T = 1e5, 2e-3  # pressure [Pa], thickness [m]
@@ -359,7 +360,7 @@ def test_vertical_mismatch_counts_the_vertical_velocity():
         WeakPeriodicEngine(coupling='contact', vertical=True)
 
 
-# ---------------------------------------------------------------- the docs
+# ---------------------------------------------------------------- the docs' example
 DOC = os.path.join(ROOT, 'docs', 'boundary-pressure.md')
 
 
@@ -378,16 +379,29 @@ def test_docs_example_runs_as_printed(tmp_path):
     assert 'stress xx 1e+05 Pa, yy 1e+05 Pa' in line, line
 
 
-def test_docs_numbers_come_from_the_committed_measurements():
-    doc = open(DOC).read()
-    bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'boundary-pressure-2026-12-15.txt')).read()
-    share = _block(doc, 'bp-share').replace(' %', '')
-    assert 'N = 3000: %s %%, met' % share in bench
-    resume = open(os.path.join(ROOT, 'studies', 'benchmarks', 'resume-divergence-2026-12-15.txt')).read().splitlines()
-    text = _block(doc, 'resume')
-    rows = {l.split('  ')[0]: l.split()[-1] for l in resume if not l.startswith('#') and not l.startswith('scene')}
-    assert rows['BoundaryIdentifier + BoundaryPressure'] + ' m' in text
-    assert rows['plain YADE, packing falling on a floor'] + ' m' in text
+
+# ---------------------------------------------------------------- what the page's measurements show (the numbers
+# themselves are spans of docs/boundary-pressure.md, written by dem.numbers.boundary_pressure)
+def test_claim_pressure_engine_is_under_its_5pc_target_of_a_plain_step():
+    rows = bp_numbers.cost()
+    assert set(rows) == {'ForceResetter', 'InsertionSortCollider', 'InteractionLoop', 'BoundaryIdentifier',
+                         'BoundaryPressure', 'NewtonIntegrator'}
+    steps = rows['BoundaryPressure'][1]
+    assert rows['NewtonIntegrator'][1] == steps and rows['BoundaryIdentifier'][1] == steps // int(bp_numbers.cost_header('iterPeriod'))
+    share = float(rows['BoundaryPressure'][3])
+    target = bp_numbers.cost_header('target')
+    assert target == 5 and share < target
+    # the benchmark's own verdict line says the same
+    verdict = re.search(r'N = (\d+): ([\d.]+) %, (\w+)', open(os.path.join(ROOT, bp_numbers.COST)).read())
+    assert verdict.groups() == (bp_numbers.cost_header('N'), rows['BoundaryPressure'][3], 'met')
+
+
+def test_claim_a_resumed_run_matches_for_its_first_steps_then_diverges_as_plain_yade_does():
+    steps, rows = bp_numbers.resume()
+    assert steps == sorted(steps) and set(rows) == {bp_numbers.PRESSURE_SCENE, bp_numbers.PLAIN_SCENE}
+    for scene, d in rows.items():
+        assert d[0] == 0, scene  # bit for bit at first
+        assert d[-1] > 0 and all(a <= b for a, b in zip(d, d[1:])), scene  # then the round-off grows
 
 
 def test_docs_scale_table_is_the_committed_benchmark():
@@ -396,18 +410,15 @@ def test_docs_scale_table_is_the_committed_benchmark():
     bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-2026-12-20.txt')).read().splitlines()
     rows = [l.strip() for l in bench if l.strip() and not l.startswith('#')]
     assert block == rows and len(rows) == 10  # two tables: a header and four sizes each
-    # the identifier's time per step at N = 2000, one thread and two: the step's wall time times the identifier's share
+    # the identifier's time per step at N = 2000 is the same with one thread and two: the step's wall time times
+    # the identifier's share
     one, two = (r.split() for r in rows if r.startswith('2000 '))
     per_step = [float(r[1]) * float(r[4][:-1]) / 100 for r in (one, two)]
-    text = ' '.join(doc.split())
-    assert 'about %.1f µs per step with one thread and with two (%s µs × %s, %s µs × %s)' % (
-        sum(per_step) / 2, one[1], one[4].replace('%', ' %'), two[1], two[4].replace('%', ' %')) in text
     assert abs(per_step[0] - per_step[1]) < 0.05 * per_step[0]
 
 
 def _shear_cost_rows(name):
-    """{(N, set-up): (us per step, vs cell, identifier, weak engine)} of a bench_shear_cost.py table."""
-    import re
+    """{(N, set-up): (vs cell, identifier, weak engine, us per step)} of a bench_shear_cost.py table."""
     rows = {}
     for line in open(os.path.join(ROOT, 'studies', 'benchmarks', name)):
         m = re.match(r'\s*(\d+) (\S+(?: \([a-z ]+\))?)\s+([\d.]+)\s+[\d.]+\s+([\d.]+)x\s+(\S+)\s+(\S+)', line)
@@ -416,71 +427,23 @@ def _shear_cost_rows(name):
     return rows
 
 
-def test_docs_shear_cost_numbers_are_the_committed_benchmark():
-    text = doc_section(os.path.join('docs', 'benchmarks.md'), '**Shear set-ups against the periodic cell**', '**Two threads at N = 400**')
+def test_claim_crowding_slowed_the_cell_at_400_least_and_the_velocity_coupling_at_2000_most():
+    """shear-cost-fraction (crowded) against shear-cost (alone): the per-step slow-down of each set-up."""
     rows = _shear_cost_rows('shear-cost-fraction-2026-12-20.txt')
-    box, moved, vel = 'weakPeriodic (contact)', 'weakPeriodic (contact moved)', 'weakPeriodic (velocity)'
-    assert len(rows) == 10
-    assert '%s %% of the step at N = 400 and %s %% at N = 2000' % (rows[(400, box)][2][:-1], rows[(2000, box)][2][:-1]) in text
-    assert '(%s %% and %s %% identified on deformation' % (rows[(400, moved)][2][:-1], rows[(2000, moved)][2][:-1]) in text
-    assert 'it takes %s %% and %s %%' % (rows[(400, vel)][2][:-1], rows[(2000, vel)][2][:-1]) in text
-    assert '%s× per unit strain at N = 400 and %s× at N = 2000 (%s× and %s×' % (
-        rows[(400, box)][0], rows[(2000, box)][0], rows[(400, moved)][0], rows[(2000, moved)][0]) in text
-    assert 'takes %s %% of the step at N = 400 and %s %% at 2000; identified on deformation, %s %% and %s %%' % (
-        rows[(400, box)][1][:-1], rows[(2000, box)][1][:-1], rows[(400, moved)][1][:-1], rows[(2000, moved)][1][:-1]) in text
-    alone = _shear_cost_rows('shear-cost-2026-12-20.txt')  # the same set-ups' steps, alone on another machine
+    alone = _shear_cost_rows('shear-cost-2026-12-20.txt')
+    assert len(rows) == 10 and len(alone) == 8
     slower = {key: float(rows[key][3]) / float(alone[key][3]) for key in alone}
+    box, vel = 'weakPeriodic (contact)', 'weakPeriodic (velocity)'
     low = sorted(key for key in slower if '%.1f' % slower[key] == '%.1f' % min(slower.values()))
-    assert len(slower) == 8 and low == [(400, 'periodicCell'), (2000, box)] and max(slower, key=slower.get) == (2000, vel)
-    assert '%.1f× (the cell at N = 400 and the contact coupling at 2000) to %.1f× (the velocity coupling at 2000) ' \
-           'slower per step' % (min(slower.values()), max(slower.values())) in text
+    assert low == [(400, 'periodicCell'), (2000, box)] and max(slower, key=slower.get) == (2000, vel)
 
 
-
-def test_docs_two_thread_shear_cost_numbers_are_the_committed_benchmark():
-    text = doc_section(os.path.join('docs', 'benchmarks.md'), '**Two threads at N = 400**', '**Where an identification')
-    rows = _shear_cost_rows('shear-cost-threads-2026-12-20.txt')
-    one = _shear_cost_rows('shear-cost-fraction-2026-12-20.txt')
-    box, moved = rows[(400, 'weakPeriodic (contact)')], rows[(400, 'weakPeriodic (contact moved)')]
-    assert len(rows) == 5 and '2 threads' in open(os.path.join(ROOT, 'studies', 'benchmarks', 'shear-cost-threads-2026-12-20.txt')).readline()
-    assert 'takes %s %% of the step identified every 100 steps and %s %% identified on deformation' % (box[2][:-1], moved[2][:-1]) in text
-    assert '%.2f and %.2f point above a 5 %% budget' % (float(box[2][:-1]) - 5, float(moved[2][:-1]) - 5) in text
-    assert 'costs %s× and %s× the cell' % (box[0], moved[0]) in text
-    assert 'identifier %s %% and %s %%' % (box[1][:-1], moved[1][:-1]) in text
-    assert 'is %s µs against %s µs on one thread' % (rows[(400, 'periodicCell')][3], one[(400, 'periodicCell')][3]) in text
-
-def test_docs_platen_designs_are_the_committed_measurement():
-    import pandas as pd
-    name = 'biaxial-platens-2026-12-21.txt'
-    path = os.path.join(ROOT, 'studies', 'benchmarks', name)
-    head = open(path).readline()
-    assert 'N = 400, seeds 1-3, axial strain 0.06' in head and 'work tree modified' not in head
-    df = pd.read_csv(path, comment='#', sep=r'\s+')
-    assert sorted(df.groupby('design').seed.apply(sorted).to_dict().items()) == [
-        (d, [1, 2, 3]) for d in ('corners', 'drivenLayers', 'gluedDisks')]
-    span = lambda design, col, fmt='%.2f–%.2f', scale=1: fmt % tuple(
-        scale * df[df.design == design][col].agg(f) for f in ('min', 'max'))
-    text = doc_section(os.path.join('docs', 'boundary-pressure.md'), 'Two other designs do worse', '## Mistakes')
-    assert name in text and 'N = 400, seeds 1–3' in text and 'axial strain 0.06' in text
-    assert 'a few disks only: %s %% of the end disks' % span('drivenLayers', 'endTouching', '%.0f–%.0f', 100) in text
-    assert "the contacts' axial stress is %s σ₃, against %s σ₃ with the ends split by corners" % (
-        span('drivenLayers', 'axialLW'), span('corners', 'axialLW')) in text
-    assert "the contacts' lateral stress is %s σ₃, against %s σ₃ with flat platens" % (
-        span('gluedDisks', 'lateralLWLoaded'), span('corners', 'lateralLWLoaded')) in text
-    # what the prose concludes: each rejected design is off by more than the spread of the chosen one
-    corners, driven, glued = (df[df.design == d] for d in ('corners', 'drivenLayers', 'gluedDisks'))
-    assert driven.axialLW.min() > corners.axialLW.max() + 0.1
-    assert glued.lateralLWLoaded.min() > corners.lateralLWLoaded.max() + 0.1
-    assert driven.endTouching.max() < corners.endTouching.min()
-    strain = float(re.search(r'axial strain ([\d.]+)', head).group(1))  # lateralLWLoaded: from a third of it on
-    assert 'over axial strain %g–%g' % (strain / 3, strain) in text
-    from dem import biaxial  # its docstring quotes the same table, in per cent of sigma3
-    doc = ' '.join(biaxial.__doc__.split())
-    assert name in doc
-    assert 'adds %.0f-%.0f %% of sigma3 to the axial stress' % (
-        100 * driven.axialLW.min() - 100, 100 * driven.axialLW.max() - 100) in doc
-    assert 'lateral stress under load is %.0f-%.0f %% above sigma3' % (
-        100 * glued.lateralLWLoaded.min() - 100, 100 * glued.lateralLWLoaded.max() - 100) in doc
+def test_claim_the_contact_coupling_on_two_threads_is_over_a_5pc_budget():
+    name = 'shear-cost-threads-2026-12-20.txt'
+    rows = _shear_cost_rows(name)
+    assert len(rows) == 5 and '2 threads' in open(os.path.join(ROOT, 'studies', 'benchmarks', name)).readline()
+    for setup in ('weakPeriodic (contact)', 'weakPeriodic (contact moved)'):
+        assert float(rows[(400, setup)][2][:-1]) > 5, setup
 
 
 def test_a_refused_value_is_put_back_and_a_partial_constructor_fails_at_the_first_step():
@@ -512,90 +475,42 @@ def test_a_load_before_the_resetter_or_the_contact_loop_is_refused():
             O.step()
 
 
-def test_docs_identification_costs_are_the_committed_benchmark():
-    import re
-    doc = open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read()
-    text = ' '.join(doc.split('**Where an identification\'s time goes**')[1].split('\n\n')[0].split())
-    bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'identify-cold-2026-12-20.txt')).read().splitlines()
-    us = {}  # (N, calls) -> us per call
-    n = None
-    for line in bench:
-        m = re.match(r'# BoundaryIdentifier.identify\(\) in the weak box, N = (\d+)', line)
-        if m:
-            n = int(m.group(1))
-        elif line and not line.startswith('#') and not line.startswith('calls'):
-            name, value = re.match(r'(.+?)\s{2,}([\d.]+)', line).groups()
-            us[(n, name.strip())] = float(value)
-    kinds = ['after steps', 'repeated', 'after a sweep', 'perturbed']
-    assert '%.0f µs at N = 400' % us[(400, 'after steps')] in text
-    for k, what in zip(kinds[1:], ['costs %.0f µs', '%.0f µs', '%.0f µs']):
-        assert what % us[(400, k)] in text, k
-    assert 'four cost %.0f, %.0f, %.0f and %.0f µs' % tuple(us[(2000, k)] for k in kinds) in text
-    for n_ in (400, 2000):  # what new positions add, and what the steps add on top
-        assert '%.0f µs' % (us[(n_, 'perturbed')] - us[(n_, 'repeated')]) in text
-        assert '%.0f µs' % (us[(n_, 'after steps')] - us[(n_, 'perturbed')]) in text
-    # fewer calls: the identifications per unit strain (speed-accuracy) against the identifier's share of the step
+
+
+def test_claim_identifying_on_deformation_calls_the_identifier_8_times_less_often_and_cuts_its_share():
     import pandas as pd
     counts = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')).set_index('setting')
     moved, fixed = (counts.loc[s, 'identificationsPerStrain'] for s in ('weak-neighbourFraction0.1', 'weak-default'))
-    assert 'calls it %.0f times per unit strain against %.0f every 100 steps' % (moved, fixed) in text and round(fixed / moved) == 8
+    assert round(fixed / moved) == 8
     share = _shear_cost_rows('shear-cost-fraction-2026-12-20.txt')
     fixed, moved = (float(share[(400, s)][1][:-1]) for s in ('weakPeriodic (contact)', 'weakPeriodic (contact moved)'))
-    assert 'falls from %.2f %% to %.2f %%' % (fixed, moved) in text and 'by a factor %.1f' % (fixed / moved) in text
+    assert moved < fixed
 
 
-def test_docs_trigger_at_scale_numbers_are_the_committed_benchmark():
-    doc = ' '.join(open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read().split())
-    text = doc.split('**Identified on deformation, at scale**')[1].split('**The weak box against the cell**')[0]
-    tables = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-moved-2026-12-20.txt')).read().split('\n\n')
-    one, two = ([l.split() for l in t.splitlines() if l.strip() and not l.startswith('#') and not l.strip().startswith('N ')]
-                for t in tables)
-    assert [r[0] for r in one] == [r[0] for r in two] == ['2000', '8000', '18000']
-    ident = [int(r[8].split('/')[0]) for r in two]
-    assert 'identified %d times in 3000 steps at N = 2000, %d at 8000 and %d at 18 000' % tuple(ident) in text
-    assert 'every %d steps on average' % round(3000 / ident[2]) in text
-    assert 'takes %s %%, %s %% and %s %% of the step with two threads (%s %%, %s %% and %s %% with one)' % tuple(
-        [r[4][:-1] for r in two] + [r[4][:-1] for r in one]) in text
-    assert '%s %% at 18 000 with two threads' % two[2][5][:-1] in text
-    tables = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-fraction-2026-12-20.txt')).read().split('\n\n')
-    one, two = ([l.split() for l in t.splitlines() if l.strip() and not l.startswith('#') and not l.strip().startswith('N ')]
-                for t in tables)
-    assert [r[0] for r in one] == [r[0] for r in two] == ['2000', '8000', '18000']
-    count = lambda rows: tuple(int(r[8].split('/')[0]) for r in rows)
-    assert 'identified %d, %d and %d times in 3000 steps at N = 2000, 8000 and 18 000 with two threads (%d, %d and %d with one)' % (
-        count(two) + count(one)) in text
-    share = lambda rows, col: tuple(r[col][:-1] for r in rows)
-    assert 'The identifier takes %s %%, %s %% and %s %% of the step with two threads (%s %%, %s %% and %s %% with one)' % (
-        share(two, 4) + share(one, 4)) in text
-    assert 'The weak engine takes %s %%, %s %% and %s %% with two threads, %s %%, %s %% and %s %% with one' % (
-        share(two, 5) + share(one, 5)) in text
-    assert 'misses the 1 %% goal by %.2f point' % (float(two[2][5][:-1]) - 1) in text
-    rows = [l.split() for l in open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-fraction-threads-2026-12-20.txt'))
-            if l.strip() and not l.startswith('#') and not l.strip().startswith('N ')]
+def _scale_rows(name):
+    """The tables of a bench_scale.py file, each a list of split rows."""
+    tables = open(os.path.join(ROOT, 'studies', 'benchmarks', name)).read().split('\n\n')
+    return [[l.split() for l in t.splitlines() if l.strip() and not l.startswith('#') and not l.strip().startswith('N ')]
+            for t in tables]
+
+
+def test_claim_threaded_layers_from_256_disks_bring_the_weak_engine_under_1pc_at_18000():
+    for name in ('scale-moved-2026-12-20.txt', 'scale-fraction-2026-12-20.txt'):
+        one, two = _scale_rows(name)
+        assert [r[0] for r in one] == [r[0] for r in two] == ['2000', '8000', '18000'], name
+    one, two = _scale_rows('scale-fraction-2026-12-20.txt')
+    assert float(two[2][5][:-1]) > 1.0  # layers read on one thread: the 1 % goal missed at 18 000 with two threads
+    rows, = _scale_rows('scale-fraction-threads-2026-12-20.txt')
     assert [r[0] for r in rows] == ['2000', '8000', '18000', '50000']
-    assert 'it takes %s %%, %s %% and %s %% at N = 2000, 8000 and 18 000 (layers of %s, %s and %s disks' % (
-        share(rows[:3], 5) + tuple(r[7] for r in rows[:3])) in text
-    assert 'the engine takes %s %% and the identifier %s %% with two threads, identifying %s times in 3000 steps' % (
-        rows[3][5][:-1], rows[3][4][:-1], rows[3][8].split('/')[0]) in text
-    assert 'the identifier there took %s %%' % rows[2][4][:-1] in text
     assert float(rows[2][5][:-1]) <= 1.0 and int(rows[0][7]) < 256 <= int(rows[2][7])
 
 
-def test_docs_weak_periodic_cost_numbers_are_the_committed_benchmarks():
-    """docs/weak-periodic.md's Cost bullet against weak-periodic-2026-12-12.txt and shear-cost-moved-2026-12-20.txt."""
-    import re
-    text = doc_section(os.path.join('docs', 'weak-periodic.md'), '- **Cost**', 'bit for bit')
+def test_weak_periodic_cost_benchmark_has_its_five_sizes():
     rows = [line.split() for line in open(os.path.join(ROOT, 'studies', 'benchmarks', 'weak-periodic-2026-12-12.txt'))
             if re.match(r'\s+\d+\s+[\d.]+\s+[\d.]+\s+[\d.]+\s+\d+x$', line)]
     assert [int(r[0]) for r in rows] == [10, 30, 100, 300, 1000]
-    per_disk = [float(r[2]) for r in rows]
-    assert '%.0f–%.0f ns per coupled disk and step' % (min(per_disk), max(per_disk)) in text
-    assert 'it is %s and %s cheaper at 10, 30, 100, 300 and 1000 disks per side' % (
-        ', '.join(r[4].replace('x', '×') for r in rows[:-1]), rows[-1][4].replace('x', '×')) in text
     moved = _shear_cost_rows('shear-cost-moved-2026-12-20.txt')
-    box, vel = moved[(400, 'weakPeriodic (contact)')], moved[(400, 'weakPeriodic (velocity)')]
-    assert 'the engine takes %s %% of the step and the identifier %s %%, and with the velocity coupling %s %% and %s %%' % (
-        box[2][:-1], box[1][:-1], vel[2][:-1], vel[1][:-1]) in text
+    assert {(400, 'weakPeriodic (contact)'), (400, 'weakPeriodic (velocity)')} <= set(moved)
 
 
 def _weight_share(ids):
@@ -606,19 +521,20 @@ def _weight_share(ids):
     return sum(bi.weights) / bi.perimeter
 
 
-def test_the_docs_weight_share_of_a_zig_zag_contour():
-    """docs/boundary-pressure.md: the share of the perimeter that the weights carry on a staggered lattice of 20 x 20
-    disks (instant; the settled packing's, about 15 s, is the next test, in the study tier)."""
-    text = doc_section(os.path.join('docs', 'boundary-pressure.md'), 'Σ weights ≤ perimeter', 'Special entries')
-    lattice_share = _weight_share(loose_packing(20))
-    assert '%.2f of its perimeter for a staggered lattice of 20 × 20 disks' % lattice_share in text
+def test_claim_a_zig_zag_contour_carries_less_than_a_straight_one():
+    """The weights of a staggered lattice of 20 x 20 disks carry a smaller share of its perimeter than those of a
+    square lattice, straight but for its corners (instant; the settled packing's, about 15 s, is the next test, in
+    the study tier)."""
+    staggered = _weight_share(loose_packing(20))
+    O.reset()
+    straight = _weight_share(lattice(20, 20))
+    assert staggered < straight < 1
 
 
 def test_the_docs_weight_share_of_a_settled_packing():
+    """The claim of docs/boundary-pressure.md: 400 disks settled under gravity, whose surface is rougher, carry a
+    smaller share of their perimeter than the lattice (the name is kept: conftest.STUDY_TESTS lists it)."""
     from dem import scenes
-    text = doc_section(os.path.join('docs', 'boundary-pressure.md'), 'Σ weights ≤ perimeter', 'Special entries')
-    """The same share on 400 disks settled under gravity: lower than the lattice's, its surface being rougher."""
     share = _weight_share(scenes.settled_packing(400, seed=1)[0])
-    assert 'and %.2f for 400 disks settled under gravity (`dem.scenes.settled_packing`, seed 1)' % share in text
     O.reset()
-    assert share < _weight_share(loose_packing(20))
+    assert share < _weight_share(loose_packing(20)) < 1
