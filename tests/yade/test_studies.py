@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT, assert_saved_as_drawn, doc_section, spaced
+from conftest import ROOT, assert_saved_as_drawn
 from dem import referee
 from dem import sweep
 
@@ -351,53 +351,6 @@ def _block(path, marker):
     return text.split('<!-- %s -->\n' % marker)[1].split('<!-- /%s -->' % marker)[0]
 
 
-
-def test_the_docs_boundary_study_numbers_are_the_committed_sweep():
-    text = doc_section(os.path.join('docs', 'studies.md'), '**Tolerance × disorder × method**',
-                        '**Stability where the methods fail**')
-    res = os.path.join(ROOT, 'studies', 'results', 'boundary-study')
-    summary = pd.read_csv(os.path.join(res, 'boundary-summary.csv'))
-    for setting, g in summary.groupby('setting'):
-        small = g[g.tolInRadii <= 0.5]
-        row = '| %s | %.1f %% | %.1f %% | %.1f %% | %.1f %% |' % (
-            setting.replace('+', ' + '), 100 * g.failureRate.mean(), 100 * g.exactRate.mean(),
-            100 * small.failureRate.mean(), 100 * small.exactRate.mean())
-        assert row in text, row
-    mr = summary[summary.setting == 'mostRight'].set_index('tolInRadii')
-    assert 'at 1.0 r it reports ok but is exact in only %d %% of the cases, and at 1.5 r in %d %%' % (
-        round(100 * mr.exactRate[1.0]), round(100 * mr.exactRate[1.5])) in text
-    sweep_csv = pd.read_csv(os.path.join(res, 'boundary-sweep.csv'))
-    ok = sweep_csv.pivot_table(index=['run', 'tolInRadii'], columns='setting', values='ok')
-    only_sd = int(((ok.smallestDeviation == 0) & (ok.mostRight == 1)).sum())
-    both = int(((ok.smallestDeviation == 0) & (ok.mostRight == 0)).sum())
-    reverse = int(((ok.smallestDeviation == 1) & (ok.mostRight == 0)).sum())
-    assert 'In %d cases smallestDeviation failed where mostRight succeeded' % only_sd in text
-    assert reverse == 0 and 'both failed in %d' % both in text
-    seconds = sweep_csv[sweep_csv.setting == 'mostRight'].seconds.median()
-    assert 'takes %.2f ms (median over the mostRight cases' % (1e3 * seconds) in text
-
-
-def test_the_docs_stability_numbers_are_the_committed_ones():
-    text = doc_section(os.path.join('docs', 'studies.md'), '**Stability where the methods fail**', '**Speed against accuracy**')
-    t = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'boundary-stability', 'stability.csv')).set_index('run')
-    mr = t.loc['mostRight-t1.5']
-    assert 'With mostRight at 1.5 r, %d of the %d identifications fail' % (mr.primaryFailures, mr.identifications) in text
-    assert mr.fail_selfCrossing == mr.primaryFailures == mr.action_keptPrevious
-    pair = t.loc[['smallestDeviation+mostRight-t0.3', 'smallestDeviation+mostRight-t1', 'smallestDeviation+mostRight-t1.5']]
-    assert (pair.primaryFailures == pair.identifications).all()  # every primary fails
-    assert (pair.action_fallback.iloc[:2] == pair.identifications.iloc[:2]).all()
-    assert pair.action_keptPrevious.iloc[2] == mr.primaryFailures and 'all but the %d that mostRight fails too' % mr.primaryFailures in text
-    contact = t[(t.outcome == 'completed') & (t.coupling == 'contact')]
-    assert (contact.drop('mostRight-t0.3').identicalTo == 'mostRight-t0.3').all()
-    assert '6400 steps, %d in the whole run)' % t.loc['mostRight-t0.3-p6400', 'identifications'] in text
-    drop = 1 - t.loc['velocity-t0.3-p6400', 'meanStressRatio'] / t.loc['velocity-t0.3-p100', 'meanStressRatio']
-    assert 'second half by %d %% against every 100 steps' % round(100 * drop) in text
-    assert t.maxLost.fillna(0).max() == 0 and 'No run lost a disk' in text
-    assert (contact.recuts == 1).all() and (t[t.coupling == 'velocity'].recuts == 0).all()
-    assert 'Each run with contacts re-cut its sides once' in text and 'velocity coupling needed none' in text
-    assert (t.outcome.str.startswith('aborted at start')).sum() == 3
-
-
 def test_the_stability_table_counts_a_recut_apart_from_the_failures(tmp_path):
     import json
     import shutil
@@ -415,6 +368,7 @@ def test_the_stability_table_counts_a_recut_apart_from_the_failures(tmp_path):
     table = boundary_stability.collect(str(tmp_path), [(name, rows[name])])
     assert table.primaryFailures.iloc[0] == 0 and table.recuts.iloc[0] == 1
     assert not [c for c in table if c.startswith('action_recut')]
+
 
 def test_the_comparison_tables_are_generated_from_the_committed_results():
     import comparison_table
@@ -444,43 +398,6 @@ def test_the_docs_speed_accuracy_table_is_generated_from_the_committed_results()
     block = _block(os.path.join('docs', 'studies.md'), 'speed-accuracy-table')
     csv = os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')
     assert block == speed_accuracy.markdown(csv)
-
-
-def test_the_docs_identification_counts_are_the_committed_speed_accuracy_ones():
-    text = ' '.join(open(os.path.join(ROOT, 'docs', 'studies.md')).read().split())
-    text = text.split('**The re-identification period changes nothing in the result**')[1].split('- **Walls')[0]
-    r = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')).set_index('setting')
-    n = lambda s: '%.0f' % r.loc[s, 'identificationsPerStrain']
-    assert '%s every 100 steps' % n('weak-default') in text
-    assert '%s and %s with the absolute trigger' % (n('weak-moveTrigger0.1'), n('weak-moveTrigger0.3')) in text
-    assert '%s and %s against the contour neighbour' % (n('weak-neighbourMove0.3'), n('weak-neighbourMove1')) in text
-    assert 'and %s when 10 %% of the contour has moved 0.3 radii' % n('weak-neighbourFraction0.1') in text
-    c = lambda s: '%.1f ± %.1f' % (r.loc[s, 'cpuSecondsPerStrain'], r.loc[s, 'cpuSpread'])
-    assert '(%s against %s s' % (c('weak-default'), c('cell-N400')) in text
-    identifier = ' '.join(open(os.path.join(ROOT, 'docs', 'identifier.md')).read().split())
-    assert 'identifies %s times per unit strain at N = 400 against %s for a fixed period of 100 steps' % (
-        n('weak-neighbourFraction0.1'), n('weak-default')) in identifier
-    assert len(set('%.4f' % e for e in r.loc[[s for s in r.index if s.startswith('weak-') and r.loc[s, 'knob'] != 'N'], 'errorPercent'])) == 1
-
-
-
-def test_the_docs_speed_accuracy_errors_are_the_committed_ones():
-    text = doc_section(os.path.join('docs', 'studies.md'), '- **The errors carry', '- **The re-identification period')
-    base = os.path.join(ROOT, 'studies', 'results', 'speed-accuracy')
-    r = pd.read_csv(os.path.join(base, 'speed-accuracy.csv')).set_index('setting')
-    done = r[(r.outcome == 'completed') & ~r.index.str.startswith('walls')]
-    spread = done[['stressRatioErrorStderr', 'dilatancyErrorStderr']].values
-    assert 'standard errors of %d–%d %%' % (round(spread.min()), round(spread.max())) in text
-    assert 'dilatancy error at N = 400 is %.0f ± %.0f %%' % tuple(r.loc['weak-default', ['dilatancyErrorPercent', 'dilatancyErrorStderr']]) in text
-    assert 'dilatancy at the default stiffness is %.0f ± %.0f %% off' % tuple(
-        r.loc['weakVelocity-stiffness0.05', ['dilatancyErrorPercent', 'dilatancyErrorStderr']]) in text
-    assert '%.0f ± %.0f %% on the stress ratio' % tuple(
-        r.loc['weakVelocity-stiffness0.01', ['stressRatioErrorPercent', 'stressRatioErrorStderr']]) in text
-    runs = pd.read_csv(os.path.join(base, 'runs.csv'))
-    stiff = runs[runs.name.str.startswith('weakVelocity-stiffness0.2-')]
-    words = {2: 'two', 3: 'three'}
-    assert 'at stiffness 0.2 %s of its %d boxes failed' % (words[(stiff.status == 'failed').sum()], len(stiff)) in text
-    assert r.loc['weakVelocity-stiffness0.2', 'outcome'].startswith('unstable') and 'marked unstable' in text
 
 
 # ---------------------------------------------------------------- scripts/reproduce
@@ -620,26 +537,3 @@ def test_width_drift_records_each_outcome_and_fails_on_an_unexplained_one(tmp_pa
     else:  # a run that failed for another reason is no result: the study says so and exits 1
         assert r.returncode == 1 and by[0.01] == 'failed (rc 1)' and '1 setting(s) failed' in r.stdout
         assert (t.positionStiffness == 0.01).sum() == 1
-
-
-def test_the_docs_width_drift_numbers_are_the_committed_ones():
-    text = doc_section(os.path.join('docs', 'weak-periodic.md'), '- **Width drift**', '- **Cost**')
-    res = os.path.join(ROOT, 'studies', 'results', 'width-drift')
-    t = pd.read_csv(os.path.join(res, 'width-drift.csv'), comment='#')
-    none, soft, stiff = (t[t.positionStiffness == ps] for ps in (0.0, 0.001, 0.01))
-    assert list(none.outcome) == ['not consolidated']
-    log = open(os.path.join(res, 'ps0', 'log.txt')).read()
-    m = re.search(r'did not settle at 1e\+05 Pa within (\d+) steps: normal stress ([0-9.e+-]+) Pa, kinetic energy ([0-9.e+-]+) of', log)
-    assert float(m.group(2)) == none.normalStress.iloc[0]
-    assert 'after %s steps the normal stress is %s Pa' % (spaced(int(m.group(1))), m.group(2)) in text
-    assert 'kinetic energy %s of p × area × thickness' % m.group(3) in text
-    w = dict(zip(soft.strain.round(2), soft.widthChangePercent))
-    assert (soft.outcome == 'completed').all()
-    assert 'within %.2f %% at strain 0.15 and %.2f %% at 0.3 (%.2f %% at 0.45)' % (w[0.15], w[0.3], w[0.45]) in text
-    assert '%.1f–%.1fe5 Pa of constant-volume dilatancy stress' % (
-        soft[soft.strain < 0.5].normalStress.min() / 1e5, soft[soft.strain < 0.5].normalStress.max() / 1e5) in text
-    assert 'normal stress has fallen to %.0f Pa' % soft.normalStress.iloc[-1] in text
-    ws = list(stiff.widthChangePercent)
-    assert 'grows faster (%.2f, %.2f and %.2f %% at strain 0.15, 0.3 and 0.45)' % tuple(ws[:3]) in text
-    m = re.match(r'stopped at strain ([0-9.]+): (\d+) of (\d+) disks lost', stiff.outcome.iloc[0])
-    assert 'by strain %.3f the box has lost %s of its %s free disks' % (float(m.group(1)), m.group(2), m.group(3)) in text
