@@ -1,9 +1,9 @@
 """The vortex census (studies/dem/vortices.py, scripts/vortices) on planted Lamb-Oseen vortices of known core radius,
-and its per-frame use in the shear runs (vortices.frame_census)."""
+its per-frame use in the shear runs (vortices.frame_census), the vortex study's and scan's pipelines, and the docs'
+tables generated from their committed results (what docs/vortices.md concludes from them: test_vortex_claims.py)."""
 import glob
 import io
 import os
-import re
 import subprocess
 import sys
 
@@ -262,52 +262,6 @@ def test_the_docs_vortex_table_is_generated_from_the_committed_results():
     block = doc.split('<!-- vortex-table -->\n')[1].split('<!-- /vortex-table -->')[0]
     summary = os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'summary.csv')
     assert block == vortex_study.markdown(summary)
-    seconds = doc.split('<!-- vortex-seconds -->')[1].split('<!-- /vortex-seconds -->')[0]
-    assert 'the runs took %s s in all' % seconds in open(summary).readline()
-    assert re.search(r'not run', open(summary).readline()) is None
-
-
-def test_the_vortex_study_prose_quotes_its_summary():
-    """The numbers of 'What it shows' in docs/vortices.md, recomputed from the committed summary.csv at Δγ = 0.05,
-    and where the history is at hand, the earlier build's numbers from its summary.csv (git show)."""
-    from conftest import doc_section
-    text = doc_section(os.path.join('docs', 'vortices.md'), 'What it shows:', '## The size scan')
-    path = os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'summary.csv')
-    every = pd.read_csv(path, comment='#')
-    t = every[np.isclose(every.dgamma, 0.05)].set_index(['setup', 'inertial'])
-    size, cell = t.correlationSizeOverD, t.loc['periodicCell'].correlationSizeOverD
-    low, high = int(np.floor(size.min() / 5) * 5), int(np.ceil(size.max() / 5) * 5)
-    assert 'lies between %d and %d diameters in every run' % (low, high) in text
-    change = cell[0.001] / cell[0.01] - 1
-    assert 'In the periodic cell it %s by %d %% from I = 1e-2 to 1e-3' % ('falls' if change < 0 else 'grows',
-                                                                         round(abs(change) * 100)) in text
-    prefactor = cell[0.01] * 0.01 ** 0.5  # the cell's size at I = 1e-2 in units of d·I^(-1/2)
-    assert 'about %.1f d·I^(−1/2)' % prefactor in text
-    wide = round(prefactor * 1e-3 ** -0.5, -1)
-    assert 'I = 1e-3 would be about %d diameters across' % wide in text and wide > 63
-    per = t.perAreaTimesD2 * 1000
-    assert '(%.2f–%.1f per 1000 d², in the table)' % (per.min(), per.max()) in text
-    weak = t.loc['weakContact']
-    assert 'In the weak box they are %.1f–%.1f diameters across' % (weak.meanDiameterOverD.min(), weak.meanDiameterOverD.max()) in text
-    assert 'The cell has %d or %d cores per run' % (t.loc['periodicCell'].vortices.min(), t.loc['periodicCell'].vortices.max()) in text
-    ratio = weak.perAreaTimesD2 / t.loc['periodicCell'].perAreaTimesD2
-    assert 'has %d to %d times the cell\'s census vortices per area' % (np.floor(ratio.min()), round(ratio.max())) in text
-    spread = every.groupby(['setup', 'inertial']).correlationSizeOverD.apply(lambda s: (s - s.mean()).abs().max() / s.mean())
-    assert "each run's correlation size stays within %d %% of its mean" % round(spread.max() * 100) in text
-    runs = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'runs.csv'))
-    assert 'about %.1f h with two at a time' % (runs.seconds.sum() / 2 / 3600) in doc_section(
-        os.path.join('docs', 'vortices.md'), 'Results (`studies/results/vortex-study/`)', 'What it shows:')
-    old = subprocess.run(['git', 'show', 'f0d6614:studies/results/vortex-study/summary.csv'], capture_output=True,
-                         text=True, cwd=ROOT)
-    if old.returncode == 0:  # not in a shallow clone
-        o = pd.read_csv(io.StringIO(old.stdout), comment='#')
-        o = o[np.isclose(o.dgamma, 0.05)].set_index(['setup', 'inertial']).correlationSizeOverD
-        assert 'gave the cell %.1f, %.1f and %.1f d at I = 1e-2, 3e-3 and 1e-3' % tuple(
-            o.loc['periodicCell'][[0.01, 0.003, 0.001]]) in text
-        moved = (o - size).abs()
-        at = moved.idxmax()
-        assert at == ('weakContact', 0.001) and 'moves by up to %.1f d (the weak box at I = 1e-3: %.1f against %.1f d)' % (
-            moved.max(), o[at], size[at]) in text
 
 
 def test_the_docs_scan_table_is_generated_from_the_committed_scan():
@@ -374,93 +328,3 @@ def test_vortex_scan_quick(tmp_path, drawn):
     os.remove(os.path.join(out, 'weakContact-N200-I0.01-s1', 'scan-census.csv'))
     with pytest.raises(SystemExit, match='weakContact-N200-I0.01-s1 has neither fields.csv'):
         vortex_scan.main(['--quick', '--out', out, '--no-run'])
-
-
-def test_the_vortex_scan_prose_quotes_its_results():
-    """The numbers of 'What the scan shows' in docs/vortices.md, recomputed from the committed scan.csv,
-    scan-runs.csv and the runs' scan-profile.csv."""
-    from conftest import doc_section
-    text = doc_section(os.path.join('docs', 'vortices.md'), 'What the scan shows', 'Run time:')
-    base = os.path.join(ROOT, 'studies', 'results', 'vortex-scan')
-    scan = pd.read_csv(os.path.join(base, 'scan.csv'), comment='#').set_index(['setup', 'nParticles', 'inertial'])
-    runs = pd.read_csv(os.path.join(base, 'scan-runs.csv'))
-    weak = scan.loc['weakContact'].xs(0.01, level='inertial')
-    over = weak.correlationSizeOverD / weak.boxOverD
-    cell = scan.loc[('periodicCell', 16000, 0.01)]
-    assert 'It is %.2f, %.2f and %.2f of the box width at L/d = %d, %d and %d in the weak box' % (
-        tuple(over[[1000, 4000, 16000]]) + tuple(round(b) for b in weak.boxOverD[[1000, 4000, 16000]])) in text
-    assert 'and %.2f in the periodic cell at L/d = %d' % (cell.correlationSizeOverD / cell.boxOverD,
-                                                          round(cell.boxOverD)) in text
-    assert '(middle shear %.2f of the mean)' % cell.middleShearOverMean in text and cell.middleShearOverMean > 0.9
-    assert 'correlation size is about %d d·I^(−1/2)' % round(weak.correlationSizeOverD[16000] / 10) in text
-    assert 'Their mean diameter is %.1f–%.1f d in the weak box at every size' % (
-        weak.censusDiameterOverD.min(), weak.censusDiameterOverD.max()) in text
-    r = runs.set_index(['setup', 'nParticles', 'inertial', 'seed']).sort_index()
-    c = r.loc[('periodicCell', 16000, 0.01)]
-    w = r.loc[('weakContact', 16000, 0.01)].sort_index()
-    assert 'the census finds %d cores in %d increments, the weak box %d and %d' % (
-        c.vortices.sum(), c.increments.sum(), w.vortices[1], w.vortices[2]) in text
-    assert "The middle half's shear is %.2f and %.2f of the mean at N = 1000 and 4000, and %.2f at N = 16 000" % tuple(
-        weak.middleShearOverMean[[1000, 4000, 16000]]) in text
-    slow = scan.loc[('weakContact', 16000, 0.003)]
-    seeds = r.loc[('weakContact', 16000, 0.003)].sort_index()
-    assert slow.seeds == 2
-    assert 'is %.1f ± %.1f d (± the standard deviation over the two seeds: %.1f and %.1f d), %.2f of the box' % (
-        slow.correlationSizeOverD, slow.correlationSizeSd, seeds.correlationSizeOverD[1], seeds.correlationSizeOverD[2],
-        slow.correlationSizeOverD / slow.boxOverD) in text
-    assert 'against %.1f d at I = 1e-2' % weak.correlationSizeOverD[16000] in text
-    assert 'd·I^(−1/2) is %.1f times larger (%d d)' % (slow.inertialScaleOverD / 10, round(slow.inertialScaleOverD)) in text
-    followed = weak.correlationSizeOverD[16000] * slow.inertialScaleOverD / 10
-    assert 'it would be %d d, %.1f times the seeds\' standard deviation above their mean' % (
-        round(followed), (followed - slow.correlationSizeOverD) / slow.correlationSizeSd) in text
-    bottom = []
-    for seed in (1, 2):
-        prof = pd.read_csv(os.path.join(base, 'weakContact-N16000-I0.003-s%d' % seed, 'scan-profile.csv'))
-        low = prof[prof.yOverH < 0.8].vxOverV
-        bottom.append('%.2f to %.2f V in seed %d' % (low.min(), low.max(), seed))
-    assert '(%s and %s' % tuple(b.replace('-', '−') for b in bottom) in text
-    assert '(middle shear %.2f of the mean in both)' % seeds.middleShearOverMean.max() in text
-    assert round(seeds.middleShearOverMean.min(), 2) == round(seeds.middleShearOverMean.max(), 2)
-    assert 'differ in size by a factor %.1f' % (seeds.correlationSizeOverD.max() / seeds.correlationSizeOverD.min()) in text
-    assert 'a factor %.2f, where d·I^(−1/2) gives %.1f' % (slow.correlationSizeOverD / weak.correlationSizeOverD[16000],
-                                                          slow.inertialScaleOverD / 10) in text
-    stress = runs.normalStressOverTarget
-    assert '%.2f–%.2f of the target in every run' % (stress.min(), stress.max()) in text
-    degraded = runs[runs.status.str.startswith('degraded')]
-    assert '%s runs are `degraded`' % ['No', 'One', 'Two', 'Three', 'Four', 'Five'][len(degraded)] in text
-    for _, d in degraded.iterrows():
-        at = float(re.search(r'at strain ([0-9.]+)', d.status).group(1))
-        assert 'at strain %.2f' % at in text
-
-
-def test_the_vortex_scan_run_times_are_those_of_its_runs():
-    """The scan's 'Run time' paragraph in docs/vortices.md against runs.csv and the runs' log.txt and params.json."""
-    import json
-    from conftest import doc_section, spaced
-    text = doc_section(os.path.join('docs', 'vortices.md'), 'Run time: the scan', '`--quick` (N = 200')
-    base = os.path.join(ROOT, 'studies', 'results', 'vortex-scan')
-    t = pd.read_csv(os.path.join(base, 'runs.csv'))
-    assert (t.status == 'done').all()
-    assert "'s runs took %s s in all" % spaced(t.seconds.sum()) in text
-    assert 'about %.1f h two at a time' % (t.seconds.sum() / 2 / 3600) in text
-    big = t[t.nParticles == 16000]
-    assert 'each N = 16 000 run %s–%s s' % (spaced(big.seconds.min()), spaced(big.seconds.max())) in text
-    compaction, state, commit = [], {}, {}
-    for name in big.name:
-        log = open(os.path.join(base, name, 'log.txt')).read()
-        m = re.search(r'compacted in ([0-9.]+) s: p = \S+ Pa, solid fraction ([0-9.]+), ([0-9]+) steps', log)
-        compaction.append(float(m.group(1)))
-        state.setdefault(name[-2:], set()).add((int(m.group(3)), m.group(2)))
-    assert '%s–%s s of it the compaction' % (spaced(min(compaction)), spaced(max(compaction))) in text
-    assert len(state['s1']) == 1 and len(state['s2']) == 1  # the same packing for the same seed
-    (steps1, phi1), = state['s1']
-    (steps2, phi2), = state['s2']
-    assert '(%s steps, solid fraction %s)' % (spaced(steps1), phi1) in text
-    assert '(%s steps, %s)' % (spaced(steps2), phi2) in text
-    for name in t.name:
-        commit[name] = json.load(open(os.path.join(base, name, 'params.json')))['commit'][:7]
-    run_commit, = set(commit.values())  # one commit for every run
-    assert 'All nine runs ran at %s' % run_commit in text and len(commit) == 9
-    provenance = json.load(open(os.path.join(base, 'provenance.json')))
-    assert provenance['invocation'].startswith('scripts/reproduce') and not provenance['uncommittedChanges']
-    assert '`scripts/reproduce` analysed them at %s' % provenance['commit'][:7] in text
