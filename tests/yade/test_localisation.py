@@ -49,19 +49,26 @@ def test_the_committed_localisation_is_what_the_committed_runs_give(tmp_path, dr
     assert np.allclose(shown, np.sort(first.values))
 
 
-def test_the_docs_localisation_numbers_are_the_committed_ones():
-    doc = ' '.join(open(os.path.join(ROOT, 'docs', 'shear-box.md')).read().split())
-    text = doc.split('**Where the shear concentrates**')[1].split('**Cost.**')[0]
+def test_claim_the_weak_boxs_early_band_is_narrow_and_not_always_at_one_height():
+    """docs/shear-box.md's 'Where the shear concentrates', N = 1600, I = 1e-3, over strain 1-1.5: the weak box
+    shears in one band narrower than the cell's nearly uniform shear, centred high in two seeds and low in the third;
+    the walls shear at both driven layers (wider, with a high peak); over strain 2-10 the band widens."""
     res = os.path.join(ROOT, 'studies', 'results', 'localisation')
-    summary = pd.read_csv(os.path.join(res, 'localisation-summary.csv'), comment='#').set_index(['nParticles', 'inertial', 'setup', 'window'])
+    summary = pd.read_csv(os.path.join(res, 'localisation-summary.csv'), comment='#').set_index(
+        ['nParticles', 'inertial', 'setup', 'window'])
     per = pd.read_csv(os.path.join(res, 'localisation.csv'), comment='#')
-    weak = summary.loc[(1600, 0.001, 'weakContact', '1-1.5')]
-    assert weak.runs == 3 and 'band of width %.2f ± %.2f H (3 seeds: %s H)' % (weak.width, weak.widthSd, '%.2f, %.2f and %.2f' % tuple(
-        sorted(per[(per.nParticles == 1600) & (per.inertial == 0.001) & (per.setup == 'weakContact') & (per.window == '1-1.5')].width))) in text
-    seeds = per[(per.nParticles == 1600) & (per.inertial == 0.001) & (per.setup == 'weakContact') & (per.window == '1-1.5')].sort_values('seed')
-    assert 'centred at %.2f and %.2f H in two seeds' % tuple(seeds.centroid[:2]) in text and 'at %.2f H in the third' % seeds.centroid.iloc[2] in text
-    cell = summary.loc[(1600, 0.001, 'periodicCell', '1-1.5')]
-    assert 'width %.2f ± %.2f H, 3 seeds' % (cell.width, cell.widthSd) in text
+    weak, cell, walls = (summary.loc[(1600, 0.001, setup, '1-1.5')] for setup in ('weakContact', 'periodicCell', 'walls'))
+    assert weak.runs == 3 and cell.runs == 3 and walls.runs == 3
+    assert weak.width < cell.width - 2 * weak.widthSd  # a band, narrower than the cell's shear
+    assert abs(cell.width - localisation.UNIFORM_WIDTH) < 0.05  # the cell's is spread over the height
+    seeds = per[(per.nParticles == 1600) & (per.inertial == 0.001) & (per.setup == 'weakContact')
+                & (per.window == '1-1.5')].sort_values('seed')
+    assert (seeds.centroid.iloc[:2] > 0.6).all() and seeds.centroid.iloc[2] < 0.45  # not always at the same height
+    for seed in (1, 2):  # where the band is high, the lowest third of the layer moves with the bottom driven layer
+        p = pd.read_csv(os.path.join(ROOT, 'studies', 'results', 'shear-comparison', 'N1600-I0.001', 'weakContact-s%d' % seed,
+                                     'profile-means.csv'), comment='#')
+        early = p[(p.strainBin >= 10) & (p.strainBin < 15)].groupby('yOverH').vxOverV.mean()  # strain 1-1.5
+        assert (early[early.index < 1 / 3] < -0.95).all(), seed
+    assert walls.width > cell.width and walls.peakOverMean > 3  # shears at both driven layers
     steady = summary.loc[(1600, 0.001, 'weakContact', '2-10')]
-    assert 'widens to %.2f ± %.2f H (cell %.3f ± %.3f H)' % (steady.width, steady.widthSd, summary.loc[(1600, 0.001, 'periodicCell', '2-10')].width,
-                                                          summary.loc[(1600, 0.001, 'periodicCell', '2-10')].widthSd) in text
+    assert steady.width > weak.width  # the band widens
