@@ -27,13 +27,21 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from dem.catalogue import COMMON, DEPENDS, FIGURES, PY, RESULTS, ROOT, STUDIES, TAKES_JOBS, YADE  # noqa: E402,F401
+from dem.catalogue import COMMON, DEPENDS, FIGURES, NEEDS, PY, RESULTS, ROOT, STUDIES, TAKES_JOBS, YADE  # noqa: E402,F401
+from dem import fingerprint  # noqa: E402
+
+VERIFY_ROOT = os.path.join(ROOT, 'out', 'verify')
+PLUGIN = os.path.join(os.environ.get('YADE_EXT_BUILD') or os.path.join(ROOT, 'build'), 'prefix', 'lib', 'x86_64-linux-gnu',
+                      'yade-double', 'libyade_ext.so')
+# what a quick run's behaviour can depend on: the code under these (results, timing tables and docs are not code)
+CODE_PATHS = ['yade_ext', 'studies', 'scripts']
+NOT_CODE = ('studies/results/', 'studies/benchmarks/')
 
 
 def docs_tables():
     """(file, marker, function returning the block) for every generated table in README.md and docs/ (dem.tables)."""
     sys.path.insert(0, os.path.join(ROOT, 'studies'))
-    from dem import numbers, tables
+    from dem import docnumbers as numbers, tables
     return [
         ('README.md', 'brief-comparison', lambda: tables.brief_comparison(tables.COMPARISON_SUMMARY)),
         (os.path.join('docs', 'shear-box.md'), 'comparison-table', lambda: tables.comparison_table(tables.COMPARISON_SUMMARY)),
@@ -65,14 +73,19 @@ def runs_seconds(folder):
 
 
 def rebuilt_table(results=RESULTS):
-    """Markdown table of the committed results that --status lists as current: study, commit, the wall time of the
-    invocation that finished it [s], and its runs' summed time [s] (runs_seconds; '-' for a study without a sweep)."""
-    lines = ['| study | commit | wall time [s] | runs\' time [s] |', '|---|---|---|---|']
-    for r in status_rows(results):
-        if r['state'] == 'current':
-            prov = json.load(open(os.path.join(results, r['study'], 'provenance.json')))
-            runs = runs_seconds(os.path.join(results, r['study']))
-            lines.append('| %s | %s | %.0f | %s |' % (r['study'], r['commits'], prov['wallSeconds'],
+    """Markdown table of the committed results that this tool built: study, the commit it was built at, the wall
+    time of the invocation that finished it [s], and its runs' summed time [s] (runs_seconds; '-' for a study
+    without a sweep)."""
+    lines = ['| study | built at | wall time [s] | runs\' time [s] |', '|---|---|---|---|']
+    for name in STUDIES:
+        path = os.path.join(results, name, 'provenance.json')
+        if not os.path.exists(path):
+            continue
+        prov = json.load(open(path))
+        if 'invocation' not in prov:
+            continue
+        runs = runs_seconds(os.path.join(results, name))
+        lines.append('| %s | %s | %.0f | %s |' % (name, prov['commit'][:7], prov['wallSeconds'],
                                                    '-' if runs is None else '%.0f' % runs))
     return '\n'.join(lines) + '\n'
 
@@ -94,10 +107,10 @@ def rewrite_block(path, marker, block):
 
 def regenerated():
     """{page: (its text now, its text regenerated)} for README.md and docs/*.md: every generated table
-    (docs_tables) and every number span (dem.numbers) computed from the committed results, nothing written."""
+    (docs_tables) and every number span (dem.docnumbers) computed from the committed results, nothing written."""
     import io
     import contextlib
-    from dem import numbers
+    from dem import docnumbers as numbers
     registry = numbers.registry()
     out = {}
     for rel in numbers.docs():
@@ -206,10 +219,12 @@ def git_show(spec):
     return r.stdout if r.returncode == 0 else None
 
 
-def status_rows(results=RESULTS):
-    """Per study: the commits its provenance.json names, whether that file was written by this tool (it holds
-    `invocation`), and the files of its code (COMMON + DEPENDS) that changed between each commit and HEAD
-    (changed_code: a Python file changed in its docstrings or comments only is not)."""
+def status_rows(results=RESULTS, verified=None):
+    """Per study: the commits its provenance.json names, whether this tool wrote it (it holds `invocation`), the
+    files of its code (COMMON + DEPENDS) changed since (changed_code; for information), and its state: the
+    fingerprint's ('current', 'changed', 'no fingerprint', 'failed': `verified`, {study: (state, lines)} from
+    verify) for a result with a provenance, else 'no provenance' (results committed part-done) or 'no result'.
+    Without `verified`, a study with a result is 'not verified'."""
     rows = []
     for name in STUDIES:
         path = os.path.join(results, name, 'provenance.json')
@@ -217,7 +232,7 @@ def status_rows(results=RESULTS):
             # results committed part-done (a study run in parts) have no provenance until rebuilt here
             held = os.path.isdir(os.path.join(results, name)) and any(
                 f != '.gitignore' for f in os.listdir(os.path.join(results, name)))
-            rows.append(dict(study=name, commits='', byReproduce=False, changed=None,
+            rows.append(dict(study=name, commits='', byReproduce=False, changed=None, lines=[],
                              state='no provenance' if held else 'no result'))
             continue
         prov = json.load(open(path))
@@ -229,20 +244,101 @@ def status_rows(results=RESULTS):
                 changed.add('(commit %s unknown here)' % c[:7])
                 continue
             changed.update(changed_code(c, COMMON + DEPENDS[name]))
-        written = 'invocation' in prov
-        state = 'current' if commits and not changed and written and not prov.get('uncommittedChanges') else 'stale'
-        rows.append(dict(study=name, commits=','.join(c[:7] for c in commits), byReproduce=written, changed=sorted(changed),
-                         state=state))
+        state, lines = (verified or {}).get(name, ('not verified', []))
+        rows.append(dict(study=name, commits=','.join(c[:7] for c in commits), byReproduce='invocation' in prov,
+                         changed=sorted(changed), state=state, lines=lines))
     return rows
 
 
 def print_status(rows):
-    print('%-24s %-13s %-26s %-12s %s' % ('study', 'state', 'commit(s)', 'by reproduce', 'code changed since'))
+    print('%-24s %-15s %-10s %-12s %s' % ('study', 'fingerprint', 'built at', 'by reproduce', 'code changed since (files)'))
     for r in rows:
         ch = r['changed']
-        print('%-24s %-13s %-26s %-12s %s' % (r['study'], r['state'], r['commits'] or '-', 'yes' if r['byReproduce'] else 'no',
-                                            '-' if ch is None else ('none' if not ch else '%d files: %s' % (
-                                                len(ch), ', '.join(ch[:4]) + (', ...' if len(ch) > 4 else '')))))
+        print('%-24s %-15s %-10s %-12s %s' % (r['study'], r['state'], r['commits'] or '-', 'yes' if r['byReproduce'] else 'no',
+                                            '-' if ch is None else ('none' if not ch else '%d: %s' % (
+                                                len(ch), ', '.join(ch[:3]) + (', ...' if len(ch) > 3 else '')))))
+        for line in r['lines'][:3] if r['state'] != 'current' else []:
+            print('    ' + line)
+
+
+# --- behavioural fingerprints (dem.fingerprint): --verify, --record-fingerprints, --status
+
+def code_id():
+    """A hash of what a quick run's behaviour can depend on: the content of every file under CODE_PATHS that git
+    tracks or would track (results and timing tables left out), and the built plugin. Equal ids: a quick run done
+    under one is valid under the other."""
+    import hashlib
+    h = hashlib.sha1()
+    files = git('ls-files', '-co', '--exclude-standard', '--', *CODE_PATHS).splitlines()
+    for rel in sorted(f for f in files if not f.startswith(NOT_CODE)):
+        path = os.path.join(ROOT, rel)
+        if os.path.isfile(path):
+            h.update(rel.encode() + b'\0')
+            with open(path, 'rb') as f:
+                h.update(f.read())
+    if os.path.exists(PLUGIN):
+        with open(PLUGIN, 'rb') as f:
+            h.update(f.read())
+    return h.hexdigest()
+
+
+def with_needs(names):
+    """`names` with the studies their quick runs read (NEEDS) before them, each once, in the order of STUDIES."""
+    want = set(names)
+    for n in names:
+        want.update(NEEDS.get(n, []))
+    return [n for n in STUDIES if n in want]
+
+
+def quick_print(name, root, jobs=2, cid=None):
+    """The fingerprint of `name`'s quick run at this code, and its folder: the run in ROOT/<name>/ is reused when its
+    verified.json holds this code's id (code_id), else it is run again from an empty folder. None if the quick run
+    failed (the folder keeps its log)."""
+    import shutil
+    folder = os.path.join(root, name)
+    stamp = os.path.join(folder, 'verified.json')
+    cid = cid or code_id()
+    if os.path.exists(stamp):
+        try:
+            kept = json.load(open(stamp))
+        except ValueError:
+            kept = {}
+        if kept.get('code') == cid and kept.get('returncode') == 0:
+            return fingerprint.load(os.path.join(folder, fingerprint.FILE)), folder
+    if os.path.isdir(folder):
+        shutil.rmtree(folder)
+    rc = run_study(name, folder, True, jobs, 'scripts/reproduce --verify %s' % name)
+    fp = None
+    if rc == 0:
+        fp = fingerprint.study_print(folder, STUDIES[name][3])
+        fingerprint.save(os.path.join(folder, fingerprint.FILE), fp, study=name, commit=git('rev-parse', 'HEAD'),
+                         machine=machine(), command=_rel(command(name, folder, True, jobs)))
+    with open(stamp, 'w') as f:
+        json.dump(dict(code=cid, returncode=rc), f)
+    return fp, folder
+
+
+def verify(names, root=VERIFY_ROOT, jobs=2, record=False):
+    """Each study's quick run at this code against its committed fingerprint. Returns {study: (state, lines)},
+    state 'current' (match), 'changed' (lines: what differs, first first), 'no fingerprint' (none committed), or
+    'failed' (the quick run failed). With record, the quick runs' fingerprints are written as the committed ones."""
+    import shutil
+    cid = code_id()
+    out = {}
+    for name in with_needs(names):
+        fp, folder = quick_print(name, root, jobs, cid)
+        committed = os.path.join(RESULTS, name, fingerprint.FILE)
+        if fp is None:
+            out[name] = ('failed', ['the quick run failed: see %s' % folder])
+        elif record:
+            shutil.copyfile(os.path.join(folder, fingerprint.FILE), committed)
+            out[name] = ('current', ['recorded in %s' % os.path.relpath(committed, ROOT)])
+        elif not os.path.exists(committed):
+            out[name] = ('no fingerprint', ['no %s committed' % os.path.relpath(committed, ROOT)])
+        else:
+            diff = fingerprint.differences(fingerprint.load(committed), fp)
+            out[name] = ('changed', diff) if diff else ('current', [])
+    return {n: out[n] for n in out if n in names}
 
 
 def main(argv=None):
@@ -255,9 +351,14 @@ def main(argv=None):
     ap.add_argument('--jobs', type=int, default=2, metavar='N', help='YADE runs at a time in the studies that run '
                     'tables of runs (default 2, one thread each)')
     ap.add_argument('--list', action='store_true', help='name each study with its run time at full size and its outputs')
-    ap.add_argument('--status', action='store_true', help='for each committed result: its commit and whether the code '
-                    'it depends on changed since')
-    ap.add_argument('--docs-only', action='store_true', help="only rewrite the docs' generated tables from the committed results")
+    ap.add_argument('--status', action='store_true', help='for each committed result: the commit it was built at and '
+                    'whether its fingerprint matches a quick run at this code (runs --verify where needed)')
+    ap.add_argument('--verify', action='store_true', help="rerun each study's quick run (reused while the code is "
+                    "unchanged) and compare it with its committed fingerprint; exit 1 naming what differs")
+    ap.add_argument('--record-fingerprints', action='store_true', help="write each study's quick-run fingerprint as "
+                    'its committed one (after a rebuild, or a change measured to be noise)')
+    ap.add_argument('--docs-only', action='store_true', help="only rewrite the docs' generated tables and numbers from "
+                    'the committed results')
     a = ap.parse_args(argv)
     if a.jobs < 1:
         ap.error('--jobs must be >= 1, got %d' % a.jobs)
@@ -268,16 +369,37 @@ def main(argv=None):
         for name, (_, quick, minutes, outputs) in STUDIES.items():
             print('%-24s %-8s %s%s' % (name, minutes, ' '.join(outputs), '' if quick else '  (no quick size: full size)'))
         return 0
-    if a.status:
-        print_status([r for r in status_rows() if not a.studies or r['study'] in a.studies])
-        return 0
+    names = a.studies or list(STUDIES)
+    if a.status or a.verify or a.record_fingerprints:
+        root = os.path.abspath(a.out or VERIFY_ROOT)
+        checked = verify(names, root, a.jobs, record=a.record_fingerprints)
+        if a.status:
+            print_status([r for r in status_rows(verified=checked) if r['study'] in names])
+        else:
+            for name, (state, lines) in checked.items():
+                print('verify: %-24s %s%s' % (name, state, ': ' + lines[0] if lines and state != 'current' else ''))
+                for line in lines[1:5] if state != 'current' else []:
+                    print('        %-24s %s' % ('', line))
+        bad = [n for n, (state, _) in checked.items() if state != 'current']
+        if bad:
+            print('reproduce: %s: %s' % ('not current' if a.status else 'behaviour changed or not verified', ', '.join(bad)),
+                  flush=True)
+        return 1 if bad else 0
     if a.docs_only:
         update_docs()
         return 0
     root = a.out or (os.path.join(ROOT, 'out', 'reproduce-quick') if a.quick else RESULTS)
     invocation = 'scripts/reproduce ' + ' '.join(sys.argv[1:] if argv is None else argv)
-    failed = [n for n in (a.studies or list(STUDIES))
-              if run_study(n, os.path.join(os.path.abspath(root), n), a.quick, a.jobs, invocation.strip())]
+    failed = [n for n in names if run_study(n, os.path.join(os.path.abspath(root), n), a.quick, a.jobs, invocation.strip())]
+    if not a.quick and not failed:  # the fingerprint of the code that built these results, beside them
+        import shutil
+        cid = code_id()
+        for n in with_needs(names):
+            fp, folder = quick_print(n, VERIFY_ROOT, a.jobs, cid)
+            if fp is None:
+                failed.append(n)
+            elif n in names:
+                shutil.copyfile(os.path.join(folder, fingerprint.FILE), os.path.join(os.path.abspath(root), n, fingerprint.FILE))
     if not a.quick and os.path.abspath(root) == RESULTS and not failed:
         update_docs()
     if failed:

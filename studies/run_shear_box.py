@@ -39,6 +39,8 @@ Parameters (defaults in readParamsFromTable below):
                     (setup weakPeriodic or walls; nParticles, seed, polydispersity are then unused)
   recutOverhang     weak box with contacts: re-cut (dem.recut) when a side overhangs the straight seam by this
                     fraction of the period, in (0, 0.4]; 0: never (the pure box, whose seam tilts with the layer)
+  consolidationStrain  the consolidation gives up (RuntimeError) after the steps in which the servo could change the
+                    height by about half this strain (shear_box.consolidate's max_strain; default 2)
 Every run is first consolidated at `pressure` with no shear (shear_box.consolidate); strain and dilatancy count
 from there. Resuming: a run saves a checkpoint into OUT_DIR (checkpoint-ITER.yade.gz, the scene, and
 checkpoint-ITER.pickle, the driver's state) when its shear starts and every CHECKPOINT_SECONDS (30 min; the
@@ -126,14 +128,15 @@ def read_parameters(argv):
                         normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
                         iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
                         recutOverhang=0.25, moveTrigger=0.0, moveReference='absolute', moveFraction=0.0,
-                        noTableOk=True)
+                        consolidationStrain=2.0, noTableOk=True)
     import yade.params.table as P  # noqa: E402
     cli.apply_overrides(P, argv[2:])
     if P.setup not in shear_box.SETUPS:
         raise ValueError("setup must be one of %s, got %r" % (", ".join(shear_box.SETUPS), P.setup))
     if P.normalControl not in ('servo', 'fixed'):
         raise ValueError("normalControl must be 'servo' or 'fixed', got %r" % P.normalControl)
-    for _name in ('strain', 'inertial', 'records', 'nParticles', 'pressure', 'young', 'density', 'layerDepthInRadii'):
+    for _name in ('strain', 'inertial', 'records', 'nParticles', 'pressure', 'young', 'density', 'layerDepthInRadii',
+                  'consolidationStrain'):
         if not getattr(P, _name) > 0:
             raise ValueError('%s must be > 0, got %r' % (_name, getattr(P, _name)))
     if not (P.recutOverhang == 0 or 0 < P.recutOverhang <= 0.4):
@@ -198,7 +201,8 @@ def prepare(P, t_start):
                         move_reference=P.moveReference, move_fraction=P.moveFraction)
     # consolidation: the same normal stress with no shear first, at the rate scale of I = 1e-2 at the least
     t_cons = time.time()
-    cons = shear_box.consolidate(d, P.pressure, max(gamma_dot, 1e-2 / (dmean * math.sqrt(density / P.pressure))))
+    cons = shear_box.consolidate(d, P.pressure, max(gamma_dot, 1e-2 / (dmean * math.sqrt(density / P.pressure))),
+                                 max_strain=P.consolidationStrain)
     print('shear-box [%s]: consolidated at %.4g Pa in %d steps (%.0f s): solid fraction %.4f, height %.4g m'
           % (P.setup, cons['normalStress'], cons['steps'], time.time() - t_cons, cons['solidFraction'], cons['height']), flush=True)
     return dict(comp=comp, drive=d, consolidation=cons, shearRate=gamma_dot, meanDiameter=dmean)

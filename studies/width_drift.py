@@ -1,6 +1,9 @@
 """Width drift of the weak-periodic shear box with and without WeakPeriodicEngine's position term.
 
-Run:  scripts/yade-ext -n -x studies/width_drift.py [OUT_DIR [STRAIN]]   (default out/width-drift, strain 0.6)
+Run:  scripts/yade-ext -n -x studies/width_drift.py [OUT_DIR [STRAIN [CONSOLIDATION_STRAIN]]]
+      (default out/width-drift, strain 0.6; CONSOLIDATION_STRAIN, default 2, bounds each run's consolidation:
+      run_shear_box.py's consolidationStrain, which the quick size lowers to 0.2 so that the setting that never
+      settles gives up ten times sooner)
 Runs studies/run_shear_box.py (400 disks, inertial number 1e-3, p0 = 100 kPa, the top's height fixed:
 constant volume, horizontal coupling only as in the paper) for positionStiffness 0 (the paper's
 velocity-only coupling), 0.001 and 0.01, each in its own YADE process, and prints the
@@ -21,13 +24,14 @@ import time
 from dem import sweep  # studies/ is on the path; under YADE __file__ names YADE's launcher, not this script
 out_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join('out', 'width-drift')
 strain = float(sys.argv[2]) if len(sys.argv) > 2 else 0.6
+consolidation_strain = float(sys.argv[3]) if len(sys.argv) > 3 else 2.0
 rows = []
 for ps in (0.0, 0.001, 0.01):
     out = os.path.join(out_dir, 'ps%g' % ps)
     t = time.time()
     r = subprocess.run([sweep.launcher(), '-n', '-x', os.path.join(sweep.ROOT, 'studies', 'run_shear_box.py'),
                         out, 'positionStiffness=%r' % ps, 'inertial=1e-3', 'strain=%r' % strain, 'normalControl=fixed', 'coupling=velocity',
-                        'vertical=0'], capture_output=True, text=True, stdin=subprocess.DEVNULL)
+                        'vertical=0', 'consolidationStrain=%r' % consolidation_strain], capture_output=True, text=True, stdin=subprocess.DEVNULL)
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, 'log.txt'), 'w') as f:  # the run's own output, for a failure's reason
         f.write(r.stdout + r.stderr)

@@ -13,6 +13,9 @@ By concern:
   comparison                shear runs compared over a strain window: run-folder readers, the groups' table, written
                             with its figures (plots.compare_shear)
   tables                    the docs' generated Markdown tables, each from a study's CSV file
+  docnumbers                every number the docs quote, as marked spans filled from the result files (one module
+                            per page)
+  catalogue, fingerprint    the studies scripts/reproduce rebuilds; the behavioural fingerprints of their quick runs
   plots                     the figures, from CSV files only: one module per figure script (plots.<name> behind
                             studies/fig_<name>.py): biaxial, boundary, boundary_study, compare_shear, shear_box,
                             speed_accuracy, stability, vortices

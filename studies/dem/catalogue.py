@@ -1,5 +1,5 @@
 """The catalogue of studies that scripts/reproduce rebuilds: each study's command, quick arguments, run time at full
-size on 2 cores, outputs, and the code its results depend on. Read by studies/reproduce.py and by dem.numbers (the
+size on 2 cores, outputs, and the code its results depend on. Read by studies/reproduce.py and by dem.docnumbers (the
 docs' run times); no YADE, no study imported."""
 import os
 
@@ -27,7 +27,7 @@ STUDIES = {
                            ['stability.png', 'stability.csv']),
     'weak-periodic-stability': (_yade('weak_periodic_stability.py') + ['OUT/weak-periodic-stability.csv'], None, '1 min',
                                 ['weak-periodic-stability.csv']),
-    'width-drift': (_yade('width_drift.py') + ['OUT'], ['0.2'], '16 min', ['width-drift.csv']),
+    'width-drift': (_yade('width_drift.py') + ['OUT'], ['0.2', '0.2'], '16 min', ['width-drift.csv']),
     'shear-box': (_yade('run_shear_box.py') + ['OUT', 'strain=0.6'], ['strain=0.3'], '0.5 min',
                   ['fig6a.png', 'fig6b.png', 'series.png', 'vortices.png', 'profile.png', 'series.csv']),
     'speed-accuracy': (_py('speed_accuracy.py') + ['--out', 'OUT'], ['--quick'], '23 min',
@@ -51,6 +51,8 @@ STUDIES = {
 FIGURES = {'shear-box': [PY, os.path.join(ROOT, 'studies', 'fig_shear_box.py'), 'OUT']}
 # the studies whose command takes --jobs (they run tables of runs through studies/dem/sweep.py)
 TAKES_JOBS = {'boundary-study', 'boundary-stability', 'speed-accuracy', 'biaxial', 'vortex-study', 'vortex-scan', 'shear-comparison'}
+# studies whose quick run reads another's quick output (in the same root): that one runs first
+NEEDS = {'localisation': ['shear-comparison']}
 # the code a study's results depend on, besides the engines and the library (COMMON): its driver and run scripts
 COMMON = ['yade_ext', 'studies/dem']
 DEPENDS = {

@@ -43,6 +43,9 @@ STUDY_TESTS = {
     'test_recut.py': ['test_small_box_to_strain_ten_keeps_its_material_and_sides'],
     # its module fixture runs six 200-disk layers to strain 1.5, which all three tests read
     'test_contact_coupling_science.py': None,
+    # the shear box's quick run three times; scripts/reproduce --verify over every study
+    'test_fingerprint.py': ['test_a_quick_shear_run_repeats_its_fingerprint_and_a_changed_friction_moves_it'],
+    'test_reproduce.py': ['test_verify_passes_at_head'],
 }
 
 

@@ -1,10 +1,10 @@
 """What docs/boundary-pressure.md concludes from the biaxial study (studies/results/biaxial/) and from the platen
 designs (studies/benchmarks/biaxial-platens-2026-12-21.txt), asserted on the committed data. The numbers the page
-prints are spans written by dem.numbers.boundary_pressure; these tests check what the sentences around them claim."""
+prints are spans written by dem.docnumbers.boundary_pressure; these tests check what the sentences around them claim."""
 import numpy as np
 import pytest
 
-from dem.numbers import boundary_pressure as bp
+from dem.docnumbers import boundary_pressure as bp
 
 SETUPS = ['membrane', 'walls']
 

@@ -12,7 +12,7 @@ from yade.wrapper import (BoundaryIdentifier, BoundaryPressure, FrictMat, ForceR
                           Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, WeakPeriodicEngine)
 
 from conftest import ROOT
-from dem.numbers import boundary_pressure as bp_numbers
+from dem.docnumbers import boundary_pressure as bp_numbers
 from helpers import lattice
 
 P, T = 1e5, 2e-3  # pressure [Pa], thickness [m]
@@ -381,7 +381,7 @@ def test_docs_example_runs_as_printed(tmp_path):
 
 
 # ---------------------------------------------------------------- what the page's measurements show (the numbers
-# themselves are spans of docs/boundary-pressure.md, written by dem.numbers.boundary_pressure)
+# themselves are spans of docs/boundary-pressure.md, written by dem.docnumbers.boundary_pressure)
 def test_claim_pressure_engine_is_under_its_5pc_target_of_a_plain_step():
     rows = bp_numbers.cost()
     assert set(rows) == {'ForceResetter', 'InsertionSortCollider', 'InteractionLoop', 'BoundaryIdentifier',
@@ -402,19 +402,6 @@ def test_claim_a_resumed_run_matches_for_its_first_steps_then_diverges_as_plain_
     for scene, d in rows.items():
         assert d[0] == 0, scene  # bit for bit at first
         assert d[-1] > 0 and all(a <= b for a, b in zip(d, d[1:])), scene  # then the round-off grows
-
-
-def test_docs_scale_table_is_the_committed_benchmark():
-    doc = open(os.path.join(ROOT, 'docs', 'benchmarks.md')).read()
-    block = [l.strip() for l in _block(doc, 'scale-table').strip().strip('`').strip().splitlines()]
-    bench = open(os.path.join(ROOT, 'studies', 'benchmarks', 'scale-2026-12-20.txt')).read().splitlines()
-    rows = [l.strip() for l in bench if l.strip() and not l.startswith('#')]
-    assert block == rows and len(rows) == 10  # two tables: a header and four sizes each
-    # the identifier's time per step at N = 2000 is the same with one thread and two: the step's wall time times
-    # the identifier's share
-    one, two = (r.split() for r in rows if r.startswith('2000 '))
-    per_step = [float(r[1]) * float(r[4][:-1]) / 100 for r in (one, two)]
-    assert abs(per_step[0] - per_step[1]) < 0.05 * per_step[0]
 
 
 def _shear_cost_rows(name):

@@ -1,5 +1,5 @@
 """What docs/weak-periodic.md, docs/identifier.md and docs/benchmarks.md conclude from their numbers, checked on
-the committed results and timing tables (the numbers themselves are spans the pipeline writes, dem.numbers:
+the committed results and timing tables (the numbers themselves are spans the pipeline writes, dem.docnumbers:
 test_docs_numbers.py regenerates them). Each test is named for the claim and holds the threshold the prose relies on."""
 import glob
 import os
@@ -7,8 +7,8 @@ import os
 import pandas as pd
 
 from conftest import ROOT
-from dem.numbers import benchmarks as bench
-from dem.numbers import weak_periodic as wp
+from dem.docnumbers import benchmarks as bench
+from dem.docnumbers import weak_periodic as wp
 
 P0 = 1e5  # the width-drift runs' confining pressure [Pa], an input
 STEPS_PER_FIXED_PERIOD = 100  # the identifier's default period in the benchmarks, an input

@@ -4,7 +4,7 @@ what it cannot fill."""
 import pytest
 
 import reproduce
-from dem import numbers
+from dem import docnumbers as numbers
 
 
 def test_regenerating_the_docs_changes_nothing():

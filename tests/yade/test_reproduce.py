@@ -20,24 +20,60 @@ def _provenance(folder, **kw):
     json.dump(kw, open(os.path.join(folder, 'provenance.json'), 'w'))
 
 
-def test_status_tells_a_result_at_this_commit_from_stale_ones(tmp_path):
+def test_status_takes_each_results_state_from_its_fingerprint(tmp_path):
     head = _head()
     _provenance(str(tmp_path / 'shear-box'), commit=head, invocation='scripts/reproduce shear-box', uncommittedChanges=False)
     _provenance(str(tmp_path / 'biaxial'), commit=head, invocation='scripts/reproduce biaxial', uncommittedChanges=True)
     _provenance(str(tmp_path / 'width-drift'), commit=head, uncommittedChanges=False)  # written by hand: no invocation
     _provenance(str(tmp_path / 'vortex-study'), commit=['0' * 40, head], invocation='x', uncommittedChanges=False)
-    rows = {r['study']: r for r in reproduce.status_rows(str(tmp_path))}
+    verified = {'shear-box': ('current', []), 'biaxial': ('changed', ['series.csv: column x: mean 2.0, committed 1.0']),
+                'width-drift': ('no fingerprint', ['none'])}
+    rows = {r['study']: r for r in reproduce.status_rows(str(tmp_path), verified)}
     assert set(rows) == set(reproduce.STUDIES)
     assert rows['shear-box']['state'] == 'current' and rows['shear-box']['changed'] == []
-    assert rows['biaxial']['state'] == 'stale'  # run from a tree with uncommitted changes
-    assert rows['width-drift']['state'] == 'stale' and not rows['width-drift']['byReproduce']
-    assert rows['vortex-study']['state'] == 'stale' and any('unknown here' in c for c in rows['vortex-study']['changed'])
+    assert rows['biaxial']['state'] == 'changed' and rows['biaxial']['lines'][0].startswith('series.csv')
+    assert rows['width-drift']['state'] == 'no fingerprint' and not rows['width-drift']['byReproduce']
+    assert rows['vortex-study']['state'] == 'not verified'  # a result that no quick run was compared with
+    assert any('unknown here' in c for c in rows['vortex-study']['changed'])  # the code's history, for information
     assert rows['boundary-study']['state'] == 'no result'
     os.makedirs(str(tmp_path / 'boundary-study'))
     open(str(tmp_path / 'boundary-study' / '.gitignore'), 'w').write('*/fields.csv\n')
     assert {r['study']: r for r in reproduce.status_rows(str(tmp_path))}['boundary-study']['state'] == 'no result'
     open(str(tmp_path / 'boundary-study' / 'runs.csv'), 'w').write('run,status\n')  # committed part-done
     assert {r['study']: r for r in reproduce.status_rows(str(tmp_path))}['boundary-study']['state'] == 'no provenance'
+
+
+def test_every_committed_result_has_a_fingerprint_of_its_outputs():
+    from dem import fingerprint
+    for name, (_, _, _, outputs) in reproduce.STUDIES.items():
+        fp = fingerprint.load(os.path.join(reproduce.RESULTS, name, fingerprint.FILE))
+        csvs = [o for o in outputs if o.endswith('.csv')]
+        assert fp['tables'] and fp['rtol'] <= 1e-6 and len(fp['commit']) == 40, name
+        assert all(any(fingerprint.fnmatch.fnmatchcase(t, o) for o in csvs) for t in fp['tables']), name
+        for t in fp['tables'].values():
+            assert t['columns'] and not any(fingerprint.MACHINE_COLUMNS.search(c) for c in t['columns']), name
+
+
+def test_code_id_moves_with_code_and_not_with_results_or_docs(tmp_path, monkeypatch):
+    repo = str(tmp_path)
+    run = lambda *a: subprocess.run(['git'] + list(a), cwd=repo, check=True, capture_output=True)
+    run('init', '-q')
+    for rel in ('studies/dem/x.py', 'studies/results/s/a.csv', 'docs/a.md', 'scripts/t'):
+        os.makedirs(os.path.dirname(os.path.join(repo, rel)), exist_ok=True)
+        open(os.path.join(repo, rel), 'w').write('1\n')
+    monkeypatch.setattr(reproduce, 'ROOT', repo)
+    monkeypatch.setattr(reproduce, 'PLUGIN', os.path.join(repo, 'no-plugin.so'))
+    first = reproduce.code_id()
+    open(os.path.join(repo, 'studies/results/s/a.csv'), 'w').write('2\n')
+    open(os.path.join(repo, 'docs/a.md'), 'w').write('2\n')
+    assert reproduce.code_id() == first
+    open(os.path.join(repo, 'studies/dem/x.py'), 'w').write('2\n')  # untracked files count as well
+    assert reproduce.code_id() != first
+    open(os.path.join(repo, 'no-plugin.so'), 'w').write('built')
+    second = reproduce.code_id()
+    open(os.path.join(repo, 'no-plugin.so'), 'w').write('built again')
+    assert reproduce.code_id() != second
+    assert reproduce.with_needs(['localisation']) == ['shear-comparison', 'localisation']
 
 
 def test_a_change_of_docstrings_or_comments_only_leaves_a_result_current(tmp_path, monkeypatch):
@@ -83,36 +119,22 @@ def test_help_describes_every_option(capsys):
     with pytest.raises(SystemExit):
         reproduce.main(['--help'])
     text = capsys.readouterr().out
-    for opt in ('--quick', '--out ROOT', '--jobs N', '--list', '--status', '--docs-only'):
-        line = next(l for l in text.splitlines() if l.strip().startswith(opt))
-        assert len(line.strip()) > len(opt) + 10, line  # a description follows the option
+    for opt in ('--quick', '--out ROOT', '--jobs N', '--list', '--status', '--verify', '--record-fingerprints',
+                '--docs-only'):
+        lines = text.splitlines()
+        at = next(k for k, l in enumerate(lines) if l.startswith('  ' + opt))
+        described = (lines[at].strip()[len(opt):] + ' ' + lines[at + 1].strip()).strip()
+        assert len(described) > 10, lines[at]  # a description follows the option (or wraps to the next line)
 
 
-def test_the_docs_list_of_rebuilt_results_matches_their_provenance():
-    doc = open(os.path.join(reproduce.ROOT, 'docs', 'reproduce.md')).read()
-    block = doc.split('<!-- rebuilt -->\n')[1].split('<!-- /rebuilt -->')[0]
-    rows = [l.strip('|').split('|') for l in block.splitlines()[2:]]
-    listed = {}
-    for study, commit, seconds, runs in ([c.strip() for c in r] for r in rows):
-        prov = json.load(open(os.path.join(reproduce.RESULTS, study, 'provenance.json')))
-        assert 'invocation' in prov and not prov['uncommittedChanges'] and prov['returncode'] == 0, study
-        assert prov['commit'].startswith(commit) and '%.0f' % prov['wallSeconds'] == seconds, study
-        indexes = glob.glob(os.path.join(reproduce.RESULTS, study, '**', 'runs.csv'), recursive=True)
-        done = [t[t.status == 'done'].seconds.sum() for t in map(pd.read_csv, indexes)]
-        assert runs == ('%.0f' % sum(done) if indexes else '-'), study
-        listed[study] = commit
-    after = ' '.join(doc.split('<!-- /rebuilt -->')[1].split())
-    if set(listed) == set(reproduce.STUDIES):  # every committed result current: the docs say so, and name none else
-        assert after.startswith('Every committed result is in the table, rebuilt by the tool: `--status` lists each '
-                                'as `current`.')
-    else:  # the docs name the others, in a parenthesis, and say what --status calls them
-        others = after.split('`--status` lists them as')[0]
-        named = {s for s in reproduce.STUDIES if s in others.split('(')[1].split(')')[0].replace(',', ' ').split()}
-        assert len(listed) >= 7 and not set(listed) & named and set(listed) | named == set(reproduce.STUDIES)
-    known = all(subprocess.run(['git', 'cat-file', '-t', c], capture_output=True, cwd=reproduce.ROOT).returncode == 0
-                for c in listed.values())
-    if known:  # with the history at hand (not in a shallow clone): the table is what --status says is current
-        assert block == reproduce.rebuilt_table()
+def test_every_committed_result_was_built_by_the_tool_from_a_clean_tree():
+    """The provenance behind docs/reproduce.md's table of builds (generated: test_docs_numbers)."""
+    for name in reproduce.STUDIES:
+        prov = json.load(open(os.path.join(reproduce.RESULTS, name, 'provenance.json')))
+        assert 'invocation' in prov and not prov['uncommittedChanges'] and prov['returncode'] == 0, name
+        assert len(prov['commit']) == 40 and prov['wallSeconds'] > 0, name
+    rows = reproduce.rebuilt_table().splitlines()[2:]
+    assert [r.split('|')[1].strip() for r in rows] == list(reproduce.STUDIES)
 
 
 def test_each_listed_time_is_that_of_the_committed_build():
@@ -126,3 +148,12 @@ def test_each_listed_time_is_that_of_the_committed_build():
         measured = max(wall, runs / 2)
         seconds = float(listed.split()[0]) * unit[listed.split()[1]]
         assert measured / 1.25 <= seconds <= measured * 1.25, (name, listed, wall, runs)
+
+
+def test_verify_passes_at_head(tmp_path):
+    """scripts/reproduce --verify: every study's quick run at this code gives its committed fingerprint."""
+    r = subprocess.run([os.path.join(reproduce.ROOT, 'scripts', 'reproduce'), '--verify', '--out', str(tmp_path)],
+                       capture_output=True, text=True, timeout=1800, stdin=subprocess.DEVNULL)
+    lines = [l for l in r.stdout.splitlines() if l.startswith('verify: ')]
+    assert r.returncode == 0, '\n'.join(lines) + r.stdout[-3000:] + r.stderr[-3000:]
+    assert [l.split()[1] for l in lines] == list(reproduce.STUDIES) and all(l.split()[2] == 'current' for l in lines)

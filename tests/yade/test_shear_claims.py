@@ -1,9 +1,9 @@
 """What docs/shear-box.md's comparison says, checked on the committed results (studies/results/shear-comparison/,
 studies/results/shear-box/): each test is one claim the page's prose makes, with the threshold it relies on. The
-numbers themselves are spans written by dem.numbers.shear_box (test_docs_numbers checks them)."""
+numbers themselves are spans written by dem.docnumbers.shear_box (test_docs_numbers checks them)."""
 import pytest
 
-from dem.numbers import shear_box as sb
+from dem.docnumbers import shear_box as sb
 
 COMBOS = [(n, i) for n in (400, 1600) for i in (0.01, 0.001)]
 

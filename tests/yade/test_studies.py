@@ -384,10 +384,10 @@ def test_the_comparison_tables_are_generated_from_the_committed_results():
 
 
 def test_the_main_job_measurement_was_taken_as_the_readme_says():
-    """The measurement behind README.md's main-job time (dem.numbers.readme) comes from a clean tree on 2 cores with
+    """The measurement behind README.md's main-job time (dem.docnumbers.readme) comes from a clean tree on 2 cores with
     two other runs beside it (load average above 1.5)."""
     import re
-    from dem.numbers import readme
+    from dem.docnumbers import readme
     head = open(os.path.join(ROOT, readme.MAIN_JOB)).readline()
     load = float(re.search(r'load average before the run ([\d.]+)', head).group(1))
     assert 'work tree modified' not in head and '2 cores' in head and load > 1.5
@@ -427,8 +427,7 @@ WITHOUT_RULE = {}
 # outputs a rule lists that are not committed
 NOT_COMMITTED = {}
 # marked blocks of README.md and docs/ that are not tables made from studies/results/
-OTHER_BLOCKS = {'example*': 'code that tests run as printed',
-                'scale-table': 'the timing table of studies/benchmarks/ (checked in test_boundary_pressure.py)'}
+OTHER_BLOCKS = {'example*': 'code that tests run as printed'}
 
 
 def test_reproduce_list_names_a_rule_for_every_committed_result_and_each_rules_outputs_are_committed():

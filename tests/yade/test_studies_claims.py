@@ -1,11 +1,11 @@
 """What docs/studies.md says the boundary, stability and speed-accuracy studies found, checked on their committed
-results (its numbers are spans that dem.numbers.studies writes; test_docs_numbers.py checks they are current)."""
+results (its numbers are spans that dem.docnumbers.studies writes; test_docs_numbers.py checks they are current)."""
 import os
 
 import numpy as np
 
-from dem.numbers import csv
-from dem.numbers import studies as S
+from dem.docnumbers import csv
+from dem.docnumbers import studies as S
 
 SMALL = 0.5  # the page's "small tolerances": t <= 0.5 mean radii
 

@@ -1,6 +1,6 @@
 """What docs/vortices.md concludes from the committed vortex study (studies/results/vortex-study/), size scan
 (studies/results/vortex-scan/) and the shear comparison's localisation (studies/results/localisation/), asserted on
-those files with the thresholds the page relies on. The numbers it quotes are spans (dem.numbers.vortices),
+those files with the thresholds the page relies on. The numbers it quotes are spans (dem.docnumbers.vortices),
 checked by test_docs_numbers.py."""
 import io
 import os
@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 from conftest import ROOT
-from dem.numbers import vortices as v
+from dem.docnumbers import vortices as v
 
 
 # the vortex study (N = 4000, one seed per setting, at the table's increment)

@@ -57,7 +57,7 @@ def registry():
     for page, mod in _modules():
         for name, fn in getattr(mod, 'NUMBERS', {}).items():
             if name in out:
-                raise ValueError('number %r is defined twice (the second in dem.numbers.%s)' % (name, page))
+                raise ValueError('number %r is defined twice (the second in dem.docnumbers.%s)' % (name, page))
             out[name] = fn
     return out
 
@@ -76,7 +76,7 @@ def fill(text, numbers=None, where='text'):
     def value(m):
         name = m.group(1)
         if name not in numbers:
-            raise KeyError('%s: span <!-- n:%s --> has no function in dem.numbers' % (where, name))
+            raise KeyError('%s: span <!-- n:%s --> has no function in dem.docnumbers' % (where, name))
         if name not in cache:
             try:
                 cache[name] = str(numbers[name]())
