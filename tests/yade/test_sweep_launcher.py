@@ -1,4 +1,5 @@
 """The sweep finds the YADE launcher through configuration: an argument, YADE_EXT_LAUNCHER, then the repository's."""
+import json
 import os
 import stat
 
@@ -54,10 +55,16 @@ def test_a_run_killed_after_its_checkpoint_resumes_in_its_folder(tmp_path):
     os.makedirs(out)
     name, rc, _ = sweep.run_one('script.py', out, 'r', {'a': 1}, timeout=3, yade=launcher)
     assert rc == -9 and os.path.exists(os.path.join(out, 'r', 'checkpoint-1'))  # killed by the timeout
+    # the killed attempt's work is counted up to its checkpoint, not its wait after it: date the checkpoint 7 s after
+    # the attempt's start (a time set here, not measured)
+    started = json.load(open(os.path.join(out, 'r', 'STARTED')))['started']
+    os.utime(os.path.join(out, 'r', 'checkpoint-1'), (started + 7.0, started + 7.0))
+    assert sweep._resumable(os.path.join(out, 'r'), {'a': 1}) == pytest.approx(7.0)
     name, rc, seconds = sweep.run_one('script.py', out, 'r', {'a': 1}, yade=launcher)
     assert rc == 0 and os.path.exists(os.path.join(out, 'r', 'resumed.txt'))
     assert 'first' in open(os.path.join(out, 'r', 'log.txt')).read()  # the log goes on
-    assert 1 <= seconds < 2.5  # the killed attempt's work up to its checkpoint (1 s), not its wait after it
+    done = json.load(open(os.path.join(out, 'r', 'DONE')))
+    assert seconds == done['seconds'] and seconds >= 7.0  # the kept 7 s plus this attempt's own
     assert sweep.is_done(out, 'r', {'a': 1})
     # other parameters: the folder is wiped and the run starts over
     name, rc, _ = sweep.run_one('script.py', out, 'r', {'a': 2}, timeout=2, yade=launcher)
