@@ -3,7 +3,7 @@ the pipeline computes from the committed results (scripts/reproduce --docs-only)
 what it cannot fill."""
 import pytest
 
-import reproduce
+from dem import reproduction as reproduce
 from dem import docnumbers as numbers
 
 

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import reproduce
+from dem import reproduction as reproduce
 from dem import fingerprint
 
 

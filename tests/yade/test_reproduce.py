@@ -8,7 +8,7 @@ import subprocess
 import pandas as pd
 import pytest
 
-import reproduce
+from dem import reproduction as reproduce
 
 
 def _head():
