@@ -32,7 +32,7 @@ from yade import O
 import yade.config
 
 from dem import biaxial
-from dem import cli
+from dem import cli, gitinfo
 from dem import shear_box
 from dem import packing
 
@@ -87,7 +87,7 @@ def main(argv):
                        compaction={k: v for k, v in comp.items() if k != 'ids'},
                        wallSeconds=time.time() - t0, cpuSeconds=time.process_time() - c0,
                        membraneEntries=test.membrane.nLoaded if test.membrane else 0,
-                       yadeVersion=yade.config.version, commit=cli.git_commit()), f, indent=1)
+                       yadeVersion=yade.config.version, commit=gitinfo.head()), f, indent=1)
     print('biaxial [%s]: done in %.0f s; results in %s' % (P.setup, time.time() - t0, out), flush=True)
 
 

@@ -1,7 +1,63 @@
-"""Command-line overrides for the study scripts: `script.py OUT_DIR KEY=VALUE ...` after readParamsFromTable."""
+"""The study scripts' command lines: the one option parser every argparse-based script of studies/ builds (parser,
+study_parser), and, for the YADE scripts that take `script.py OUT_DIR KEY=VALUE ...` after readParamsFromTable, the
+overrides and the output folder.
+
+parser(doc) gives the whole docstring of the script as its --help description (kept as written, not cut to its
+first line); every argument added to it has a one-line description, so that a script's --help lists every option
+it takes. study_parser adds the options every study driver shares. Each such script exposes its parser as a
+function `parser()` (tests/yade/test_cli.py checks each one's --help against it).
+"""
+import argparse
 import ast
 import os
-import subprocess
+
+from dem import gitinfo
+
+
+def parser(doc, prog=None):
+    """A script's parser: `doc` (its __doc__) whole as the --help description, kept as written. Give every
+    argument added to it a one-line description (help=...), with its unit and default where it has them."""
+    return argparse.ArgumentParser(prog=prog, description=(doc or '').strip(),
+                                   formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
+def positive_int(text):
+    """argparse type: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError('an integer is expected, got %r' % text)
+    if value < 1:
+        raise argparse.ArgumentTypeError('must be >= 1, got %d' % value)
+    return value
+
+
+def names(text):
+    """argparse type: a comma-separated list of names, as a list (empty items dropped)."""
+    items = [t for t in text.split(',') if t]
+    if not items:
+        raise argparse.ArgumentTypeError('a comma-separated list is expected, got %r' % text)
+    return items
+
+
+def study_parser(doc, default_out, no_run=None, table=None):
+    """parser(doc) with the options every study driver shares: --quick, --out (default `default_out`), --jobs,
+    --backend. no_run: the description of --no-run (run nothing, analyse what is there), when the study takes it.
+    table: the default SUMMARY_CSV of `--table [SUMMARY_CSV]` (print the docs' Markdown table of a summary, run
+    nothing), when the study has one."""
+    ap = parser(doc)
+    ap.add_argument('--quick', action='store_true', help='the small size that CI runs')
+    ap.add_argument('--out', default=default_out, help='output folder (default %(default)s)')
+    ap.add_argument('--jobs', type=positive_int, default=2, help='YADE runs at a time, one thread each (default %(default)s)')
+    ap.add_argument('--backend', default='local', choices=['local', 'dask'],
+                    help='local: a process pool; dask: a local Dask cluster of --jobs workers (default %(default)s)')
+    if no_run:
+        ap.add_argument('--no-run', action='store_true', help=no_run)
+    if table:
+        ap.add_argument('--table', nargs='?', const=table, default=None, metavar='SUMMARY_CSV',
+                        help="print the docs' Markdown table of SUMMARY_CSV (default: the committed %s) and run nothing"
+                        % os.path.relpath(table, gitinfo.ROOT))
+    return ap
 
 
 def apply_overrides(table, args):
@@ -47,10 +103,5 @@ def output_folder(argv, default, tags):
 
 
 def git_commit():
-    """The repository's HEAD commit ('' outside a git checkout). Located from this file: under YADE a script's
-    __file__ names YADE's launcher, not the script."""
-    try:
-        return subprocess.run(['git', 'rev-parse', 'HEAD'], capture_output=True, text=True,
-                              cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
-    except OSError:
-        return ''
+    """The repository's HEAD commit ('' outside a git checkout): dem.gitinfo.head()."""
+    return gitinfo.head()
