@@ -89,6 +89,8 @@ def study_print(folder, outputs):
 def _close(a, b, rtol, atol):
     if a is None or b is None:
         return a is None and b is None
+    if a == b:  # infinities too (a run that blew up records inf)
+        return True
     return abs(a - b) <= atol + rtol * max(abs(a), abs(b))
 
 

@@ -31,6 +31,8 @@ def test_a_fingerprint_keeps_the_physics_and_leaves_the_clock_out():
 def test_differences_name_the_first_table_and_quantity_that_moved():
     base = dict(tables={'series.csv': fingerprint.table_print(_table()), 'b.csv': fingerprint.table_print(_table(2))})
     assert fingerprint.differences(base, base) == []
+    blown = dict(tables={'s.csv': fingerprint.table_print(pd.DataFrame(dict(ke=[1.0, float('inf')])))})
+    assert fingerprint.differences(blown, blown) == []  # a run that blew up records inf, the same each time
     t = _table()
     t.loc[3, 'stressRatio'] *= 1 + 1e-9  # below the tolerance
     near = dict(base, tables=dict(base['tables'], **{'series.csv': fingerprint.table_print(t)}))
