@@ -4,7 +4,9 @@ A study's quick run (``scripts/reproduce --quick STUDY``: fixed seeds, one threa
 tables at every commit whose code behaves the same. Its fingerprint is, for each CSV output of the quick run (the
 study's listed outputs, dem.catalogue), the row count and per column: for numbers the count, mean, standard
 deviation, smallest and largest value; for text the number of distinct values and a hash of the sorted values.
-Columns that measure the machine rather than the physics (wall and CPU seconds, dates, commits) are left out.
+Columns that measure the machine rather than the physics (wall and CPU seconds, dates, commits) are left out, and
+so are the rows of a tidy table (one with a `quantity` column) whose quantity is such a measure (the comparison's
+cpuSecondsPerStrain).
 
 Two fingerprints match when they have the same tables, columns and row counts, equal text hashes, and every
 number within ``RTOL`` of the committed one (relative, with ``ATOL`` for values near zero). YADE's runs on one
@@ -42,6 +44,8 @@ def _num(x):
 
 def table_print(df):
     """{'rows': n, 'columns': {name: stats}} of a table (a pandas DataFrame); see the module's docstring."""
+    if 'quantity' in df.columns:  # a tidy table: a row per quantity, whose name says what its values measure
+        df = df[~df['quantity'].astype(str).map(lambda q: bool(MACHINE_COLUMNS.search(q)))]
     cols = {}
     for c in df.columns:
         if MACHINE_COLUMNS.search(str(c)):

@@ -26,6 +26,10 @@ def test_a_fingerprint_keeps_the_physics_and_leaves_the_clock_out():
     other = _table()
     other['seconds'] *= 3  # another machine's timings: the same fingerprint
     assert fingerprint.table_print(other) == p
+    tidy = pd.DataFrame(dict(quantity=['stressRatio', 'cpuSecondsPerStrain'], mean=[0.3, 1.2]))
+    faster = tidy.assign(mean=[0.3, 0.6])  # the same physics on a faster machine
+    assert fingerprint.table_print(faster) == fingerprint.table_print(tidy)
+    assert fingerprint.table_print(tidy)['rows'] == 1
 
 
 def test_differences_name_the_first_table_and_quantity_that_moved():
