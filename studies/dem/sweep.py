@@ -15,12 +15,22 @@ Resuming: a run whose DONE marker holds the same parameters is never repeated. A
 parameters after its script had saved a checkpoint (a file checkpoint-* in its folder, as studies/run_shear_box.py
 writes) is started again in its folder, and the script goes on from its checkpoint; its seconds then add the
 killed attempt's time up to its last checkpoint. Killed means stopped from outside: by a signal (Ctrl-C, kill,
-a cluster's time limit) or --timeout; a run that exited with an error is not resumed. Any other folder of that
-name (killed before a checkpoint, failed, or done with other parameters, e.g. at the --quick size) is wiped and
-run again.
+a cluster's time limit) or --timeout; a run that exited with an error is not resumed. A run that failed as its
+result (below) is not run again. Any other folder of that name (killed before a checkpoint, failed otherwise, or
+done or failed with other parameters, e.g. at the --quick size) is wiped and run again.
 A failed run leaves a FAILED marker. DIR/runs.csv (one row per table line: name, parameters, status,
-seconds, returncode) is rebuilt from the markers after every finished run, so rows are never lost or
+seconds, returncode, reason) is rebuilt from the markers after every finished run, so rows are never lost or
 doubled, whatever was killed. Ctrl-C stops the running YADE processes and starts no queued run.
+
+Failures that are a run's result. A script whose run can end in a failure that is the outcome of its parameters
+(studies/run_shear_box.py: a shear stopped by its health check, dem.health.RunStopped, or whose scene blew up; a
+consolidation that cannot settle, dem.shear_box.NotSettled) says so by writing the marker file STOPPED into its
+output folder before it exits with a non-zero code: JSON {"reason": "<one line>"}, through mark_stopped(folder,
+reason). Such a run is finished, as a done one is: its FAILED marker keeps the reason, runs.csv lists it with
+status `failed` and the reason, and a resumed sweep does not run it again (its return code and seconds are returned
+again, so a study sees the same failures as the first time). A run that failed without the marker (a crash, a bug,
+a mistake in its parameters) has an empty reason and is run again by the next sweep. A STOPPED marker left in a
+folder by an earlier attempt is removed before an attempt starts there, and is ignored when the run exits with 0.
 
 Backends: local (a process pool of --jobs YADE processes, one thread each), dask (distributed: a
 LocalCluster of --jobs single-threaded worker processes, or the scheduler at --scheduler), slurm (writes
@@ -42,6 +52,7 @@ import tempfile
 import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))  # the repository: its studies' scripts
+STOPPED = 'STOPPED'  # a run script's marker in its folder: its failure is the run's result (module docstring)
 
 
 def launcher(path=None):
@@ -114,6 +125,27 @@ def is_done(out, name, params):
     return m is not None and m.get('params') == params
 
 
+def final_failure(out, name, params):
+    """The FAILED marker of DIR/name when that run failed with exactly these parameters in a way that is its result
+    (a STOPPED marker's reason kept as 'stopped'), else None: such a run is not run again."""
+    m = _marker(os.path.join(out, name), 'FAILED')
+    return m if m is not None and m.get('params') == params and m.get('stopped') else None
+
+
+def mark_stopped(folder, reason):
+    """For a run script: this run's failure is its result (`reason`, one line), written as the marker STOPPED in
+    its output folder `folder` (see the module docstring); exit non-zero after it."""
+    _write_marker(folder, STOPPED, dict(reason=' '.join(str(reason).split())))
+
+
+def stop_reason(folder):
+    """The reason of the STOPPED marker in `folder`, or None without one."""
+    m = _marker(folder, STOPPED)
+    if not isinstance(m, dict):
+        return None
+    return str(m.get('reason', '')) or 'stopped'
+
+
 def _write_marker(folder, kind, data):
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=kind + '.', suffix='.tmp')
     with os.fdopen(fd, 'w') as f:
@@ -137,19 +169,25 @@ def _resumable(folder, params):
 
 def run_one(script, out, name, params, timeout=None, yade=None):
     """Run one table line (a YADE process, one OpenMP thread); returns (name, returncode, seconds).
-    A run done with these parameters is not repeated; one killed after a checkpoint is started again in its
-    folder (the script resumes); any other folder of that name (killed, failed, other parameters) is wiped
-    first. DONE is written only on success, FAILED (with the return code) otherwise. yade: the launcher
-    (see launcher())."""
+    A run done with these parameters is not repeated, nor one that failed as its result (final_failure(): its
+    return code and seconds are returned); one killed after a checkpoint is started again in its folder (the script
+    resumes); any other folder of that name (killed, failed otherwise, other parameters) is wiped first. DONE is
+    written only on success, FAILED (with the return code, and a STOPPED marker's reason as 'stopped') otherwise.
+    yade: the launcher (see launcher())."""
     folder = os.path.join(out, name)
     if is_done(out, name, params):
         return name, 0, _marker(folder, 'DONE')['seconds']
+    final = final_failure(out, name, params)
+    if final is not None:
+        return name, final['returncode'], final['seconds']
     kept = _resumable(folder, params) if os.path.isdir(folder) else None
     if kept is None:
         shutil.rmtree(folder, ignore_errors=True)
         os.makedirs(folder)
-    elif os.path.exists(os.path.join(folder, 'FAILED')):
-        os.remove(os.path.join(folder, 'FAILED'))  # killed (a signal, a timeout): this attempt goes on from its checkpoint
+    else:
+        for kind in ('FAILED', STOPPED):  # killed (a signal, a timeout): this attempt goes on from its checkpoint
+            if os.path.exists(os.path.join(folder, kind)):
+                os.remove(os.path.join(folder, kind))
     args = [launcher(yade), '-n', '-x', script, folder] + ['%s=%r' % kv for kv in params.items()]
     env = dict(os.environ, OMP_NUM_THREADS='1')
     t0 = time.time()
@@ -161,7 +199,11 @@ def run_one(script, out, name, params, timeout=None, yade=None):
         except subprocess.TimeoutExpired:
             rc = -9
     seconds = time.time() - t0 + (kept or 0.0)
-    _write_marker(folder, 'DONE' if rc == 0 else 'FAILED', dict(seconds=seconds, params=params, returncode=rc))
+    marker = dict(seconds=seconds, params=params, returncode=rc)
+    reason = stop_reason(folder) if rc != 0 else None
+    if reason:
+        marker['stopped'] = reason  # the failure is the run's result: not run again
+    _write_marker(folder, 'DONE' if rc == 0 else 'FAILED', marker)
     return name, rc, seconds
 
 
@@ -178,22 +220,25 @@ def log_tail(out, name, lines=12):
 
 def write_index(out, rows):
     """DIR/runs.csv rebuilt from the DONE and FAILED markers (never appended; safe when several
-    processes, e.g. SLURM tasks, rebuild it at once)."""
+    processes, e.g. SLURM tasks, rebuild it at once). Its columns: name, the parameters, status (done, failed or
+    pending), seconds [s], returncode, reason (a failure that is the run's result: its STOPPED marker's reason;
+    else empty)."""
     keys = sorted({k for _, p in rows for k in p})
     fd, tmp = tempfile.mkstemp(dir=out, prefix='runs.csv.', suffix='.tmp')
     with os.fdopen(fd, 'w', newline='') as f:
         w = csv.writer(f)
-        w.writerow(['name'] + keys + ['status', 'seconds', 'returncode'])
+        w.writerow(['name'] + keys + ['status', 'seconds', 'returncode', 'reason'])
         for name, params in rows:
             folder = os.path.join(out, name)
             done, failed = _marker(folder, 'DONE'), _marker(folder, 'FAILED')
+            reason = ''
             if done is not None and done.get('params') == params:
                 status, seconds, rc = 'done', done['seconds'], 0
             elif failed is not None and failed.get('params') == params:
-                status, seconds, rc = 'failed', failed['seconds'], failed['returncode']
+                status, seconds, rc, reason = 'failed', failed['seconds'], failed['returncode'], failed.get('stopped', '')
             else:
                 status, seconds, rc = 'pending', float('nan'), ''
-            w.writerow([name] + [params.get(k, '') for k in keys] + [status, '%.3f' % seconds, rc])
+            w.writerow([name] + [params.get(k, '') for k in keys] + [status, '%.3f' % seconds, rc, reason])
     os.replace(tmp, os.path.join(out, 'runs.csv'))
 
 
@@ -215,7 +260,9 @@ def slurm_script(table, script, out, n, timeout, yade):
 
 
 def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=None, only=None, verbose=True, yade=None):
-    """Run every line of `table` not yet done; returns {name: (returncode, seconds)} of this call's runs.
+    """Run every line of `table` not yet done nor failed as its result (final_failure()); returns {name: (returncode,
+    seconds)} of this call's runs and of the runs that failed as their result before (their marker's), so that a
+    resumed sweep reports the failures the first one did.
     yade: the YADE launcher (default: launcher(), the environment's YADE_EXT_LAUNCHER or scripts/yade-ext)."""
     yade = launcher(yade)  # a missing launcher stops here, before any run
     rows = read_table(table)
@@ -227,16 +274,22 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
         if verbose:
             print('sweep: wrote %s (%d tasks); submit it with: sbatch %s' % (path, len(rows), path), flush=True)
         return {}
+    earlier = {}  # the runs that failed as their result in an earlier sweep: their FAILED markers
     if only is not None:
         if not 0 <= only < len(rows):
             raise ValueError('--only %d: the table has %d lines' % (only, len(rows)))
         rows_to_run = [rows[only]]
     else:
-        rows_to_run = [(n, p) for n, p in rows if not is_done(out, n, p)]
-    skipped = len(rows) - len(rows_to_run) if only is None else 0
+        earlier = {n: m for n, p in rows for m in [final_failure(out, n, p)] if m is not None}
+        rows_to_run = [(n, p) for n, p in rows if n not in earlier and not is_done(out, n, p)]
+    skipped = len(rows) - len(rows_to_run) - len(earlier) if only is None else 0
     if verbose:
-        print('sweep: %d runs in %s, %d already done, %d to run (%s, %d jobs)'
-              % (len(rows), table, skipped, len(rows_to_run), backend, jobs), flush=True)
+        print('sweep: %d runs in %s, %d already done, %s%d to run (%s, %d jobs)'
+              % (len(rows), table, skipped, '%d failed as their result before (not run again), ' % len(earlier) if earlier else '',
+                 len(rows_to_run), backend, jobs), flush=True)
+        for n, m in sorted(earlier.items()):
+            print('sweep: %s failed as its result before (%s); see %s' % (n, m['stopped'], os.path.join(out, n, 'log.txt')),
+                  flush=True)
     results, failed = {}, {}
     t0 = time.time()
 
@@ -281,6 +334,7 @@ def sweep(table, script, out, jobs=2, backend='local', scheduler=None, timeout=N
     else:
         raise ValueError("backend must be 'local', 'dask' or 'slurm', got %r" % backend)
     write_index(out, rows)
+    results.update({n: (m['returncode'], m['seconds']) for n, m in earlier.items()})
     return results
 
 

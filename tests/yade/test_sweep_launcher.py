@@ -81,3 +81,50 @@ def test_a_run_that_failed_by_itself_is_not_resumed(tmp_path):
     assert sweep.run_one('script.py', out, 'r', {'a': 1}, yade=str(path))[1] == 1
     assert sweep.run_one('script.py', out, 'r', {'a': 1}, yade=str(path))[1] == 1  # started over, failed again
     assert not os.path.exists(os.path.join(out, 'r', 'resumed.txt'))
+
+
+def _outcome_launcher(path):
+    """Stands in for YADE and a run script: appends the run's name to starts.log beside the runs; `a=1` writes the
+    marker STOPPED (its failure is its result) and exits 1, `a=2` exits 1 without it (a crash), `a=3` writes it and
+    exits 0 (done: the marker does not count), any other value exits 0."""
+    path.write_text('#!/bin/sh\n# args: -n -x SCRIPT FOLDER a=VALUE\necho "$(basename "$4")" >> "$4/../starts.log"\n'
+                    'case "$5" in\n'
+                    '  a=1) printf \'{"reason": "disks lost"}\' > "$4/STOPPED"; exit 1 ;;\n'
+                    '  a=2) echo crashed; exit 1 ;;\n'
+                    '  a=3) printf \'{"reason": "left over"}\' > "$4/STOPPED"; exit 0 ;;\n'
+                    'esac\nexit 0\n')
+    path.chmod(path.stat().st_mode | stat.S_IEXEC)
+    return str(path)
+
+
+def test_a_run_whose_failure_is_its_result_is_kept_and_one_that_crashed_is_run_again(tmp_path):
+    import pandas as pd
+    table = tmp_path / 'runs.table'
+    table.write_text("description a\nstopped 1\ncrashed 2\ndone 0\nmarked 3\n")
+    launcher = _outcome_launcher(tmp_path / 'yade')
+    out = str(tmp_path / 'out')
+    first = sweep.sweep(str(table), 'script.py', out, jobs=1, verbose=False, yade=launcher)
+    assert {n: rc for n, (rc, _) in first.items()} == {'stopped': 1, 'crashed': 1, 'done': 0, 'marked': 0}
+    runs = pd.read_csv(os.path.join(out, 'runs.csv'), keep_default_na=False).set_index('name')
+    assert dict(runs.status) == {'stopped': 'failed', 'crashed': 'failed', 'done': 'done', 'marked': 'done'}
+    assert runs.reason['stopped'] == 'disks lost' and runs.reason[['crashed', 'done', 'marked']].tolist() == ['', '', '']
+    assert sweep.final_failure(out, 'stopped', {'a': 1}) and not sweep.final_failure(out, 'crashed', {'a': 2})
+    again = sweep.sweep(str(table), 'script.py', out, jobs=1, verbose=False, yade=launcher)
+    # the kept failure is reported again with its return code and seconds, as the first sweep did; the crash ran again
+    assert sorted(again) == ['crashed', 'stopped'] and again['stopped'] == first['stopped'] and again['crashed'][0] == 1
+    starts = open(os.path.join(out, 'starts.log')).read().split()
+    assert {n: starts.count(n) for n in ('stopped', 'crashed', 'done', 'marked')} == {'stopped': 1, 'crashed': 2, 'done': 1, 'marked': 1}
+    assert pd.read_csv(os.path.join(out, 'runs.csv'), keep_default_na=False).set_index('name').reason['stopped'] == 'disks lost'
+    assert sweep.run_one('script.py', out, 'stopped', {'a': 1}, yade=launcher)[1] == 1  # --only (SLURM tasks) keeps it too
+    assert open(os.path.join(out, 'starts.log')).read().split().count('stopped') == 1
+    # other parameters: the folder is wiped and the run starts over
+    assert sweep.run_one('script.py', out, 'stopped', {'a': 0}, yade=launcher)[1] == 0
+    assert not os.path.exists(os.path.join(out, 'stopped', 'STOPPED'))
+
+
+def test_the_stopped_marker_is_one_json_line_read_back(tmp_path):
+    folder = str(tmp_path)
+    assert sweep.stop_reason(folder) is None
+    sweep.mark_stopped(folder, 'consolidation did not settle\nat 1e5 Pa')
+    assert sweep.stop_reason(folder) == 'consolidation did not settle at 1e5 Pa'
+    assert json.load(open(os.path.join(folder, sweep.STOPPED))) == {'reason': 'consolidation did not settle at 1e5 Pa'}
