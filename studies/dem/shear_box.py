@@ -51,6 +51,11 @@ FREE_MASK, WALL_MASK, IDENTIFY_MASK, TOP_BIT, BOTTOM_BIT = 5, 4, 4, 8, 16
 TOP_MASK, BOTTOM_MASK = 1 | TOP_BIT, 1 | BOTTOM_BIT
 
 
+class NotSettled(RuntimeError):
+    """consolidate() could not bring the set-up to rest at its normal stress (it blew up, or did not settle in its
+    steps): a result of the set-up's parameters, not an accident (its message is one line)."""
+
+
 def cut_layers(ids, depth):
     """In the periodic cell, before to_box: split `ids` into the top layer (centre within `depth` [m] of
     the cell's top edge), the bottom layer (within `depth` of the bottom edge) and the free disks."""
@@ -98,7 +103,7 @@ class Drive:
 
     ENGINES = {'topEngine': 'topLayer', 'weakEngine': 'weak'}  # the scene's engines it holds, by label
 
-    def __getstate__(self):  # pickled with a checkpoint (run_shear_box): the engines are the loaded scene's, see attach()
+    def __getstate__(self):  # pickled with a checkpoint (dem.shear_run): the engines are the loaded scene's, see attach()
         return {k: v for k, v in self.__dict__.items() if k not in self.ENGINES}
 
     def attach(self):
@@ -423,7 +428,7 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
     NewtonIntegrator's damping set to `damping` meanwhile. Settled when,
     at `checks` checks in a row `chunk` steps apart, the normal stress is within `tolerance` of `pressure` and
     the free disks' kinetic energy is below `energy_ratio` * pressure * area * thickness (area: width x height).
-    Then the shear starts from here: Drive.time0, iter0 and height0 are reset. RuntimeError, saying so, if the
+    Then the shear starts from here: Drive.time0, iter0 and height0 are reset. NotSettled (a RuntimeError), saying so, if the
     kinetic energy stays above pressure * area * thickness for `checks` checks in a row (the set-up is blowing
     up), or if settling is not reached within max_strain / (r * dt) steps, r the smaller of `rate` and the servo's rate constant
     (the servo could change the height by about max_strain / 2).
@@ -483,9 +488,9 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
             ok = ok + 1 if abs(sigma / pressure - 1) < tolerance and ratio < energy_ratio else 0
             hot = hot + 1 if ratio > 1 else 0
             if hot >= checks:  # a packing at rest never holds more kinetic energy than that elastic scale
-                raise RuntimeError('consolidation is unstable: after %d steps the free disks\' kinetic energy has stayed above '
-                                   'p x area x thickness for %d steps (%.2g of it); the set-up is blowing up (a coupling '
-                                   'stiffness past its stability bound?)' % (O.iter - start, checks * chunk, ratio))
+                raise NotSettled('consolidation is unstable: after %d steps the free disks\' kinetic energy has stayed above '
+                                 'p x area x thickness for %d steps (%.2g of it); the set-up is blowing up (a coupling '
+                                 'stiffness past its stability bound?)' % (O.iter - start, checks * chunk, ratio))
             if verbose and chunks % 50 == 0:  # (the steps counted from `start` include the first one above)
                 print('consolidation: %d steps, normal stress %.4g Pa (target %.4g), kinetic/elastic scale %.2g'
                       % (O.iter - start, sigma, pressure, ratio), flush=True)
@@ -501,9 +506,9 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
         d.vy = 0.0
         d.step()
     if ok < checks:
-        raise RuntimeError('consolidation did not settle at %.4g Pa within %d steps: normal stress %.4g Pa, kinetic energy %.2g '
-                           'of p x area x thickness (needed: within %g %% and below %g); the packing may be too loose or '
-                           'in pieces' % (pressure, max_steps, sigma, ratio, 100 * tolerance, energy_ratio))
+        raise NotSettled('consolidation did not settle at %.4g Pa within %d steps: normal stress %.4g Pa, kinetic energy %.2g '
+                         'of p x area x thickness (needed: within %g %% and below %g); the packing may be too loose or '
+                         'in pieces' % (pressure, max_steps, sigma, ratio, 100 * tolerance, energy_ratio))
     yb, yt = d.layer_lines()
     d.height0 = yt - yb
     d.time0, d.iter0 = O.time, O.iter

@@ -364,28 +364,44 @@ def test_the_run_script_imports_without_running_and_checks_its_parameters(tmp_pa
     assert len(O.bodies) == 0  # refused before anything was built
 
 
-@pytest.mark.parametrize('setup, strain', [('weakPeriodic', 0.4), ('periodicCell', 2.0)])  # shears of 1 to 8 s
-def test_a_killed_run_resumes_from_its_checkpoint(tmp_path, setup, strain):
-    """SHEAR_BOX_CHECKPOINT_SECONDS=0.2: the run saves a checkpoint when its shear starts and every 0.2 s after; killed
-    mid-shear and started again with the same parameters, it resumes from the latest one (no compaction again), ends
-    at its strain with its frames in order, says where it resumed, and leaves no checkpoint behind."""
+def _checkpoint_stages(out):
+    """{step: stage} of the complete checkpoints in `out` ('compacted' or 'shear'; one being replaced is left out)."""
+    import pickle
+    stages = {}
+    for f in os.listdir(out) if os.path.isdir(out) else []:
+        if f.startswith('checkpoint-') and f.endswith('.pickle'):
+            try:
+                with open(os.path.join(out, f), 'rb') as fh:
+                    stages[int(f[len('checkpoint-'):-len('.pickle')])] = pickle.load(fh)['stage']
+            except (OSError, EOFError, pickle.UnpicklingError):
+                pass
+    return stages
+
+
+@pytest.mark.parametrize('killed_in, args', [
+    ('shear', ['setup=weakPeriodic', 'strain=0.4']), ('shear', ['setup=periodicCell', 'strain=2']),  # shears of 1 to 8 s
+    ('consolidation', ['setup=weakPeriodic', "coupling='velocity'", 'strain=0.05'])])  # 31 401 steps of consolidation
+def test_a_killed_run_resumes_from_its_checkpoint(tmp_path, killed_in, args):
+    """SHEAR_BOX_CHECKPOINT_SECONDS=0.2: the run saves a checkpoint once compacted, when its shear starts and every
+    0.2 s after; killed mid-shear (after a checkpoint later than the shear's start) or while consolidating (after
+    the compaction's) and started again with the same parameters, it resumes from the latest one (no compaction
+    again), ends at its strain with its frames in order, says where it resumed, and leaves no checkpoint behind."""
     import signal
     import time
     out = str(tmp_path / 'run')
     args = [os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', os.path.join(ROOT, 'studies', 'run_shear_box.py'), out,
-            'nParticles=200', 'records=20', 'strain=%g' % strain, 'setup=%s' % setup]
+            'nParticles=200', 'records=20'] + args
+    strain = float([a for a in args if a.startswith('strain=')][0].split('=')[1])
     env = dict(os.environ, SHEAR_BOX_CHECKPOINT_SECONDS='0.2')  # a shear here takes 1 s on a fast machine
     first = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
                              stdin=subprocess.DEVNULL, start_new_session=True)
 
-    def saved():  # the steps of the complete checkpoints (a state file is written after its scene)
-        return sorted(int(f[len('checkpoint-'):-len('.pickle')]) for f in os.listdir(out)
-                      if f.startswith('checkpoint-') and f.endswith('.pickle')) if os.path.isdir(out) else []
-    deadline, start = time.time() + 300, None
-    while time.time() < deadline and first.poll() is None:  # a checkpoint later than the one at the shear's start
-        steps = saved()
-        start = steps[0] if start is None and steps else start
-        if steps and steps[-1] > start:
+    deadline, shears = time.time() + 300, set()  # the steps of the shear's checkpoints seen so far
+    while time.time() < deadline and first.poll() is None:
+        stages = _checkpoint_stages(out)
+        shears |= {k for k, v in stages.items() if v == 'shear'}
+        # shear: a checkpoint later than the one at the shear's start; consolidation: the compaction's
+        if len(shears) >= 2 if killed_in == 'shear' else 'compacted' in stages.values():
             break
         time.sleep(0.02)
     assert first.poll() is None, first.communicate()[0][-3000:]
@@ -393,11 +409,16 @@ def test_a_killed_run_resumes_from_its_checkpoint(tmp_path, setup, strain):
     log1 = first.communicate()[0]
     assert 'checkpoint at step' in log1 and 'done in' not in log1, log1[-3000:]
     assert not os.path.exists(os.path.join(out, 'params.json'))
+    stages = _checkpoint_stages(out)
+    kept = max(stages)  # the latest, which the run resumes from
+    assert stages[kept] == ('compacted' if killed_in == 'consolidation' else 'shear'), log1[-3000:]
     r = subprocess.run(args, capture_output=True, text=True, env=env, timeout=600, stdin=subprocess.DEVNULL)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
-    assert 'resumed from the checkpoint at step' in r.stdout and 'compacting' not in r.stdout, r.stdout[-3000:]
+    assert 'resumed from the checkpoint at step %d' % kept in r.stdout and 'compacting' not in r.stdout, r.stdout[-3000:]
     params = json.load(open(os.path.join(out, 'params.json')))
-    assert len(params['resumedAt']) == 1 and params['resumedAt'][0] > 0
+    assert params['resumedAt'] == [kept] and kept > 0
+    if killed_in == 'consolidation':  # resumed at the compaction's end
+        assert kept == params['compaction']['iters'] and params['consolidation']['steps'] > 0
     series = read_csv(os.path.join(out, 'series.csv'))
     iters = [int(s['iter']) for s in series]
     assert iters == sorted(set(iters)) and len(series) >= 20  # in order, none twice
