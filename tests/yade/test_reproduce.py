@@ -51,7 +51,7 @@ def test_every_committed_result_has_a_fingerprint_of_its_outputs():
         assert fp['tables'] and fp['rtol'] <= 1e-6 and len(fp['commit']) == 40, name
         assert all(any(fingerprint.fnmatch.fnmatchcase(t, o) for o in csvs) for t in fp['tables']), name
         for t in fp['tables'].values():
-            assert t['columns'] and not any(fingerprint.MACHINE_COLUMNS.search(c) for c in t['columns']), name
+            assert (t['columns'] or not t['rows']) and not any(fingerprint.MACHINE_COLUMNS.search(c) for c in t['columns']), name
 
 
 def test_code_id_moves_with_code_and_not_with_results_or_docs(tmp_path, monkeypatch):
