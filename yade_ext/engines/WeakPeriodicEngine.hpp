@@ -82,74 +82,45 @@ public:
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(WeakPeriodicEngine, GlobalEngine,
-		"Weak (force-only) periodic condition between the left and right boundaries of a 2D assembly "
-		"(paper: Živković et al. 2014, section 3, eq. 6-7). No particle crosses; each left particle's horizontal "
-		"velocity is compared with the velocity interpolated linearly in height on the right boundary line (and each "
-		"right particle with the left line), giving the penalty W = sum 1/2 K (v - v~)^2 of eq. (7). Every particle that "
-		"enters W, as a real particle or as an interpolation node, receives F = -dW/dv (derived from eq. (7); the "
-		"printed eq. (8) is not its derivative). Above the highest and below the lowest particle of the opposite side "
-		"the line is continued flat (the end particle's velocity). The forces sum to zero.\n\n"
-		"K = :yref:`stiffness` * (mean mass of the coupled particles) / dt. Sides come from :yref:`identifier` "
-		"(its ``left`` and ``right`` segments, so they follow re-identification; while a segment has fewer than 2 particles the previous sides are kept, see :yref:`nKeptSides`) or, if no identifier is set, from "
-		":yref:`leftIds` and :yref:`rightIds`. Runs every step; place it after InteractionLoop and before "
-		"NewtonIntegrator (it raises otherwise). A body on both sides is refused (:yref:`leftIds`/:yref:`rightIds`: ValueError; from the identifier: the previous sides are kept and counted in :yref:`nKeptSides`, or ValueError at the first step). Cost O(B log B) for B coupled particles, no scan of the scene.\n\n"
-		"Stability with YADE's explicit integrator: the velocity update is stable while dt*lambda_max(M^-1 H) <= 2 "
-		"(H = d2W/dv2); :yref:`lastStabilityBound` gives a Gershgorin upper bound of it (refreshed when the sides change and every 100 steps) and a warning is "
-		"logged once when it exceeds 2 (the bound is conservative: runs with bounds up to 2.9 stayed stable). For two "
-		"columns of equal masses at equal heights the exact limit is stiffness = 0.5. Measured over 1e5 steps on "
-		"contact-free polydisperse columns (5, 20 and 60 disks per side, masses differing up to 2.9x, "
-		"studies/weak_periodic_stability.py, results in studies/results/weak-periodic-stability/weak-periodic-stability.csv) the largest stable "
-		"stiffness was 0.30 to 0.40, 0.30 in the worst case; values above :yref:`maxStiffness` (0.25) are rejected, and "
-		"the default 0.05 keeps a factor 6 from the worst measured limit while damping a left/right mismatch within "
-		"a few tens of steps.\n\n"
-		"Contact coupling (:yref:`coupling` ``'contact'``): the velocity penalty cannot carry a static stress (it is a drag that vanishes in "
-		"slow steady flow), so this law couples the sides by real contacts instead. Each disk of the left boundary layer interacts with the "
-		"images of the right layer's disks, shifted by -:yref:`period` along x, and touches them through the scene's kind of contact: "
-		"the linear Cundall-Strack law of FrictMat/FrictPhys (normal stiffness 2 ka kb/(ka + kb), ka = E r; tangential stiffness from "
-		"the materials' poisson the same way; friction angle the smaller one; tangential force history per pair, kept across "
-		"re-identification for the pairs that persist). Each pair is one contact, counted once, its force equal and opposite on the "
-		"two real disks (the forces sum to zero); torques as in the direct contact. No particle moves across: the seam is a material "
-		"line that tilts with the layer, the images stay offset horizontally. The layers are the sides plus the disks within "
-		":yref:`layerDepth` of them. In this mode :yref:`stiffness` and the position term act only with ``'contact+velocity'`` / "
-		":yref:`positionStiffness` > 0; :yref:`mismatch` and :yref:`width` are measured in every mode (with ``'contact'`` alone every :yref:`diagnosticPeriod` steps).",
-		((shared_ptr<BoundaryIdentifier>, identifier, , , "BoundaryIdentifier whose ``left`` and ``right`` segments are coupled (None: use :yref:`leftIds`, :yref:`rightIds`)."))
-		((std::vector<int>, leftIds, , , "Ids of the left boundary particles, used when :yref:`identifier` is None."))
-		((std::vector<int>, rightIds, , , "Ids of the right boundary particles, used when :yref:`identifier` is None."))
-		((Real, stiffness, 0.05, Attr::triggerPostLoad, "Dimensionless penalty: K = stiffness * mean coupled mass / dt [-]; 0 <= stiffness <= maxStiffness."))
-		((Real, maxStiffness, 0.25, Attr::triggerPostLoad, "Largest accepted :yref:`stiffness` [-] (measured stability limit, see the class doc); raise it at your own risk."))
-		((bool, vertical, false, Attr::triggerPostLoad, "Also couple the vertical velocity component with the same rule (the paper couples the horizontal one only). Only with a velocity term (:yref:`coupling` ``'velocity'`` or ``'contact+velocity'``): with ``'contact'`` it is refused."))
-		((Real, positionStiffness, 0, Attr::triggerPostLoad, "Optional width-holding term, off (0) by default so that the paper's formulation stays available: a spring E = 1/2 k (w - targetWidth)^2 on the mean width w (see :yref:`width`), k = positionStiffness * (sum of coupled masses) / dt^2 [N/m], its force distributed over the coupled particles by dw/dx (like a cell of fixed width). The velocity penalty holds the width only in rate, so a residual mismatch integrates into a drift; this term stops it. 0 <= positionStiffness <= 0.25 [-]."))
-		((Real, targetWidth, NaN, , "Width held by the position term [m]; NaN: taken from the geometry at the first step in which :yref:`positionStiffness` > 0. When the coupled sides change (re-identification) it is shifted by the jump of the measured width, so that the spring does not kick."))
-		((Real, width, 0, Attr::readonly, "Mean horizontal distance between the right and the left boundary lines at equal heights, at step :yref:`diagnosticIter` [m] (computed whether or not the position term is on)."))
-		((int, diagnosticPeriod, 10, Attr::triggerPostLoad, "With :yref:`coupling` ``'contact'`` and :yref:`positionStiffness` 0, the velocity penalty and the width act on nothing and are only measured: then :yref:`mismatch`, :yref:`work`, :yref:`width` and :yref:`nLeft`/:yref:`nRight` are evaluated every diagnosticPeriod steps and whenever the sides change (the step is :yref:`diagnosticIter`), which leaves the mechanics unchanged bit for bit and saves the side gathering of the other steps [steps]; 1: every step. Every other set-up evaluates them every step, as its forces need them. >= 1."))
-		((long, diagnosticIter, -1, Attr::readonly, "Step (O.iter) at which :yref:`mismatch`, :yref:`work` and :yref:`width` were last evaluated [-]; -1: not yet."))
-		((Real, springEnergy, 0, Attr::readonly, "Energy stored in the position term, last step [J]; in O.energy['weakPeriodicSpring'] when O.trackEnergy is on."))
-		((Real, work, 0, Attr::readonly, "W of eq. (7) at step :yref:`diagnosticIter` [W]; with K in kg/s it is a rate despite the paper's name. Sum over both components when :yref:`vertical`."))
-		((Real, mismatch, 0, Attr::readonly, "RMS of the differences between each coupled particle's velocity and the velocity interpolated on the opposite side, at step :yref:`diagnosticIter` [m/s]: of the horizontal component, or with :yref:`vertical` (and a velocity term) of the vector of both components, as in :yref:`work`."))
-		((Real, dissipatedPower, 0, Attr::readonly, "Power removed by the coupling forces over the last step under YADE's leapfrog update: (2 W dt - sum F^2 dt^2 / 2m) / dt [W] (2 W at the start of the step, less the second-order term)."))
-		((Real, dissipatedEnergy, 0, Attr::readonly, "Cumulative energy removed by the coupling, sum of dissipatedPower*dt [J]; also in O.energy['weakPeriodic'] when O.trackEnergy is on."))
+		"Weak (force-only) periodic condition between the left and right boundaries of a 2D assembly (Živković et al. 2014, section 3), with which no particle crosses: with :yref:`coupling` ``'velocity'`` it is the velocity penalty W = sum 1/2 K (v - v~)^2 of eq. (7), v~ the velocity interpolated linearly in height on the opposite boundary line, each particle in W getting F = -dW/dv derived from eq. (7) (the printed eq. 8 is not its derivative); with ``'contact'`` each side's boundary layer touches the images of the other side's layer, shifted by :yref:`period`, through the scene's FrictMat/FrictPhys contact law; the sides come from :yref:`identifier` or from :yref:`leftIds` and :yref:`rightIds`; it runs every step, after InteractionLoop and before NewtonIntegrator in O.engines (it raises otherwise); docs/weak-periodic.md gives the details, the stability limit and the cost.",
+		((shared_ptr<BoundaryIdentifier>, identifier, , , "BoundaryIdentifier whose ``left`` and ``right`` segments are coupled (None: use :yref:`leftIds` and :yref:`rightIds`) [-]."))
+		((std::vector<int>, leftIds, , , "Ids of the left boundary particles, used when :yref:`identifier` is None [-]."))
+		((std::vector<int>, rightIds, , , "Ids of the right boundary particles, used when :yref:`identifier` is None [-]."))
+		((Real, stiffness, 0.05, Attr::triggerPostLoad, "Dimensionless penalty, K = stiffness * mean coupled mass / dt, in [0, :yref:`maxStiffness`] [-]."))
+		((Real, maxStiffness, 0.25, Attr::triggerPostLoad, "Largest accepted :yref:`stiffness`, below the stability limit measured in docs/weak-periodic.md (raise it at your own risk) [-]."))
+		((bool, vertical, false, Attr::triggerPostLoad, "Also couple the vertical velocity by the same rule (the paper couples the horizontal one only; refused with :yref:`coupling` ``'contact'``) [-]."))
+		((Real, positionStiffness, 0, Attr::triggerPostLoad, "Stiffness of an optional spring E = 1/2 k (w - :yref:`targetWidth`)^2 on the mean :yref:`width` w, k = positionStiffness * (sum of the coupled masses) / dt^2, in [0, 0.25] (0, the paper's formulation: off) [-]."))
+		((Real, targetWidth, NaN, , "Width held by the position term, shifted by the measured width's jump whenever the sides change (NaN: the width at the first step with :yref:`positionStiffness` > 0) [m]."))
+		((Real, width, 0, Attr::readonly, "Mean horizontal distance between the right and the left boundary lines at equal heights, at step :yref:`diagnosticIter` [m]."))
+		((int, diagnosticPeriod, 10, Attr::triggerPostLoad, "Steps between two evaluations of :yref:`mismatch`, :yref:`work`, :yref:`width`, :yref:`nLeft` and :yref:`nRight` when they act on nothing (:yref:`coupling` ``'contact'`` and :yref:`positionStiffness` 0; every step otherwise, and whenever the sides change), >= 1 [steps]."))
+		((long, diagnosticIter, -1, Attr::readonly, "Step (O.iter) at which :yref:`mismatch`, :yref:`work` and :yref:`width` were last evaluated, -1 before the first [-]."))
+		((Real, springEnergy, 0, Attr::readonly, "Energy stored in the position term in the last step, also O.energy['weakPeriodicSpring'] when O.trackEnergy is on [J]."))
+		((Real, work, 0, Attr::readonly, "W of eq. (7) at step :yref:`diagnosticIter`, summed over both components with :yref:`vertical`, a rate despite the paper's name since K is in kg/s [W]."))
+		((Real, mismatch, 0, Attr::readonly, "RMS of the differences between each coupled particle's velocity and the one interpolated on the opposite side at step :yref:`diagnosticIter`, of the horizontal component or, with :yref:`vertical` and a velocity term, of both [m/s]."))
+		((Real, dissipatedPower, 0, Attr::readonly, "Power removed by the coupling forces over the last step under YADE's leapfrog update, (2 W dt - sum F^2 dt^2 / 2m) / dt [W]."))
+		((Real, dissipatedEnergy, 0, Attr::readonly, "Cumulative energy removed by the coupling, the sum of dissipatedPower*dt, also O.energy['weakPeriodic'] when O.trackEnergy is on [J]."))
 		((Real, K, 0, Attr::readonly, "Penalty coefficient of the last step [kg/s]."))
-		((Real, lastStabilityBound, 0, Attr::readonly, "Gershgorin bound of dt*lambda_max(M^-1 H) in the last step [-]; <= 2 is stable."))
+		((Real, lastStabilityBound, 0, Attr::readonly, "Gershgorin upper bound of dt*lambda_max(M^-1 H), H = d2W/dv2, refreshed when the sides change and every 100 steps, <= 2 being stable [-]."))
 		((int, nLeft, 0, Attr::readonly, "Left particles coupled in the last step [-]."))
 		((int, nRight, 0, Attr::readonly, "Right particles coupled in the last step [-]."))
-		((long, nUnstableSteps, 0, Attr::readonly, "Steps in which :yref:`lastStabilityBound` exceeded 2 [-]."))
-		((long, nKeptSides, 0, Attr::readonly, "Steps in which the identifier's left or right segment had fewer than 2 particles and the sides of the previous step were used instead [-]."))
-		((std::string, coupling, "velocity", Attr::triggerPostLoad, "Coupling law across the seam: ``'velocity'`` (the paper's eq. 7, the default), ``'contact'`` (contacts with the opposite layer's images, see the class doc) or ``'contact+velocity'`` (both: the velocity penalty then acts as a damping of the left/right mismatch)."))
-		((Real, period, NaN, Attr::triggerPostLoad, "Horizontal period of the images [m] (``coupling`` with contacts): a disk of the right layer has its image at x - period next to the left side. For a box cut from a periodic packing, the cell width. NaN: computed at the first step from the layers so that the images just touch (the smallest period without overlap), and stored here."))
-		((Real, layerDepth, NaN, Attr::triggerPostLoad, "Depth of the boundary layers that get images [m]. A left disk touches the images (x - period) of right disks only along the left line (the left side and the right side's images), and a right disk the images of left disks along the right line. The left layer's seeds are the points within layerDepth of the left line among the sides, the boundary ring (with an identifier: its contour, the spheres it excluded and the detached ones within layerDepth of the contour, such as a rattler at an acute corner) and their images at x - period; the left layer is every sphere within layerDepth of a seed, and its own side. The right layer likewise with the right line and the images at x + period. A sphere deeper than 2 d_max (d_max the largest diameter) from every seed is more than d_max from the seam line, whose contour edges are at most d_max + tolerance long, so it cannot touch an image: the default (NaN) is 2 d_max of the spheres considered. The layers are a band along the seam, not the whole ring (their sizes: :yref:`leftLayer`, :yref:`rightLayer`); only pairs that overlap across the seam become contacts (a candidate list with a :yref:`skin` finds them). The spheres of the contacts that touch when the layers are rebuilt stay in them, so a rebuild never drops a touching pair. With 0 the layers are the sides themselves. A sphere may be in both layers; it is never paired with itself. Layers are rebuilt whenever the sides change and after every identification; a contact dropped because one of its spheres left a layer while touching is counted in :yref:`nLostContacts`."))
-		((Real, skin, NaN, Attr::triggerPostLoad, "Skin of the seam's candidate-pair list [m]: the pairs closer than r_a + r_b + skin across the seam are listed, and the steps that follow test only those until a layer disk has moved more than skin/2 or the layers change (YADE's collider does the same with its bounding boxes); the forces are the same as with a search every step, bit for bit. NaN: half the mean radius of the candidate spheres, set when the layers are built; 0: search the whole layers every step."))
-		((long, nSeamSearches, 0, Attr::readonly, "Searches of the layers for seam pairs so far [-]: one per step with :yref:`skin` 0, one per rebuild of the candidate list otherwise."))
-		((int, nSeamCandidates, 0, Attr::readonly, "Candidate pairs of the seam's list in the last step [-] (the pairs within the skin; with :yref:`skin` 0 those within contact distance)."))
-		((int, layerMask, 0, , "Spheres that may belong to a layer: ``groupMask & layerMask`` (0: the identifier's mask if there is an identifier and it has one, otherwise every sphere) [-]."))
-		((std::vector<int>, leftLayer, , Attr::readonly, "Ids of the left boundary layer coupled by contacts (the left side and the disks within :yref:`layerDepth` of it)."))
-		((std::vector<int>, rightLayer, , Attr::readonly, "Ids of the right boundary layer coupled by contacts."))
+		((long, nUnstableSteps, 0, Attr::readonly, "Steps in which :yref:`lastStabilityBound` exceeded 2, the first one logged as a warning [-]."))
+		((long, nKeptSides, 0, Attr::readonly, "Steps in which the identifier's left or right segment had fewer than 2 particles, or shared one, and the sides of the previous step were coupled instead [-]."))
+		((std::string, coupling, "velocity", Attr::triggerPostLoad, "Coupling law across the seam: ``'velocity'`` (eq. 7, the default), ``'contact'`` (contacts with the opposite layer's images) or ``'contact+velocity'`` (both, the penalty then damping the left/right mismatch) [-]."))
+		((Real, period, NaN, Attr::triggerPostLoad, "Horizontal period of the images, the cell width for a box cut from a periodic packing (NaN: computed at the first step so that the images just touch, and stored) [m]."))
+		((Real, layerDepth, NaN, Attr::triggerPostLoad, "Depth of the boundary layers that get images, from the seam line (NaN: twice the largest diameter of the spheres considered; 0: the sides only) [m]."))
+		((Real, skin, NaN, Attr::triggerPostLoad, "Skin of the seam's candidate-pair list, which is rebuilt once a layer disk has moved more than skin/2 (NaN: half the mean radius of the candidate spheres; 0: search the whole layers every step) [m]."))
+		((long, nSeamSearches, 0, Attr::readonly, "Searches of the layers for seam pairs so far, one per step with :yref:`skin` 0 and one per rebuild of the candidate list otherwise [-]."))
+		((int, nSeamCandidates, 0, Attr::readonly, "Candidate pairs in the seam's list in the last step, those within the skin (with :yref:`skin` 0, within contact distance) [-]."))
+		((int, layerMask, 0, , "Spheres that may belong to a layer, ``groupMask & layerMask`` (0: the identifier's mask if it has one, otherwise every sphere) [-]."))
+		((std::vector<int>, leftLayer, , Attr::readonly, "Ids of the left boundary layer coupled by contacts, the left side and the disks within :yref:`layerDepth` of it [-]."))
+		((std::vector<int>, rightLayer, , Attr::readonly, "Ids of the right boundary layer coupled by contacts, the right side and the disks within :yref:`layerDepth` of it [-]."))
 		((int, nSeamContacts, 0, Attr::readonly, "Contacts across the seam in the last step [-]."))
-		((long, nLostContacts, 0, Attr::readonly, "Cumulative number of seam contacts dropped while touching because a disk left its layer [-]; stays 0 when :yref:`layerDepth` is deep enough."))
-		((Vector3r, seamForce, Vector3r::Zero(), Attr::readonly, "Total force of the seam contacts on the left layer in the last step [N]; the right layer gets the opposite."))
-		((Real, seamEnergy, 0, Attr::readonly, "Elastic energy stored in the seam contacts, last step [J]: sum of kn un^2/2 + |Fs|^2/(2 ks)."))
-		((std::vector<Real>, seamHistory, , Attr::hidden, "The seam contacts' state, flattened (left id, right id, normal x, y, tangential force x, y, kn, ks, tan(phi), overlap per contact), written when the scene is saved so that a resumed run keeps each contact's history."))
-		((std::vector<int>, lastLeft, , Attr::hidden, "Left ids of the previous step (a change re-bases targetWidth); saved so that a resumed run continues exactly."))
-		((std::vector<int>, lastRight, , Attr::hidden, "Right ids of the previous step."))
+		((long, nLostContacts, 0, Attr::readonly, "Cumulative number of seam contacts dropped while touching because a disk left its layer, 0 while :yref:`layerDepth` is deep enough [-]."))
+		((Vector3r, seamForce, Vector3r::Zero(), Attr::readonly, "Total force of the seam contacts on the left layer in the last step, the right layer getting the opposite [N]."))
+		((Real, seamEnergy, 0, Attr::readonly, "Elastic energy stored in the seam contacts in the last step, the sum of kn un^2/2 + |Fs|^2/(2 ks) [J]."))
+		((std::vector<Real>, seamHistory, , Attr::hidden, "The seam contacts' state written when the scene is saved, so that a resumed run keeps each contact's history, 10 numbers per contact: left and right id [-], normal x, y [-], tangential force x, y [N], kn, ks [N/m], tan(phi) [-] and overlap [m]."))
+		((std::vector<int>, lastLeft, , Attr::hidden, "Left ids of the previous step, saved so that a resumed run continues exactly (a change re-bases targetWidth) [-]."))
+		((std::vector<int>, lastRight, , Attr::hidden, "Right ids of the previous step [-]."))
 		((Real, lastWidth, NaN, Attr::hidden, "Width of the previous step [m]."))
 		, /*ctor*/ accepted = settings();
 		, /*py*/
