@@ -123,12 +123,14 @@ bool BoundaryIdentifier::boundaryMoved() const
 	if (n == 0 || n != triggerPoints.size())
 		return !boundary.empty(); // an identification made before the trigger was on (or a mangled save): identify
 	const auto& bodies = *scene->bodies;
-	for (size_t k = 0; k < n; ++k)
-		if (!bodies.exists(triggerIds[k])) return true;
+	// entry k's displacement since the last identification, each id read once per call; false: its body is gone,
+	// which counts as a move
 	auto moved = [&](size_t k, double& dx, double& dy) {
+		if (!bodies.exists(triggerIds[k])) return false;
 		const Vector3r& p = bodies[triggerIds[k]]->state->pos;
 		dx                = double(p[0] - triggerPoints[k][0]);
 		dy                = double(p[1] - triggerPoints[k][1]);
+		return true;
 	};
 	// triggered once more than `allowed` entries have moved past their threshold (0: any one)
 	const size_t allowed = size_t(double(moveFraction) * double(n));
@@ -136,18 +138,19 @@ bool BoundaryIdentifier::boundaryMoved() const
 	double       dx, dy;
 	if (!modes.relativeMove || n < 2) {
 		for (size_t k = 0; k < n; ++k) {
-			moved(k, dx, dy);
+			if (!moved(k, dx, dy)) return true;
 			if (dx * dx + dy * dy > double(triggerPoints[k][2]) && ++past > allowed) return true;
 		}
 		return false;
 	}
 	// each entry's move against the next one's along the contour: a translation moves both alike
 	double dx0, dy0;
-	moved(0, dx0, dy0);
+	if (!moved(0, dx0, dy0)) return true;
 	double px = dx0, py = dy0;
 	for (size_t k = 1; k <= n; ++k) {
-		if (k < n) moved(k, dx, dy);
-		else
+		if (k < n) {
+			if (!moved(k, dx, dy)) return true;
+		} else
 			dx = dx0, dy = dy0;
 		const double rx = dx - px, ry = dy - py;
 		if (rx * rx + ry * ry > double(triggerPoints[k - 1][2]) && ++past > allowed) return true;
