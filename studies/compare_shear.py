@@ -1,6 +1,6 @@
 """Compare shear runs of the three set-ups (weak-periodic box, periodic cell, walls) over a strain window.
 
-Run:  python3.11 studies/compare_shear.py [--from 2] [--to 5] [--out DIR] RUN_DIR [RUN_DIR ...]
+Run:  python3.11 studies/compare_shear.py [--from 2] [--to 5] [--out DIR] [--skip-short] RUN_DIR [RUN_DIR ...]
       RUN_DIR: output folders of studies/run_shear_box.py (the set-up is read from params.json). Several
       folders of one set-up (other seeds) are pooled.
 Writes into DIR (default: the first RUN_DIR's parent):
@@ -30,32 +30,39 @@ number of identifications of the whole run whose final status was not 'ok' (even
 good one were kept), strainReached the strain each run of the group reached (runs that stopped before the
 window's end included).
 The reference group is the one named periodicCell (cell runs with an empty variant label).
-The readers and the table are in studies/dem/comparison.py; a run folder that keeps only the averaged velocity
+The readers and the table are in studies/dem/comparison.py, written with the figures by
+dem.shear_comparison.write_comparison; a run folder that keeps only the averaged velocity
 profiles (profile-means.csv, sides-means.csv, written here next to the per-frame files) takes windows whose ends
 are multiples of dem.comparison.STEP.
 """
-import argparse
 import os
+import sys
 
-from dem import comparison
+from dem import cli, shear_comparison
+
+
+def parser():
+    ap = cli.parser(__doc__)
+    ap.add_argument('runs', nargs='+', metavar='RUN_DIR', help='output folders of studies/run_shear_box.py to compare')
+    ap.add_argument('--from', dest='lo', type=float, default=2.0, help='window start, shear strain (default %(default)s)')
+    ap.add_argument('--to', dest='hi', type=float, default=5.0, help='window end, shear strain (default %(default)s)')
+    ap.add_argument('--out', default=None, help='output folder (default: parent of the first run)')
+    ap.add_argument('--skip-short', action='store_true', help='leave out runs that do not reach --to (broke down), and list them')
+    return ap
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    ap.add_argument('runs', nargs='+')
-    ap.add_argument('--from', dest='lo', type=float, default=2.0, help='window start (shear strain)')
-    ap.add_argument('--to', dest='hi', type=float, default=5.0, help='window end (shear strain)')
-    ap.add_argument('--out', default=None, help='output folder (default: parent of the first run)')
-    ap.add_argument('--skip-short', action='store_true', help='leave out runs that do not reach --to (broke down), and list them')
+    """The comparison of the command line `argv` written (see the module doc); returns the table."""
+    ap = parser()
     a = ap.parse_args(argv)
     if not a.hi > a.lo >= 0:
-        raise SystemExit('need 0 <= --from < --to')
+        ap.error('need 0 <= --from < --to')
     out = a.out or os.path.dirname(os.path.abspath(a.runs[0]))
     try:
-        return comparison.write_comparison(a.runs, a.lo, a.hi, out, skip_short=a.skip_short)
+        return shear_comparison.write_comparison(a.runs, a.lo, a.hi, out, skip_short=a.skip_short)
     except (ValueError, OSError) as e:  # a run too short for the window, or not a run folder
         raise SystemExit('compare_shear: %s' % e)
 
 
 if __name__ == '__main__':
-    main()
+    main(sys.argv[1:])

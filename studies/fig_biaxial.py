@@ -7,11 +7,19 @@ Run:  python3.11 studies/fig_biaxial.py DIR      (DIR: the study's output, see s
 """
 import sys
 
+from dem import cli
 from dem.plots import biaxial as plots
 
 
+def parser():
+    ap = cli.parser(__doc__)
+    ap.add_argument('dir', metavar='DIR', help="the biaxial study's output folder (studies/biaxial_study.py)")
+    return ap
+
+
 def main(argv):
-    plots.figures(argv[0])
+    """Draws the figures of DIR (argv: [DIR])."""
+    plots.figures(parser().parse_args(argv).dir)
 
 
 if __name__ == '__main__':

@@ -6,9 +6,16 @@ Writes OUT_DIR/boundary-<method>.png: disks in grey, the contour as a line in co
 (arrow at the start; a failed walk is drawn open), the four segments coloured, excluded disks marked with a red x.
 """
 import os
-import sys
 
+from dem import cli
 from dem.plots import boundary as plots
+
+
+def parser():
+    ap = cli.parser(__doc__)
+    ap.add_argument('out', nargs='?', default=os.path.join('out', 'boundary-demo'), metavar='OUT_DIR',
+                    help="boundary_demo.py's output folder (default %(default)s)")
+    return ap
 
 
 def main(out):
@@ -17,5 +24,5 @@ def main(out):
 
 
 if __name__ == '__main__':
-    for path in main(sys.argv[1] if len(sys.argv) > 1 else os.path.join('out', 'boundary-demo')):
+    for path in main(parser().parse_args().out):
         print('wrote', path)

@@ -8,13 +8,19 @@ Run:  python3.11 studies/fig_boundary_study.py DIR      (DIR: the output of stud
 """
 import sys
 
+from dem import cli
 from dem.plots import boundary_study as plots
-from dem.plots.boundary_study import SETTING_ORDER  # noqa: F401  (the method settings drawn, one line each)
+
+
+def parser():
+    ap = cli.parser(__doc__)
+    ap.add_argument('dir', metavar='DIR', help="the boundary study's output folder (studies/boundary_study.py)")
+    return ap
 
 
 def main(argv):
     """Draws the figures of DIR (argv: [DIR]); returns their paths."""
-    return plots.figures(argv[0])
+    return plots.figures(parser().parse_args(argv).dir)
 
 
 if __name__ == '__main__':

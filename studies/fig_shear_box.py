@@ -6,9 +6,16 @@ Writes into OUT_DIR fig6a.png, fig6b.png, vortices.png, series.png and profile.p
 docstring of dem.plots.shear_box).
 """
 import os
-import sys
 
+from dem import cli
 from dem.plots import shear_box as plots
+
+
+def parser():
+    ap = cli.parser(__doc__)
+    ap.add_argument('out', nargs='?', default=os.path.join('out', 'shear-box'), metavar='OUT_DIR',
+                    help="a run folder of run_shear_box.py (default %(default)s)")
+    return ap
 
 
 def main(out):
@@ -17,5 +24,5 @@ def main(out):
 
 
 if __name__ == '__main__':
-    for path in main(sys.argv[1] if len(sys.argv) > 1 else os.path.join('out', 'shear-box')):
+    for path in main(parser().parse_args().out):
         print('wrote', path)

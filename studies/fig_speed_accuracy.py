@@ -6,12 +6,19 @@ Run:  python3.11 studies/fig_speed_accuracy.py DIR      (DIR: the output of stud
 """
 import sys
 
+from dem import cli
 from dem.plots import speed_accuracy as plots
+
+
+def parser():
+    ap = cli.parser(__doc__)
+    ap.add_argument('dir', metavar='DIR', help="the speed-accuracy study's output folder (studies/speed_accuracy.py)")
+    return ap
 
 
 def main(argv):
     """Draws DIR/speed-accuracy.png (argv: [DIR]); returns its path."""
-    return plots.figures(argv[0])[0]
+    return plots.figures(parser().parse_args(argv).dir)[0]
 
 
 if __name__ == '__main__':

@@ -6,12 +6,19 @@ Run:  python3.11 studies/fig_stability.py DIR      (DIR: the output of studies/b
 """
 import sys
 
+from dem import cli
 from dem.plots import stability as plots
+
+
+def parser():
+    ap = cli.parser(__doc__)
+    ap.add_argument('dir', metavar='DIR', help="the stability study's output folder (studies/boundary_stability.py)")
+    return ap
 
 
 def main(argv):
     """Draws DIR/stability.png (argv: [DIR]); returns its path."""
-    return plots.figures(argv[0])[0]
+    return plots.figures(parser().parse_args(argv).dir)[0]
 
 
 if __name__ == '__main__':

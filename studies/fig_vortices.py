@@ -10,11 +10,19 @@ Run:  python3.11 studies/fig_vortices.py DIR      (DIR: the output of studies/vo
 """
 import sys
 
+from dem import cli
 from dem.plots import vortices as plots
 
 
+def parser():
+    ap = cli.parser(__doc__)
+    ap.add_argument('dir', metavar='DIR', help="the vortex study's output folder (studies/vortex_study.py)")
+    return ap
+
+
 def main(argv):
-    plots.figures(argv[0])
+    """Draws the figures of DIR (argv: [DIR])."""
+    plots.figures(parser().parse_args(argv).dir)
 
 
 if __name__ == '__main__':

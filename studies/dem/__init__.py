@@ -10,8 +10,8 @@ By concern:
   measure                   measurements without YADE: the material's frame, a band's solid fraction
   biaxial                   the 2D biaxial test with a membrane (BoundaryPressure) or rigid walls
   referee, vortices         analysis without YADE: the true boundary of a disk set; the vortex census
-  comparison                shear runs compared over a strain window: run-folder readers, the groups' table, written
-                            with its figures (plots.compare_shear)
+  comparison                shear runs compared over a strain window: run-folder readers, the groups' table (analysis
+                            only: the figures import it, never the reverse)
   tables                    the docs' generated Markdown tables, each from a study's CSV file
   docnumbers                every number the docs quote, as marked spans filled from the result files (one module
                             per page)
@@ -19,10 +19,20 @@ By concern:
   plots                     the figures, from CSV files only: one module per figure script (plots.<name> behind
                             studies/fig_<name>.py): biaxial, boundary, boundary_study, compare_shear, shear_box,
                             speed_accuracy, stability, vortices
-  sweep, cli, snapshots     running tables of runs (resumable), command-line overrides, snapshot files
+  biaxial_study, boundary_study, boundary_stability, shear_comparison, speed_accuracy, vortex_study, vortex_scan,
+  localisation, make_packings
+                            one module per study driver (dem.<name> behind studies/<name>.py): its table of runs, the
+                            runs' analysis and aggregation, and run(), the whole study; shear_comparison also writes a
+                            comparison with its figures (write_comparison, behind studies/compare_shear.py);
+                            make_packings runs in YADE
+  sweep, snapshots          running tables of runs (resumable), snapshot files
+  cli, gitinfo              the scripts' one option parser (parser, study_parser) and KEY=VALUE overrides; the
+                            repository's git facts (head commit, dirty tree, a file at a commit, changed files)
   runners                   PyRunner commands that import the callable they run (nothing written into __main__)
 The scripts beside this package (studies/*.py) are thin: one-run YADE scripts (run_*.py, boundary_*.py),
 study drivers (*_study.py, shear_comparison.py, ...), tables (comparison_table.py, compare_shear.py) and figure
-scripts (fig_*.py, which read only CSV). No script imports another, and this package imports no script: what two
-scripts share is here (tests/yade/test_layering.py checks it).
+scripts (fig_*.py, which read only CSV). A script with options builds its parser with cli.parser and exposes it as
+parser(); its main() maps the options onto a call of this package. No script imports another, and this package
+imports no script: what two scripts share is here (tests/yade/test_layering.py checks it); the package has no import
+cycle (tests/yade/test_import_cycles.py).
 """

@@ -1,6 +1,8 @@
 """Shear runs compared over a strain window: the readers of a run folder and the table of the groups' means.
 
-Used by studies/compare_shear.py (its command line), studies/shear_comparison.py and studies/speed_accuracy.py.
+Used by dem.shear_comparison (whose write_comparison writes the table with its figures: studies/compare_shear.py,
+studies/shear_comparison.py), dem.speed_accuracy, dem.localisation and the figures (dem.plots.compare_shear); it
+imports none of them.
 A run folder (studies/run_shear_box.py) holds params.json, series.csv, events.csv and, per frame, profile.csv
 (mean vx per height bin) and sides.csv (weak box: the left and right sides' mean vx per height bin). The two
 per-frame files are large (about 0.5 MB per run of 1000 frames); `keep_means` writes them averaged over strain
@@ -221,24 +223,3 @@ def text_table(table, info, lo, hi):
         lines.append('%-20s %-22s %12.4g %10.2g %14s' % (r.quantity, r.setup, r['mean'], r.stderr, d))
     return '\n'.join(lines) + '\n'
 
-
-
-
-def write_comparison(runs, lo, hi, out, skip_short=False, verbose=True):
-    """compare() over [lo, hi] written into `out`: comparison.csv, sides.csv, comparison.txt and the figures
-    (dem.plots.compare_shear); each run folder also gets its averaged profiles (keep_means). Returns the table."""
-    os.makedirs(out, exist_ok=True)
-    for run in runs:
-        keep_means(run)
-    table, info, sides = compare(runs, lo, hi, skip_short=skip_short)
-    table.to_csv(os.path.join(out, 'comparison.csv'), index=False)
-    sides.to_csv(os.path.join(out, 'sides.csv'), index=False)
-    text = text_table(table, info, lo, hi)
-    open(os.path.join(out, 'comparison.txt'), 'w').write(text)
-    from dem.plots import compare_shear
-    paths = compare_shear.figures(runs, out, lo, hi)
-    if verbose:
-        print(text, end='')
-        for p in paths + [os.path.join(out, 'comparison.csv'), os.path.join(out, 'comparison.txt')]:
-            print('wrote', p)
-    return table

@@ -1,6 +1,6 @@
 """Vortices of recorded shear runs: the census and the correlation size over strain increments of a run's
 fields.csv (every disk's position per frame, written by studies/run_shear_box.py with `records` and `fieldFrom`).
-Shared by the vortex study (studies/vortex_study.py) and the vortex size scan (studies/vortex_scan.py)."""
+Shared by the vortex study (dem.vortex_study) and the vortex size scan (dem.vortex_scan)."""
 import json
 import os
 

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from conftest import ROOT, assert_header_counts_every_run, assert_saved_as_drawn
-import biaxial_study
+from dem import biaxial_study
 
 
 def grid(n=30, spacing=2e-3):
@@ -49,8 +49,8 @@ def test_summary_error_is_the_standard_error_across_seeds():
 
 def test_biaxial_study_quick(tmp_path, drawn):
     out = str(tmp_path)
-    biaxial_study.main(['--quick', '--out', out])
-    biaxial_study.main(['--quick', '--out', out])  # every run done: analysed again, none rerun
+    biaxial_study.run(out, quick=True)
+    biaxial_study.run(out, quick=True)  # every run done: analysed again, none rerun
     assert_header_counts_every_run(os.path.join(out, 'summary.csv'), out)
     s = pd.read_csv(os.path.join(out, 'summary.csv'), comment='#').set_index('setup')
     assert list(s.index) == ['membrane', 'walls'] and (s.nRuns == 2).all()

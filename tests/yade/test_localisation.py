@@ -1,13 +1,14 @@
-"""The shear band's measures (studies/localisation.py) on known profiles, and on the committed shear comparison."""
+"""The shear band's measures (dem.localisation, whose command line is studies/localisation.py) on known profiles,
+and on the committed shear comparison."""
 import os
+import subprocess
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from conftest import ROOT
-
-import localisation
+from dem import localisation
 
 Y = np.arange(0.05, 1.0, 0.1)  # the runs' 10 height bins
 
@@ -27,13 +28,17 @@ def test_a_band_against_the_top_is_high_and_narrow():
 
 
 def test_bad_windows_are_refused(tmp_path):
-    with pytest.raises(SystemExit):
-        localisation.main(['--out', str(tmp_path), '--windows', '2-1'])
+    for bad in ('2-1', '1', 'a-b', ''):
+        with pytest.raises(ValueError):
+            localisation.parse_windows(bad)
+    r = subprocess.run(['/usr/bin/python3.11', os.path.join(ROOT, 'studies', 'localisation.py'), '--out', str(tmp_path),
+                        '--windows', '2-1'], capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
+    assert r.returncode == 2 and 'Traceback' not in r.stderr and not os.listdir(str(tmp_path)), r.stderr
 
 
 def test_the_committed_localisation_is_what_the_committed_runs_give(tmp_path, drawn):
     committed = os.path.join(ROOT, 'studies', 'results', 'localisation')
-    assert localisation.main(['--out', str(tmp_path)]) == 0
+    assert localisation.run(localisation.COMPARISON, str(tmp_path)) == 0
     got = pd.read_csv(os.path.join(tmp_path, 'localisation.csv'))
     ref = pd.read_csv(os.path.join(committed, 'localisation.csv'))
     pd.testing.assert_frame_equal(got, ref)

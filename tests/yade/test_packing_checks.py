@@ -189,7 +189,9 @@ def test_make_packings_quick_writes_packings_that_pass(tmp_path):
 
 
 def test_make_packings_imports_without_running():
-    import make_packings
-    assert callable(make_packings.main) and len(O.bodies) == 0
-    with pytest.raises(SystemExit, match='usage'):
-        make_packings.main(['make_packings.py'])
+    from dem import make_packings
+    assert callable(make_packings.make) and len(O.bodies) == 0
+    # the command line without its folder: a usage error from the parser, before YADE is imported
+    r = subprocess.run(['/usr/bin/python3.11', os.path.join(ROOT, 'studies', 'make_packings.py')], capture_output=True,
+                       text=True, timeout=120, stdin=subprocess.DEVNULL)
+    assert r.returncode == 2 and 'Traceback' not in r.stderr, r.stderr

@@ -171,9 +171,9 @@ def test_boundary_sweep_script_agrees_with_the_referee_on_a_dense_packing(tmp_pa
 
 
 def test_boundary_study_quick(tmp_path, drawn):
-    import boundary_study
+    from dem import boundary_study
     from dem.plots.boundary_study import SETTING_ORDER
-    assert boundary_study.main(['--quick', '--out', str(tmp_path)]) == 0
+    assert boundary_study.run(str(tmp_path), quick=True) == 0
     summary = pd.read_csv(os.path.join(str(tmp_path), 'boundary-summary.csv'))
     assert {'setting', 'tolInRadii', 'failureRate', 'exactRate', 'missedPerRun', 'wrongPerRun', 'order'} <= set(summary)
     rate = summary.groupby('setting').failureRate.mean()
@@ -263,8 +263,8 @@ def test_stability_study_quick(stability_quick, drawn):
 
 
 def test_speed_accuracy_quick(tmp_path, drawn):
-    import speed_accuracy
-    assert speed_accuracy.main(['--quick', '--out', str(tmp_path)]) == 0
+    from dem import speed_accuracy
+    assert speed_accuracy.run(str(tmp_path), quick=True) == 0
     t = pd.read_csv(os.path.join(str(tmp_path), 'speed-accuracy.csv'))
     done = t[t.outcome == 'completed']
     ref = done[done.setting == done.reference.iloc[0]].iloc[0]
@@ -299,8 +299,8 @@ def test_speed_accuracy_quick(tmp_path, drawn):
 
 
 def test_shear_comparison_quick(tmp_path, drawn):
-    import shear_comparison
-    assert shear_comparison.main(['--quick', '--out', str(tmp_path)]) == 0
+    from dem import shear_comparison
+    assert shear_comparison.run(str(tmp_path), quick=True) == 0
     folder = os.path.join(str(tmp_path), 'N200-I0.01')
     runs = [name for name, _ in sweep.read_table(os.path.join(folder, 'runs.table'))]
     assert len(runs) >= 8 and all(os.path.exists(os.path.join(folder, r, 'series.csv')) for r in runs)
@@ -354,7 +354,7 @@ def _block(path, marker):
 def test_the_stability_table_counts_a_recut_apart_from_the_failures(tmp_path):
     import json
     import shutil
-    import boundary_stability
+    from dem import boundary_stability
     res = os.path.join(ROOT, 'studies', 'results', 'boundary-stability')
     rows = dict(sweep.read_table(os.path.join(res, 'runs.table')))
     name = 'mostRight-t0.3'
@@ -371,15 +371,16 @@ def test_the_stability_table_counts_a_recut_apart_from_the_failures(tmp_path):
 
 
 def test_the_comparison_tables_are_generated_from_the_committed_results():
-    import comparison_table
+    from dem import tables
+    summary = tables.COMPARISON_SUMMARY
     block = _block(os.path.join('docs', 'shear-box.md'), 'comparison-table')
-    assert block == comparison_table.main([]), 'regenerate with: python3.11 studies/comparison_table.py'
+    assert block == tables.comparison_table(summary), 'regenerate with: python3.11 studies/comparison_table.py'
     assert block.count('\n') >= 6  # header, separator and at least two folders of two windows
     brief = _block('README.md', 'brief-comparison')
-    assert brief == comparison_table.main(['--brief']), 'regenerate with: python3.11 studies/comparison_table.py --brief'
+    assert brief == tables.brief_comparison(summary), 'regenerate with: python3.11 studies/comparison_table.py --brief'
     assert brief.count('\n') >= 4
     own = _block(os.path.join('docs', 'shear-box.md'), 'packing-table')
-    assert own == comparison_table.main(['--packings']), 'regenerate with: python3.11 studies/comparison_table.py --packings'
+    assert own == tables.packing_table(summary), 'regenerate with: python3.11 studies/comparison_table.py --packings'
     assert own.count('\n') >= 4  # header, separator, two packings in the steady window
 
 
@@ -394,7 +395,7 @@ def test_the_main_job_measurement_was_taken_as_the_readme_says():
 
 
 def test_the_docs_speed_accuracy_table_is_generated_from_the_committed_results():
-    import speed_accuracy
+    from dem import speed_accuracy
     block = _block(os.path.join('docs', 'studies.md'), 'speed-accuracy-table')
     csv = os.path.join(ROOT, 'studies', 'results', 'speed-accuracy', 'speed-accuracy.csv')
     assert block == speed_accuracy.markdown(csv)

@@ -221,10 +221,10 @@ def test_noise_alone_has_no_marked_anticorrelation():
 
 
 def test_vortex_study_quick(tmp_path, drawn):
-    import vortex_study
+    from dem import vortex_study
     out = str(tmp_path)
-    assert vortex_study.main(['--quick', '--out', out]) == 0
-    assert vortex_study.main(['--quick', '--out', out]) == 0  # every run done: analysed again, none rerun
+    assert vortex_study.run(out, quick=True) == 0
+    assert vortex_study.run(out, quick=True) == 0  # every run done: analysed again, none rerun
     assert_header_counts_every_run(os.path.join(out, 'summary.csv'), out)
     s = pd.read_csv(os.path.join(out, 'summary.csv'), comment='#')
     assert set(s.setup) == {'weakContact', 'periodicCell'} and set(s.inertial) == {1e-2, 3e-3}
@@ -257,7 +257,7 @@ def test_vortex_study_quick(tmp_path, drawn):
 
 
 def test_the_docs_vortex_table_is_generated_from_the_committed_results():
-    import vortex_study
+    from dem import vortex_study
     doc = open(os.path.join(ROOT, 'docs', 'vortices.md')).read()
     block = doc.split('<!-- vortex-table -->\n')[1].split('<!-- /vortex-table -->')[0]
     summary = os.path.join(ROOT, 'studies', 'results', 'vortex-study', 'summary.csv')
@@ -280,12 +280,12 @@ def test_the_docs_scan_table_is_generated_from_the_committed_scan():
 def test_vortex_scan_quick(tmp_path, drawn):
     """The size scan's pipeline on its quick plan: per-run sizes, their spread over seeds, the figure drawn from
     scan.csv, Fig. 6b of the largest weak box, and a --no-run analysis of the same runs giving the same tables."""
-    import vortex_scan
+    from dem import vortex_scan
     out = str(tmp_path)
     with pytest.raises(SystemExit, match='unknown part'):
-        vortex_scan.main(['--quick', '--out', out, '--parts', 'colour'])
-    assert vortex_scan.main(['--quick', '--out', out, '--jobs', '1']) == 0
-    assert vortex_scan.main(['--quick', '--out', out, '--jobs', '1']) == 0  # every run done: analysed again, none rerun
+        vortex_scan.run(out, quick=True, parts=['colour'])
+    assert vortex_scan.run(out, quick=True, jobs=1) == 0
+    assert vortex_scan.run(out, quick=True, jobs=1) == 0  # every run done: analysed again, none rerun
     assert_header_counts_every_run(os.path.join(out, 'scan.csv'), out)
     runs = pd.read_csv(os.path.join(out, 'scan-runs.csv'))
     assert sorted(zip(runs.setup, runs.nParticles, runs.seed)) == [
@@ -317,14 +317,14 @@ def test_vortex_scan_quick(tmp_path, drawn):
     assert len(drawn['fig6b-vortices.png'].axes[0].patches) == len(v)
     assert len(pd.read_csv(os.path.join(out, 'fig6b-field.csv'))) > 200  # the 400-disk box's free disks, not the 200's
     before = open(os.path.join(out, 'scan-runs.csv')).read()
-    assert vortex_scan.main(['--quick', '--out', out, '--no-run']) == 0
+    assert vortex_scan.run(out, quick=True, no_run=True) == 0
     assert open(os.path.join(out, 'scan-runs.csv')).read() == before
     # a scan committed without its large fields (only the runs' kept analysis) is analysed to the same files
     kept = {f: open(os.path.join(out, f)).read() for f in ('scan-runs.csv', 'fig6b-field.csv', 'fig6b-vortices.csv')}
     for f in glob.glob(os.path.join(out, '*', 'fields.csv')) + glob.glob(os.path.join(out, '*', 'profile.csv')):
         os.remove(f)
-    assert vortex_scan.main(['--quick', '--out', out, '--no-run']) == 0
+    assert vortex_scan.run(out, quick=True, no_run=True) == 0
     assert {f: open(os.path.join(out, f)).read() for f in kept} == kept
     os.remove(os.path.join(out, 'weakContact-N200-I0.01-s1', 'scan-census.csv'))
     with pytest.raises(SystemExit, match='weakContact-N200-I0.01-s1 has neither fields.csv'):
-        vortex_scan.main(['--quick', '--out', out, '--no-run'])
+        vortex_scan.run(out, quick=True, no_run=True)
