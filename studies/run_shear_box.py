@@ -46,18 +46,19 @@ from there. Resuming: a run saves a checkpoint into OUT_DIR (checkpoint-ITER.yad
 checkpoint-ITER.pickle, the driver's state; dem.checkpoint) once its compaction is done, when its shear starts
 (right after the consolidation) and every CHECKPOINT_SECONDS (30 min; the environment variable
 SHEAR_BOX_CHECKPOINT_SECONDS sets another) of wall time after; started again into the same OUT_DIR with the same
-parameters, it resumes from the latest one: it never compacts again, and from a checkpoint of the shear it never
-consolidates again either (params.json's resumedAt lists the iterations it resumed at, and its times add up the
-work kept). A resumed run is a continuation of the same experiment but not bit for bit the uninterrupted one: YADE
-rebuilds its collider and interaction order on loading, and the round-off that changes grows in a dense packing
-(studies/benchmarks/resume-divergence-2026-12-15.txt). The checkpoints are removed once the run ends.
-The stages are dem.shear_run's (prepare or resume, shear, write), the frames dem.recorder's.
+parameters, it resumes from the latest one: once compacted it never compacts again, and from a checkpoint of the
+shear it never consolidates again either (params.json's resumedAt lists the iterations it resumed at, and its
+times add up the work kept). A resumed run is a continuation of the same experiment but not bit for bit the
+uninterrupted one: YADE rebuilds its collider and interaction order on loading, and the round-off that changes
+grows in a dense packing (studies/benchmarks/resume-divergence-2026-12-15.txt). The checkpoints are removed once
+the run ends. The stages are dem.shear_run's (prepare or resume, shear, write), the frames dem.recorder's.
 A mistake in the parameters or the packing, or a checkpoint that cannot be used (truncated or corrupt: the line
 names it; delete OUT_DIR/checkpoint-* to start over): one line on stderr, exit code 2. A run that stops (more
 than 1 % of its disks lost, dem.health) or breaks down: what was recorded is written, exit code 1. A run whose
-failure is its result, a shear stopped by its health check or whose scene blew up, or a consolidation that cannot
-settle (shear_box.NotSettled), also writes the marker STOPPED (dem.sweep.mark_stopped: its reason, one line), so
-that a sweep (studies/dem/sweep.py) keeps it as finished; any other failure (a crash, a bug) leaves none.
+failure is its result (a shear stopped by its health check or whose scene blew up; a consolidation that cannot
+settle, or a weak box whose coupling cannot start because its first identification failed: shear_box.NotSettled)
+also writes the marker STOPPED into OUT_DIR (dem.sweep.mark_stopped: its reason, one line), so that a sweep
+(studies/dem/sweep.py) keeps it as finished; any other failure (a crash, a bug) leaves none.
 
 Writes tidy CSV (pandas reads them; comment lines start with '#'):
   series.csv    one row per frame: strain, stresses [Pa] (thickness t = nominal mean diameter), stressRatio,

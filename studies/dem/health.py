@@ -12,7 +12,8 @@ Past `lost_limit` (a fraction of the disks) lost, check() raises RunStopped: the
 
 
 class RunStopped(RuntimeError):
-    """The run is no longer the experiment asked for (its message is one line)."""
+    """The run is no longer the experiment asked for (its message is one line). A failure that is the run's result:
+    studies/run_shear_box.py marks it so for a sweep (dem.sweep's STOPPED marker), which does not run it again."""
 
 
 class RunHealth:

@@ -52,8 +52,9 @@ TOP_MASK, BOTTOM_MASK = 1 | TOP_BIT, 1 | BOTTOM_BIT
 
 
 class NotSettled(RuntimeError):
-    """consolidate() could not bring the set-up to rest at its normal stress (it blew up, or did not settle in its
-    steps): a result of the set-up's parameters, not an accident (its message is one line)."""
+    """consolidate() could not bring the set-up to rest at its normal stress: it blew up, did not settle in its
+    steps, or its weak-periodic coupling could not start (the first boundary identification failed, leaving no
+    sides: WeakPeriodicEngine's refusal). A result of the set-up's parameters, not an accident (one-line message)."""
 
 
 def cut_layers(ids, depth):
@@ -431,7 +432,8 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
     Then the shear starts from here: Drive.time0, iter0 and height0 are reset. NotSettled (a RuntimeError), saying so, if the
     kinetic energy stays above pressure * area * thickness for `checks` checks in a row (the set-up is blowing
     up), or if settling is not reached within max_strain / (r * dt) steps, r the smaller of `rate` and the servo's rate constant
-    (the servo could change the height by about max_strain / 2).
+    (the servo could change the height by about max_strain / 2); NotSettled too when the weak box's first
+    identification fails and leaves no sides, so that WeakPeriodicEngine refuses to start (its message).
     Returns dict(steps, normalStress, kineticEnergyRatio, solidFraction, height)."""
     if not (pressure > 0 and rate > 0 and 0 < tolerance < 1 and energy_ratio > 0):
         raise ValueError('consolidate: pressure, rate, energy_ratio > 0 and 0 < tolerance < 1 needed')
@@ -478,7 +480,13 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
                 wp.rightIds = [i for i, xi in zip(d.free, x) if xi > x.max() - 2 * dmax]
         chunks, hot = 0, 0
         while O.iter - start < max_steps:
-            run_to_stop(chunk)
+            try:
+                run_to_stop(chunk)
+            except RuntimeError as e:
+                if wp is not None and not placeholder and chunks == 0 and engine('boundary').status != 'ok':
+                    # the coupling refused to start: the first identification failed and left no sides (its message)
+                    raise NotSettled(str(e).strip().splitlines()[-1]) from None
+                raise
             chunks += 1
             if placeholder and sides_found():
                 wp.identifier, wp.layerMask, placeholder = engine('boundary'), 0, False

@@ -14,7 +14,8 @@ the latest one: from a 'shear' checkpoint it shears on; from a 'compacted' one i
 compacting again. Each state records the parameters as read (simple_params, before the preparation sets any), which
 a resume compares; params.json's resumedAt lists the steps it resumed at.
 
-Failures that are the run's result: a consolidation that cannot settle (shear_box.NotSettled, raised by start),
+Failures that are the run's result: a consolidation that cannot settle, or whose weak-periodic coupling cannot
+start (shear_box.NotSettled, raised by start),
 and a shear stopped by its frames' checks (the health check's health.RunStopped, or the scene blown up: shear()'s
 `stopped`). The run script records them with dem.sweep's STOPPED marker, so that a sweep does not run them again.
 """

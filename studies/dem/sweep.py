@@ -24,7 +24,7 @@ doubled, whatever was killed. Ctrl-C stops the running YADE processes and starts
 
 Failures that are a run's result. A script whose run can end in a failure that is the outcome of its parameters
 (studies/run_shear_box.py: a shear stopped by its health check, dem.health.RunStopped, or whose scene blew up; a
-consolidation that cannot settle, dem.shear_box.NotSettled) says so by writing the marker file STOPPED into its
+consolidation that cannot settle or whose coupling cannot start, dem.shear_box.NotSettled) says so by writing the marker file STOPPED into its
 output folder before it exits with a non-zero code: JSON {"reason": "<one line>"}, through mark_stopped(folder,
 reason). Such a run is finished, as a done one is: its FAILED marker keeps the reason, runs.csv lists it with
 status `failed` and the reason, and a resumed sweep does not run it again (its return code and seconds are returned

@@ -16,23 +16,26 @@ def _checkpoints(folder):
 
 
 def test_a_failure_that_is_the_result_leaves_the_stopped_marker_and_others_none(tmp_path):
-    """A shear stopped by the health check (a side kicked out of a 100-disk box, disks lost at strain 0.06) and a
-    consolidation that cannot settle in its steps end with exit code 1 and the marker; a mistake in the parameters
-    (exit code 2) and a run that completes leave none."""
+    """A shear stopped by the health check (a side kicked out of a 100-disk box, disks lost at strain 0.06), a
+    consolidation that cannot settle in its steps, and a weak box whose first identification fails with no fallback
+    (the coupling refuses to start: 200 disks, mostRight at 1.5 radii, as in the boundary-stability study) end with
+    exit code 1 and the marker; a mistake in the parameters (exit code 2) and a run that completes leave none."""
     cases = {'lost': ["coupling='velocity'", 'sideKick=200', 'strain=0.3', 'inertial=0.1'],
              'unsettled': ['consolidationStrain=0.001'],
+             'refused': ['nParticles=200', "method='mostRight'", "fallback='none'", 'toleranceInRadii=1.5'],
              'mistake': ['setup=nope'],
              'completed': ['strain=0.02']}
     runs = run_shear_box_scripts([[tmp_path / name, 'nParticles=100', 'records=10'] + args for name, args in cases.items()])
     rc = {name: r.returncode for name, r in zip(cases, runs)}
-    assert rc == {'lost': 1, 'unsettled': 1, 'mistake': 2, 'completed': 0}, [r.stderr[-1500:] for r in runs]
-    for name in ('lost', 'unsettled'):
+    assert rc == {'lost': 1, 'unsettled': 1, 'refused': 1, 'mistake': 2, 'completed': 0}, [r.stderr[-1500:] for r in runs]
+    for name in ('lost', 'unsettled', 'refused'):
         assert sweep.stop_reason(str(tmp_path / name)), name
         assert not _checkpoints(str(tmp_path / name)), name
     params = json.load(open(str(tmp_path / 'lost' / 'params.json')))
     assert params['status'] == 'failed' and params['failure'] and params['strainReached'] < 0.3
     assert os.path.exists(str(tmp_path / 'lost' / 'series.csv'))  # what was recorded is written
     assert not os.path.exists(str(tmp_path / 'unsettled' / 'params.json'))
+    assert not os.path.exists(str(tmp_path / 'refused' / 'params.json'))
     assert sweep.stop_reason(str(tmp_path / 'mistake')) is None and sweep.stop_reason(str(tmp_path / 'completed')) is None
     for name, r in zip(cases, runs):  # (the stopped shear's PyRunner error is YADE's own print)
         assert name == 'lost' or 'Traceback' not in r.stdout + r.stderr, (name, r.stderr[-1500:])
