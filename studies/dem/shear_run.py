@@ -15,9 +15,9 @@ compacting again. Each state records the parameters as read (simple_params, befo
 a resume compares; params.json's resumedAt lists the steps it resumed at.
 
 Failures that are the run's result: a consolidation that cannot settle, or whose weak-periodic coupling cannot
-start (shear_box.NotSettled, raised by start),
-and a shear stopped by its frames' checks (the health check's health.RunStopped, or the scene blown up: shear()'s
-`stopped`). The run script records them with dem.sweep's STOPPED marker, so that a sweep does not run them again.
+start (shear_box.NotSettled, raised by start), and a shear stopped by its frames' checks (the health check's
+health.RunStopped, or the scene blown up: shear()'s `stopped`). The run script records them with dem.sweep's
+STOPPED marker, so that a sweep does not run them again.
 """
 import json
 import math
