@@ -7,7 +7,6 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from dem.reproduction import *  # noqa: E402,F401,F403  (tests/yade/test_studies.py still imports it as a module)
 from dem.reproduction import main  # noqa: E402
 
 if __name__ == '__main__':

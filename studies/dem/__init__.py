@@ -15,7 +15,10 @@ By concern:
   tables                    the docs' generated Markdown tables, each from a study's CSV file
   docnumbers                every number the docs quote, as marked spans filled from the result files (one module
                             per page)
-  catalogue, fingerprint    the studies scripts/reproduce rebuilds; the behavioural fingerprints of their quick runs
+  catalogue, fingerprint,   the studies scripts/reproduce rebuilds; the behavioural fingerprints of their quick runs;
+  reproduction              scripts/reproduce's rebuild, --verify and --status (studies/reproduce.py is its command line)
+  recorder, checkpoint,     a shear run's frames, its checkpoint files, and its control (prepare or resume, shear,
+  shear_run                 write), which studies/run_shear_box.py composes
   plots                     the figures, from CSV files only: one module per figure script (plots.<name> behind
                             studies/fig_<name>.py): biaxial, boundary, boundary_study, compare_shear, shear_box,
                             speed_accuracy, stability, vortices

@@ -19,7 +19,7 @@ import sys
 import time
 
 from .catalogue import COMMON, DEPENDS, FIGURES, NEEDS, PY, RESULTS, ROOT, STUDIES, TAKES_JOBS, YADE  # noqa: F401
-from . import fingerprint
+from . import fingerprint, gitinfo
 
 VERIFY_ROOT = os.path.join(ROOT, 'out', 'verify')
 PLUGIN = os.path.join(os.environ.get('YADE_EXT_BUILD') or os.path.join(ROOT, 'build'), 'prefix', 'lib', 'x86_64-linux-gnu',
@@ -132,10 +132,8 @@ def machine():
 
 
 def git(*args):
-    try:
-        return subprocess.run(['git'] + list(args), capture_output=True, text=True, cwd=ROOT).stdout.strip()
-    except OSError:
-        return ''
+    """`git ARGS` in ROOT (dem.gitinfo.run): its stripped output, '' when git fails."""
+    return gitinfo.run(*args, cwd=ROOT)
 
 
 def command(name, out, quick, jobs=2):
@@ -155,7 +153,7 @@ def run_study(name, out, quick, jobs=2, invocation=''):
     cmd = command(name, out, quick, jobs)
     commands = [cmd] + ([[c.replace('OUT', out) for c in FIGURES[name]]] if name in FIGURES else [])
     # the tree before the study runs (a rebuild in place rewrites committed files); the commit likewise
-    commit, dirty = git('rev-parse', 'HEAD'), bool(git('status', '--porcelain', '--untracked-files=no'))
+    commit, dirty = gitinfo.head(cwd=ROOT), gitinfo.dirty(cwd=ROOT)
     t0 = time.time()
     print('reproduce: %s: %s' % (name, ' '.join(cmd)), flush=True)
     rc = subprocess.run(cmd, cwd=ROOT, stdin=subprocess.DEVNULL).returncode
@@ -192,21 +190,15 @@ def changed_code(commit, paths):
     """The files under `paths` whose code differs between `commit` and HEAD. A Python file that differs in its
     docstrings and comments only (code_of equal) is not a change: what a study computes cannot depend on them."""
     out = []
-    for f in git('diff', '--name-only', commit, 'HEAD', '--', *paths).splitlines():
-        before = git_show('%s:%s' % (commit, f)) if f.endswith('.py') else None
-        after = git_show('HEAD:%s' % f) if before is not None else None
+    for f in gitinfo.changed(commit, 'HEAD', paths, cwd=ROOT):
+        before = gitinfo.show(commit, f, cwd=ROOT) if f.endswith('.py') else None
+        after = gitinfo.show('HEAD', f, cwd=ROOT) if before is not None else None
         if after is not None:
             old = code_of(before)
             if old is not None and old == code_of(after):
                 continue
         out.append(f)
     return out
-
-
-def git_show(spec):
-    """The content of `spec` (commit:path) as git stores it, unstripped; None if git has no such file."""
-    r = subprocess.run(['git', 'show', spec], capture_output=True, text=True, cwd=ROOT)
-    return r.stdout if r.returncode == 0 else None
 
 
 def status_rows(results=RESULTS, verified=None):
@@ -301,7 +293,7 @@ def quick_print(name, root, jobs=2, cid=None):
     fp = None
     if rc == 0:
         fp = fingerprint.study_print(folder, STUDIES[name][3])
-        fingerprint.save(os.path.join(folder, fingerprint.FILE), fp, study=name, commit=git('rev-parse', 'HEAD'),
+        fingerprint.save(os.path.join(folder, fingerprint.FILE), fp, study=name, commit=gitinfo.head(cwd=ROOT),
                          machine=machine(), command=_rel(command(name, folder, True, jobs)))
     with open(stamp, 'w') as f:
         json.dump(dict(code=cid, returncode=rc), f)

@@ -432,7 +432,7 @@ OTHER_BLOCKS = {'example*': 'code that tests run as printed'}
 
 
 def test_reproduce_list_names_a_rule_for_every_committed_result_and_each_rules_outputs_are_committed():
-    import reproduce
+    from dem import reproduction as reproduce
     r = subprocess.run([REPRODUCE, '--list'], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     lines = {l.split()[0]: l for l in r.stdout.splitlines() if l.strip()}
@@ -483,7 +483,7 @@ def test_reproduce_quick_rebuilds_a_study_from_an_empty_folder(stability_quick):
 
 
 def test_reproduce_rewrites_only_the_marked_block(tmp_path):
-    import reproduce
+    from dem import reproduction as reproduce
     p = tmp_path / 'doc.md'
     p.write_text('before\n<!-- t -->\nold\n<!-- /t -->\nafter\n')
     reproduce.rewrite_block(str(p), 't', 'new\nlines\n')
