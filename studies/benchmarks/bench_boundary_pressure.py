@@ -8,7 +8,6 @@ plain step at ITER_PERIOD 50, N = 3000. Prints a table, asserts nothing.
 """
 import math
 import random
-import subprocess
 import sys
 import time
 
@@ -46,7 +45,8 @@ def main(n, period):
     O.timingEnabled = False
     total = sum(e.execTime for e in O.engines)
     plain = sum(e.execTime for e in O.engines if e not in (bi, bp))
-    commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip()
+    from dem import gitinfo  # studies/ is on the path under scripts/yade-ext
+    commit = gitinfo.head(short=True)
     cpu = [l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name')]
     print('# commit %s; machine: %d cores, %s' % (commit, len(cpu), cpu[0] if cpu else '?'))
     print('# engine share of a 2D DEM step with a pressure on the contour; %s; YADE %s; N = %d disks, %d steps, one thread'

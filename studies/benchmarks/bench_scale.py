@@ -15,7 +15,6 @@ Prints a table, asserts nothing.
 """
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -89,8 +88,8 @@ def main(ks):
     BASE_COMP = packing.compact_periodic(BASE, seed=1, verbose=False)
     O.saveTmp('base')
     threads = O.numThreads
-    commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True,
-                            cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
+    from dem import gitinfo  # studies/ is on the path under scripts/yade-ext
+    commit = gitinfo.head(short=True)
     cpu = [l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name')]
     print('# shear box at scale: engine shares of the step and the weak box against the periodic cell; commit %s; %s; '
           'YADE %s; %d thread(s) (YADE -j); machine %d cores, %s%s'

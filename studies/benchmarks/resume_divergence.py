@@ -11,7 +11,6 @@ and a granular packing amplifies that round-off exponentially. Prints a table, a
 import math
 import os
 import random
-import subprocess
 import tempfile
 import time
 
@@ -76,7 +75,8 @@ def resumed(path):
 
 
 def main():
-    commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip()
+    from dem import gitinfo  # studies/ is on the path under scripts/yade-ext
+    commit = gitinfo.head(short=True)
     print('# resumed against uninterrupted run: largest position difference [m]; commit %s; %s; YADE %s; one thread'
           % (commit, time.strftime('%Y-%m-%d %H:%M'), yade.config.version))
     print('# 900 disks of 0.8-1 mm radius, saved at step 2000; mean radius 9e-4 m')
