@@ -70,3 +70,22 @@ def test_the_library_imports_no_script():
     assert os.path.join(LIBRARY, '__init__.py') in files and len(files) > 10
     bad = [hit for path in files for hit in script_imports(path, names)]
     assert not bad, 'the library importing scripts:\n' + '\n'.join(bad)
+
+
+def test_only_dem_gitinfo_runs_git():
+    """One git helper: no other Python file of studies/ or scripts/ starts git itself (a subprocess call whose
+    command list begins with 'git')."""
+    callers = []
+    for d in (STUDIES, os.path.join(ROOT, 'scripts')):
+        for top, _, files in os.walk(d):
+            if os.sep + 'results' in top:
+                continue
+            for f in files:
+                path = os.path.join(top, f)
+                if not f.endswith('.py') or path == os.path.join(LIBRARY, 'gitinfo.py'):
+                    continue
+                for node in ast.walk(ast.parse(open(path).read())):
+                    if isinstance(node, ast.List) and node.elts and isinstance(node.elts[0], ast.Constant) \
+                            and node.elts[0].value == 'git':
+                        callers.append('%s:%d' % (os.path.relpath(path, ROOT), node.lineno))
+    assert callers == []
