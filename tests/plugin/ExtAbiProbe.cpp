@@ -1,7 +1,9 @@
 // Test-only YADE plugin (libyade_ext_probe.so, loaded by the test prefix only, never by scripts/yade-ext):
 // an engine that reads one body's state as a plugin compiled against the fetched headers sees it, and adds a
-// known force. A wrong compile define shifts members, and the YADE tests see it as a value that differs
-// from what Python set (tests/yade/test_boundary_engine.py, test_reliability.py).
+// known force, inside a running simulation. It complements the layout probe of the product plugin
+// (yade_ext/engines/AbiCheck.cpp, over the members of AbiMembers.hpp) with an end-to-end run: a wrong compile
+// define shifts members, and the YADE tests see it as a value that differs from what Python set
+// (tests/yade/test_abi.py; test_reliability.py gives it a body that does not exist).
 #include <core/GlobalEngine.hpp>
 #include <core/Scene.hpp>
 #include <pkg/common/Sphere.hpp>

@@ -5,46 +5,11 @@ import tempfile
 
 import pytest
 from yade import O, utils
-from yade.wrapper import BoundaryIdentifier, ExtAbiProbe, ForceResetter, NewtonIntegrator, PyRunner
+from yade.wrapper import BoundaryIdentifier, ForceResetter, NewtonIntegrator, PyRunner
 
 from conftest import ROOT
 from helpers import lattice, overlapping_pairs
 from dem import scenes
-
-
-# ---------------------------------------------------------------- ABI check of the build
-def test_abi_engine_reads_what_python_set_and_its_force_is_seen():
-    """Fails loudly if the plugin's compiled class layout differs from the running YADE."""
-    b = utils.sphere((0.125, -0.25, 0.0), 0.375)
-    i = O.bodies.append(b)
-    b.state.vel = (1.5, -2.5, 0.0)
-    b.state.mass = 7.25
-    O.dt = 1e-3
-    probe = ExtAbiProbe(id=i, force=(3.0, -4.0, 0.0))
-    O.engines = [ForceResetter(), probe, NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
-    O.step()
-    assert tuple(probe.readPos) == (0.125, -0.25, 0.0)
-    assert tuple(probe.readVel) == (1.5, -2.5, 0.0)
-    assert probe.readMass == 7.25
-    assert probe.readRadius == 0.375
-    assert probe.readIter == 0 and probe.readDt == 1e-3
-    assert tuple(O.forces.f(i)) == (3.0, -4.0, 0.0)
-    # the added force acted in the integrator: v1 = v0 + F/m dt
-    assert O.bodies[i].state.vel[0] == pytest.approx(1.5 + 3.0 / 7.25 * 1e-3, rel=1e-14)
-    assert O.bodies[i].state.vel[1] == pytest.approx(-2.5 - 4.0 / 7.25 * 1e-3, rel=1e-14)
-
-
-def test_abi_identifier_reads_positions_and_radii():
-    # centres 2.5 m apart, radii 1 m: gap 0.5 m. Neighbours only when the tolerance exceeds the gap,
-    # which needs the radii read correctly.
-    a = O.bodies.append(utils.sphere((0, 0, 0), 1.0))
-    b = O.bodies.append(utils.sphere((2.5, 0, 0), 1.0))
-    bi = BoundaryIdentifier(neighbourTolerance=0.6)
-    bi.identify()
-    assert bi.status == 'ok' and sorted(bi.boundary) == [a, b]
-    bi.neighbourTolerance = 0.4
-    bi.identify()
-    assert bi.status == 'deadEnd'
 
 
 # ---------------------------------------------------------------- results on known scenes
@@ -266,16 +231,6 @@ def test_a_negative_radius_is_named_as_such():
         bi.identify()
 
 
-def test_the_layout_check_covers_every_member_the_engines_use():
-    """At the first step of any engine the plugin writes each member it uses through YADE's own accessors
-    and reads it back through its compiled layout; this build matches the runtime, so it passes."""
-    members = BoundaryIdentifier.abiMembers().split(', ')
-    for m in ('State.pos', 'State.vel', 'State.angVel', 'State.mass', 'Sphere.radius', 'ElastMat.young', 'ElastMat.poisson',
-              'FrictMat.frictionAngle', 'Body.state', 'Body.shape', 'Body.material', 'Body.groupMask', 'Interaction.geom',
-              'Interaction.phys', 'Scene.dt', 'Scene.iter', 'Scene.trackEnergy', 'Cell.hSize', 'EnergyTracker.add'):
-        assert m in members
-
-
 def test_the_move_trigger_identifies_when_the_boundary_has_moved_and_only_then():
     ids = lattice(5, 5)
     bi = BoundaryIdentifier(neighbourTolerance=1.2, iterPeriod=10000, initRun=True, moveTrigger=0.1)
@@ -355,12 +310,3 @@ def test_the_move_trigger_resumes_from_a_saved_scene():
     bi = O.engines[1]
     O.run(200, True)
     assert bi.nIdentify == 1 and bi.nMoveTriggered == 0
-
-
-def test_the_abi_probe_is_not_in_the_product_plugin(tmp_path):
-    """ExtAbiProbe is a test-only plugin: scripts/yade-ext (the product prefix) does not load it."""
-    script = tmp_path / 'probe.py'
-    script.write_text("from yade import wrapper\nprint('classes:', hasattr(wrapper, 'BoundaryIdentifier'), hasattr(wrapper, 'ExtAbiProbe'))\n")
-    r = subprocess.run([os.path.join(ROOT, 'scripts', 'yade-ext'), '-n', '-x', str(script)], capture_output=True, text=True,
-                       timeout=300, stdin=subprocess.DEVNULL)
-    assert 'classes: True False' in r.stdout, r.stdout[-2000:] + r.stderr[-2000:]

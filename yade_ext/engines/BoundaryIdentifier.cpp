@@ -64,6 +64,8 @@ void BoundaryIdentifier::restore(const Settings& s)
 
 std::string BoundaryIdentifier::abiMembersPy() { return ext::abiCheckedMembers(); }
 
+std::string BoundaryIdentifier::abiProbePy() { return ext::abiProbe(); }
+
 void BoundaryIdentifier::postLoad(BoundaryIdentifier&)
 {
 	try {

@@ -31,6 +31,7 @@ public:
 	static std::vector<std::string> failureKindsPy() { return bnd::failureNames(); }
 	void                checkSettings() const; // throws std::invalid_argument naming the attribute
 	static std::string  abiMembersPy();
+	static std::string  abiProbePy();
 	void                postLoad(BoundaryIdentifier&); // checks the settings; a refused value is put back
 	struct Settings {
 		std::string method, fallback, segmentMode;
@@ -109,7 +110,8 @@ public:
 		, /*ctor*/ accepted = settings(); parseModes();
 		, /*py*/
 		.def("identify", &BoundaryIdentifier::identifyPy, "Identify the boundary now, whatever the period.")
-		.def("abiMembers", &abiMembersPy, "The members of YADE's classes whose layout the plugin checks against the running YADE at the first step of any of its engines, as one string 'Class.member, ...'; runs the check (RuntimeError naming the members that differ).").staticmethod("abiMembers")
+		.def("abiMembers", &abiMembersPy, "The members of YADE's classes whose layout the plugin checks against the running YADE the first time any of its engines acts (the members that need no scene), as one string 'Class.member, ...'; runs the check (RuntimeError naming the members that differ).").staticmethod("abiMembers")
+		.def("abiProbe", &abiProbePy, "The whole layout check that scripts/setup runs after the build, over every member of yade_ext/engines/AbiMembers.hpp, as one string 'Class.member, ...' (RuntimeError naming the members that differ); it adds two bodies to the current scene and removes them, so it needs a scene without bodies (ValueError otherwise).").staticmethod("abiProbe")
 		.add_property("failureLog", &BoundaryIdentifier::failureLogPy, "Every identification whose primary method failed, as a list of dicts {iter, primaryStatus, status, usedMethod, keptPrevious}: status 'ok' means the fallback took over; otherwise the previous boundary was kept (keptPrevious 1) or the segments were emptied.")
 		.add_property("failureCounts", &BoundaryIdentifier::failureCountsPy, "Cumulative outcomes of the primary method per kind, as a dict {kind: count} [-].")
 		.add_static_property("failureKinds", &BoundaryIdentifier::failureKindsPy)

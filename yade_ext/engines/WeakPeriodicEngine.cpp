@@ -132,21 +132,21 @@ void WeakPeriodicEngine::postLoad(WeakPeriodicEngine&)
 	if (seamHistory.size() % 10 != 0)
 		throw std::invalid_argument("WeakPeriodicEngine.seamHistory: " + std::to_string(seamHistory.size()) + " numbers, not a multiple of 10 (a damaged saved scene?)");
 	if (!seamHistory.empty()) {
-		std::vector<wpbc::SeamPairState> st(seamHistory.size() / 10);
-		for (size_t k = 0; k < st.size(); ++k) {
+		std::vector<wpbc::SeamPairState> saved(seamHistory.size() / 10);
+		for (size_t k = 0; k < saved.size(); ++k) {
 			const Real* h = &seamHistory[10 * k];
-			st[k].left    = std::int64_t(h[0]);
-			st[k].right   = std::int64_t(h[1]);
-			st[k].nx      = double(h[2]);
-			st[k].ny      = double(h[3]);
-			st[k].fsx     = double(h[4]);
-			st[k].fsy     = double(h[5]);
-			st[k].kn      = double(h[6]);
-			st[k].ks      = double(h[7]);
-			st[k].tanPhi  = double(h[8]);
-			st[k].un      = double(h[9]);
+			saved[k].left    = std::int64_t(h[0]);
+			saved[k].right   = std::int64_t(h[1]);
+			saved[k].nx      = double(h[2]);
+			saved[k].ny      = double(h[3]);
+			saved[k].fsx     = double(h[4]);
+			saved[k].fsy     = double(h[5]);
+			saved[k].kn      = double(h[6]);
+			saved[k].ks      = double(h[7]);
+			saved[k].tanPhi  = double(h[8]);
+			saved[k].un      = double(h[9]);
 		}
-		seam.restore(st);
+		seam.restore(saved);
 		seamHistory.clear();
 		seamL.clear(); // rebuilt from leftLayer/rightLayer at the next step
 	}
@@ -179,7 +179,7 @@ boost::python::list WeakPeriodicEngine::seamStatePy() const
 void WeakPeriodicEngine::setSeamStatePy(const boost::python::list& pairs)
 {
 	namespace py = boost::python;
-	std::vector<wpbc::SeamPairState> st;
+	std::vector<wpbc::SeamPairState> pairsRead;
 	const long                       n = py::len(pairs);
 	for (long k = 0; k < n; ++k) {
 		const py::object t = pairs[k];
@@ -200,9 +200,9 @@ void WeakPeriodicEngine::setSeamStatePy(const boost::python::list& pairs)
 		if (p.left == p.right) throw std::invalid_argument("WeakPeriodicEngine.setSeamState: pair " + std::to_string(k) + " joins body " + std::to_string(p.left) + " with itself");
 		if (!(v[4] > 0 && v[5] > 0)) throw std::invalid_argument("WeakPeriodicEngine.setSeamState: pair " + std::to_string(k) + ": kn and ks must be > 0");
 		p.nx = v[0], p.ny = v[1], p.fsx = v[2], p.fsy = v[3], p.kn = v[4], p.ks = v[5], p.tanPhi = v[6], p.un = v[7];
-		st.push_back(p);
+		pairsRead.push_back(p);
 	}
-	seam.restore(st);
+	seam.restore(pairsRead);
 	layersIdentify = -2; // the layers are rebuilt at the next step, around the new pairs' disks
 }
 
