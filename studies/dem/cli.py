@@ -62,10 +62,14 @@ def study_parser(doc, default_out, no_run=None, table=None):
 
 def apply_overrides(table, args):
     """Set table.KEY from each 'KEY=VALUE' in args. VALUE is a Python literal ('walls' or walls for a
-    string parameter); the type of the default is kept. Unknown keys and bad values raise ValueError."""
+    string parameter); the type of the default is kept. Unknown keys and bad values raise ValueError; a known key
+    with no value ('KEY', or 'KEY=' for a parameter that is not a string: an empty string is a string's value) says
+    that it needs one."""
     known = sorted(k for k in vars(table) if not k.startswith('_'))
     for arg in args:
         key, sep, text = arg.partition('=')
+        if key in known and (not sep or not text.strip() and not isinstance(getattr(table, key), str)):
+            raise ValueError('%s needs a value: %s=VALUE' % (key, key))
         if not sep or key not in known:
             raise ValueError('unknown parameter %r (known: %s)' % (arg if not sep else key, ', '.join(known)))
         old = getattr(table, key)

@@ -2,7 +2,8 @@
 and stops the run when it no longer is. Pure Python (no YADE).
 
 Causes (each a warning line and status 'degraded' with the cause and the strain where it was first seen):
-  lost        a free disk outside the layer (series.csv's nLost > 0);
+  lost        a free disk outside the layer (series.csv's nLost > 0); the reason gives the largest count lost in any
+              frame so far (and the strain it was first reached at, once it is more than the first count);
   sides       the boundary's sides not found for `side_failures` identifications in a row;
   stress      the normal stress, averaged over the last `stress_window` of strain, more than `stress_band`
               off the target (only with a servo).
@@ -30,8 +31,10 @@ class RunHealth:
         self._window = []  # (strain, normal stress)
         self._failed_in_a_row = 0
         self._last_failed_iter = None
+        self._lost_most = 0  # the largest count of disks lost in a frame so far
 
     def _degrade(self, cause, strain, text):
+        """Records `cause` (first seen at `strain`, described by `text`) and warns, once per cause."""
         if cause in self._seen:
             return
         self._seen.add(cause)
@@ -57,6 +60,7 @@ class RunHealth:
         lost = int(row.get('nLost', 0))
         if lost > 0:
             self._degrade('lost', strain, '%d of %d disks lost (outside the layer)' % (lost, self.n_disks))
+            self._most_lost(lost, strain)
         if lost > self.lost_limit * self.n_disks:
             self.status = 'failed'
             raise RunStopped('%d of %d disks lost by strain %.4g (more than %g %%): the box no longer holds its material'
@@ -73,6 +77,18 @@ class RunHealth:
                     self._degrade('stress', strain, 'normal stress %.4g Pa over the last %g of strain, more than %g %% off the target %.4g Pa'
                                   % (mean, self.stress_window, 100 * self.stress_band, self.pressure))
 
+    def _most_lost(self, lost, strain):
+        """Keeps the 'lost' reason's text at the largest count of disks lost in a frame so far (`lost` at `strain`)."""
+        if lost <= getattr(self, '_lost_most', 0):  # (absent in a RunHealth pickled by older code)
+            return
+        self._lost_most = lost
+        k = next(k for k, r in enumerate(self.reasons) if r[0] == 'lost')
+        cause, first, _ = self.reasons[k]
+        text = '%d of %d disks lost (outside the layer)' % (lost, self.n_disks)
+        self.reasons[k] = (cause, first, text if strain == first else '%s by strain %.4g' % (text, strain))
+
     def summary(self):
-        """status ('ok', 'degraded' or 'failed'), and the causes as one line ('cause at strain X: text; ...')."""
+        """status ('ok', 'degraded' or 'failed'), and the causes as one line ('cause at strain X: text; ...', X where the
+        cause was first seen; for 'lost' the text gives the largest count lost in a frame, e.g. 'lost at strain 1: 2 of
+        400 disks lost (outside the layer) by strain 1.1')."""
         return dict(status=self.status, statusReason='; '.join('%s at strain %.4g: %s' % r for r in self.reasons))

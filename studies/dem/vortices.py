@@ -85,7 +85,8 @@ def census(x, y, ux, uy, diameter=None, cell=None, threshold=1.5, remove_shear=T
     displacements over a short time give the same census.
     Returns (list of dicts, field dict with the grid: ux, uy, omega, swirl, x, y, labels, noise).
     Raises TooFewPoints (a ValueError) for fewer than MIN_POINTS points, and ValueError for arrays of different
-    lengths, non-finite values, threshold <= 0, or diameter or cell <= 0.
+    lengths, non-finite values, threshold <= 0, diameter or cell <= 0, or a cell so large that the grid has a single
+    node across the field in x or y (cell / 2 more than about twice the span).
     """
     from scipy import ndimage
     x, y, ux, uy = (np.asarray(a, float) for a in (x, y, ux, uy))
@@ -108,6 +109,10 @@ def census(x, y, ux, uy, diameter=None, cell=None, threshold=1.5, remove_shear=T
         uy = uy - uy.mean()
     h = 0.5 * cell
     gu, gv, gx, gy = smooth_field(x, y, ux, uy, h, h)
+    if min(len(gx), len(gy)) < 2:  # no gradient on a single node
+        raise ValueError('cell (%g m) too large for the field: its grid, spacing cell / 2, has %d x %d nodes over the '
+                         'field (%g m by %g m); cell must be below about 4 times the smaller span' % (cell, len(gx), len(gy),
+                                                                                             np.ptp(x), np.ptp(y)))
     omega, lam = swirling_strength(gu, gv, h, h)
     finite = np.isfinite(omega)
     noise = float(np.std(omega[finite])) if finite.any() else 0.0
@@ -250,8 +255,27 @@ def correlation_size(x, y, ux, uy, diameter=None, cell=None, remove_shear=True):
     return size, rc, corr
 
 
+def check_scales(x, y, diameter=None, cell=None):
+    """The command line's check of --diameter and --cell against the field (positions x, y, finite, at least
+    MIN_POINTS): ValueError naming the option and the unit (that of the columns x, y) for a field that spans nothing
+    in x or y, a diameter that is not > 0 or not smaller than the field's extent (the smaller of its spans in x and
+    y), or a cell that is not > 0 or not smaller than twice the extent (the grid's spacing, cell / 2, must be
+    below the extent, or the grid has a single node across and no gradient)."""
+    extent = float(min(np.ptp(x), np.ptp(y)))
+    if not extent > 0:
+        raise ValueError('the field spans %g in x and %g in y [m, the unit of its columns x, y]: a 2D field is needed'
+                         % (np.ptp(x), np.ptp(y)))
+    if diameter is not None and not 0 < diameter < extent:
+        raise ValueError("--diameter [m, the unit of the columns x, y] must be > 0 and smaller than the field's extent "
+                         "(the smaller of its spans in x and y), %g, got %g" % (extent, diameter))
+    if cell is not None and not 0 < cell < 2 * extent:
+        raise ValueError("--cell [m, the unit of the columns x, y] must be > 0 and smaller than twice the field's extent "
+                         "(the smaller of its spans in x and y), %g, got %g" % (2 * extent, cell))
+
+
 def main(argv=None):
-    """scripts/vortices FIELD.csv [--diameter D] [--cell C] [--threshold T]: the census as CSV on stdout."""
+    """scripts/vortices FIELD.csv [--diameter D] [--cell C] [--threshold T]: the census as CSV on stdout. A bad option
+    or field: argparse's usage line and one error line on stderr, exit code 2."""
     import argparse
     import sys
     import pandas as pd
@@ -259,8 +283,10 @@ def main(argv=None):
                                  '(positions [m] and velocities or displacements); removes the mean linear profile of ux '
                                  'over y; writes one row per vortex to stdout: x,y,diameter,sign,circulation,area.')
     ap.add_argument('field', help='CSV file with columns x, y, ux, uy (- for stdin)')
-    ap.add_argument('--diameter', type=float, help='mean particle diameter [m] (default: the mean point spacing)')
-    ap.add_argument('--cell', type=float, help='coarse-graining scale [m] (default: 2 diameters)')
+    ap.add_argument('--diameter', type=float, help='mean particle diameter [m, the unit of x, y], > 0 and smaller than '
+                    "the field's extent (default: the mean point spacing)")
+    ap.add_argument('--cell', type=float, help='coarse-graining scale [m, the unit of x, y], > 0 and smaller than twice '
+                    "the field's extent (default: 2 diameters)")
     ap.add_argument('--threshold', type=float, default=1.5, help='swirling strength over the RMS vorticity (default 1.5)')
     a = ap.parse_args(argv)
     if not a.threshold > 0:
@@ -273,7 +299,13 @@ def main(argv=None):
     if missing:
         ap.error('%s has no column %s (columns: %s)' % (a.field, ', '.join(missing), ', '.join(t.columns)))
     try:
-        found, _ = census(t.x.values, t.y.values, t.ux.values, t.uy.values, a.diameter, a.cell, a.threshold)
+        x, y, ux, uy = (np.asarray(t[c].values, float) for c in ('x', 'y', 'ux', 'uy'))
+    except (TypeError, ValueError):
+        ap.error('%s: a value of x, y, ux or uy is not a number' % a.field)
+    try:
+        if len(x) >= MIN_POINTS and np.isfinite(np.concatenate([x, y])).all():  # else census names the problem
+            check_scales(x, y, a.diameter, a.cell)
+        found, _ = census(x, y, ux, uy, a.diameter, a.cell, a.threshold)
     except ValueError as e:
         ap.error(str(e))
     pd.DataFrame(found, columns=['x', 'y', 'diameter', 'sign', 'circulation', 'area']).to_csv(sys.stdout, index=False)
