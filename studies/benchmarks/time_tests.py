@@ -1,0 +1,55 @@
+"""Measurement (not a test): how long the test command's two tiers take, from the checkout it runs in.
+
+Run:  /usr/bin/python3.11 studies/benchmarks/time_tests.py [--full-only]
+Runs `scripts/test --fast`, then `scripts/test` (what CI runs), each to its end, and writes
+studies/benchmarks/tests-<YYYY-MM-DD>.txt: a header line (date, commit, machine, the load average before the
+runs), then a table (pandas reads it with comment='#', sep=r'\\s+'): per tier its wall time [s], its exit code, and
+pytest's closing counts (passed, failed). Run it in a fresh clone to measure what a new user or CI sees (the
+first tier then includes the build); the logs go to out/time-tests/.
+"""
+import os
+import re
+import subprocess
+import sys
+import time
+
+import pandas as pd
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # studies/
+from benchmarks import stamp  # noqa: E402
+
+ROOT = stamp.ROOT
+
+
+def tier(args, log):
+    start = time.time()
+    with open(log, 'w') as f:
+        rc = subprocess.run([os.path.join(ROOT, 'scripts', 'test')] + args, stdout=f, stderr=subprocess.STDOUT,
+                            stdin=subprocess.DEVNULL, cwd=ROOT).returncode
+    wall = time.time() - start
+    text = open(log).read()
+    counts = re.findall(r'(\d+) (passed|failed)', text.splitlines()[-1] if text.strip() else '')
+    got = {kind: int(n) for n, kind in counts}
+    return dict(wallSeconds=wall, returncode=rc, passed=got.get('passed', 0), failed=got.get('failed', 0))
+
+
+def main():
+    load = os.getloadavg()[0]
+    logs = os.path.join(ROOT, 'out', 'time-tests')
+    os.makedirs(logs, exist_ok=True)
+    rows = []
+    tiers = [('full', [])] if '--full-only' in sys.argv else [('fast', ['--fast']), ('full', [])]
+    for name, args in tiers:
+        rows.append(dict(tier=name, **tier(args, os.path.join(logs, name + '.log'))))
+        print(rows[-1], flush=True)
+    head = ('# scripts/test, both tiers, in %s; %s; commit %s; machine: %s; load average before the runs %.2f\n'
+            % (ROOT, time.strftime('%Y-%m-%d %H:%M'), stamp.commit(), stamp.machine(), load))
+    table = pd.DataFrame(rows).to_string(index=False, float_format=lambda v: '%.0f' % v)
+    path = os.path.join(ROOT, 'studies', 'benchmarks', 'tests-%s.txt' % time.strftime('%Y-%m-%d'))
+    with open(path, 'w') as f:
+        f.write(head + table + '\n')
+    print(head + table)
+    print('wrote', path)
+
+
+main()
