@@ -41,19 +41,37 @@ Parameters (defaults in readParamsFromTable below):
                     fraction of the period, in (0, 0.4]; 0: never (the pure box, whose seam tilts with the layer)
   consolidationStrain  the consolidation gives up (RuntimeError) after the steps in which the servo could change the
                     height by about half this strain (shear_box.consolidate's max_strain; default 2)
+  checkpointShare   share of the shear's strain between two of its checkpoints, in [0, 1] (default 0.05: every 5 %
+                    of the strain; 0: only the timed ones); not compared when resuming
+  overwrite         1: start over in OUT_DIR: its earlier outputs (the tables and params.json below, figures *.png,
+                    checkpoints, STOPPED) are removed first; 0 (the default): a finished run there is kept (below)
 Every run is first consolidated at `pressure` with no shear (shear_box.consolidate); strain and dilatancy count
 from there. Resuming: a run saves a checkpoint into OUT_DIR (checkpoint-ITER.yade.gz, the scene, and
 checkpoint-ITER.pickle, the driver's state; dem.checkpoint) once its compaction is done, when its shear starts
-(right after the consolidation) and every CHECKPOINT_SECONDS (30 min; the environment variable
-SHEAR_BOX_CHECKPOINT_SECONDS sets another) of wall time after; started again into the same OUT_DIR with the same
-parameters, it resumes from the latest one: once compacted it never compacts again, and from a checkpoint of the
-shear it never consolidates again either (params.json's resumedAt lists the iterations it resumed at, and its
-times add up the work kept). A resumed run is a continuation of the same experiment but not bit for bit the
+(right after the consolidation), then every checkpointShare of the strain and every CHECKPOINT_SECONDS (30 min;
+the environment variable SHEAR_BOX_CHECKPOINT_SECONDS sets another) of wall time, whichever comes first (one by
+strain is skipped while less than 100 times the last save's time has passed since the last checkpoint, so that
+saving costs at most 1 % of a run), and when a signal stops the shear. Only the latest complete checkpoint is kept
+(two files; the one before is removed once the new one is complete). Started again into the same OUT_DIR with the
+same parameters, a run resumes from the latest one: once compacted it never compacts again, and from a checkpoint
+of the shear it never consolidates again either (params.json's resumedAt lists the iterations it resumed at, and
+its times add up the work kept). A resumed run is a continuation of the same experiment but not bit for bit the
 uninterrupted one: YADE rebuilds its collider and interaction order on loading, and the round-off that changes
 grows in a dense packing (studies/benchmarks/resume-divergence-2026-12-15.txt). The checkpoints are removed once
 the run ends. The stages are dem.shear_run's (prepare or resume, shear, write), the frames dem.recorder's.
+Stopping (dem.interrupt): SIGINT (Ctrl-C) or SIGTERM (kill, a cluster's time limit) during the shear stops it after
+the step in progress, saves a checkpoint there and the frames recorded so far (series.csv, profile.csv, sides.csv,
+vortices.csv, fields.csv, events.csv; no params.json), prints one line on stderr (the same command again resumes
+from there) and ends the process by that signal (a shell's exit status 130 for SIGINT, 143 for SIGTERM); while
+compacting or consolidating the line says what is kept (the compaction's checkpoint, once there) and what the same
+command again redoes, and the process ends at once. No traceback. A SIGINT ignored at the start (a background job)
+stays ignored.
+A folder that holds a finished run (its params.json: a run writes it when it ends, done, degraded or failed) is
+not run again: with the same parameters the run says so in one line and exits 0; with others it is a mistake
+(below) naming them; overwrite=1 starts over.
 A mistake in the parameters or the packing, or a checkpoint that cannot be used (truncated or corrupt: the line
-names it; delete OUT_DIR/checkpoint-* to start over): one line on stderr, exit code 2. A run that stops (more
+names it; delete OUT_DIR/checkpoint-* to start over), or a finished run of other parameters in OUT_DIR: one line
+on stderr, exit code 2. A run that stops (more
 than 1 % of its disks lost, dem.health) or breaks down: what was recorded is written, exit code 1. A run whose
 failure is its result (a shear stopped by its health check or whose scene blew up; a consolidation that cannot
 settle, or a weak box whose coupling cannot start because its first identification failed: shear_box.NotSettled)
@@ -91,6 +109,12 @@ Writes tidy CSV (pandas reads them; comment lines start with '#'):
   params.json   parameters, compaction and consolidation results, YADE version, git commit; failure and
                 strainReached (a run that breaks down still writes what it recorded, then exits with an error);
                 status ('ok', 'degraded' or 'failed') and statusReason (dem.health); nRecuts
+  summary.csv   one row: the final boundary (method 'final': status, usedMethod, the contour's and segments' sizes;
+                empty cells in a set-up without an identifier), and the steady state over the second half of the
+                strain (the frames from half the last frame's strain on; dem.steady): steadyStrainFrom, steadyStrainTo,
+                steadyFrames, and for Q in stressRatio, normalStress [Pa], solidFraction, dilatancy: QMean, QStderr
+                (the standard error of the mean from the integrated autocorrelation time, Sokal's automatic window
+                with c = 5) and QTau (that time, in frames; the error is trustworthy for steadyFrames >= 50 QTau)
 """
 import os
 import sys
@@ -99,7 +123,7 @@ import time
 from yade import O
 from yade.utils import readParamsFromTable
 
-from dem import checkpoint, cli, packing, shear_box, shear_run, sweep
+from dem import checkpoint, cli, interrupt, packing, shear_box, shear_run, sweep
 
 
 def read_parameters(argv):
@@ -110,7 +134,7 @@ def read_parameters(argv):
                         normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
                         iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
                         recutOverhang=0.25, moveTrigger=0.0, moveReference='absolute', moveFraction=0.0,
-                        consolidationStrain=2.0, noTableOk=True)
+                        consolidationStrain=2.0, checkpointShare=0.05, overwrite=0, noTableOk=True)
     import yade.params.table as P  # noqa: E402
     cli.apply_overrides(P, argv[2:])
     if P.setup not in shear_box.SETUPS:
@@ -151,22 +175,44 @@ def read_parameters(argv):
     return P
 
 
-def main(argv):
+def main(argv, stopper=None):
     """One shear run: parameters from argv (OUT_DIR KEY=VALUE ...), see the module docstring. Its stages:
-    read_parameters, shear_run.start (resume from a checkpoint in OUT_DIR, or prepare: packing, build,
-    consolidation), shear_run.shear (with the Recorder and the checkpoints), shear_run.write_results. Returns the
+    read_parameters, a finished run in OUT_DIR kept (unless overwrite=1), shear_run.start (resume from a checkpoint
+    in OUT_DIR, or prepare: packing, build, consolidation), shear_run.shear (with the Recorder and the checkpoints),
+    shear_run.write_results. stopper: a dem.interrupt.Stopper installed for SIGINT and SIGTERM (the command's, see
+    run()); a shear it stopped is saved (shear_run.save_interrupted) and the process ends by the signal. Returns the
     exit code: 0, or 1 for a run that broke down (what was recorded is written)."""
+    stopper = stopper or interrupt.Stopper()
     P = read_parameters(argv)
+    shear_run.check_control(P)
     out = cli.output_folder(argv, 'shear-box', O.tags)
+    stopper.prefix = 'shear-box [%s]: ' % P.setup
+    given = shear_run.compared_params(P)
+    done = shear_run.finished(out)
+    if P.overwrite:
+        removed = shear_run.clear(out)
+        if removed:
+            print('shear-box [%s]: overwrite=1: removed the earlier outputs in %s (%s)' % (P.setup, out, ', '.join(removed)),
+                  flush=True)
+    elif done is not None:
+        other = shear_run.differing(done, given, P)
+        if other:
+            raise ValueError('%s holds a finished run of other parameters (%s): give overwrite=1 to replace it, or '
+                             'another OUT_DIR' % (out, '; '.join(other)))
+        print('shear-box [%s]: %s holds this run, finished (%s at strain %.4g): nothing to do; overwrite=1 runs it '
+              'again' % (P.setup, out, done.get('status'), done.get('strainReached', float('nan'))), flush=True)
+        return 0
     t_start = time.time()
-    given = shear_run.simple_params(P)
     try:
-        prep, resumed = shear_run.start(P, out, given, t_start)
+        prep, resumed = shear_run.start(P, out, given, t_start, stopper)
     except shear_box.NotSettled as e:  # the set-up cannot be brought to rest: that is this run's result
         checkpoint.remove_checkpoints(out)
         sweep.mark_stopped(out, str(e).strip().splitlines()[-1])
         raise
-    result = shear_run.shear(P, given, prep, out, resumed)
+    result = shear_run.shear(P, given, prep, out, resumed, stopper)
+    if result['interrupted']:
+        stopper.say(shear_run.save_interrupted(out, P, prep, result))
+        interrupt.die(result['interrupted'])
     shear_run.write_results(out, P, prep, result)
     checkpoint.remove_checkpoints(out)
     monitor = result['recorder'].monitor
@@ -181,12 +227,13 @@ def main(argv):
     return 0
 
 
-def run(argv):
-    """main(argv) as a command: a user's mistake (ValueError: a bad parameter or packing, an unusable checkpoint) is
-    one line on stderr and exit code 2; a run that stopped or broke down, or a preparation that did not settle, exits
-    1 (one line); else 0."""
+def run(argv, stopper=None):
+    """main(argv, stopper) as a command: a user's mistake (ValueError: a bad parameter or packing, an unusable
+    checkpoint, a folder holding a finished run of other parameters) is one line on stderr and exit code 2; a run
+    that stopped or broke down, or a preparation that did not settle, exits 1 (one line); else 0. A signal that
+    stopped the run ends the process by that signal (dem.interrupt)."""
     try:
-        return main(argv)
+        return main(argv, stopper)
     except ValueError as e:
         print('shear-box: error: %s' % str(e).strip().splitlines()[0], file=sys.stderr, flush=True)
         return 2
@@ -196,7 +243,7 @@ def run(argv):
 
 
 if __name__ == '__main__':
-    code = run(sys.argv)
+    code = run(sys.argv, interrupt.Stopper('shear-box: ').install())  # SIGINT, SIGTERM: see dem.interrupt
     if code:
         sys.stdout.flush(), sys.stderr.flush()
         os._exit(code)  # under YADE a SystemExit is caught by the launcher

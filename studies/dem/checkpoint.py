@@ -3,7 +3,8 @@
 A checkpoint of step ITER is two files in the run's folder OUT: checkpoint-ITER.yade.gz, the scene (O.save), and
 checkpoint-ITER.pickle, the driver's state (a picklable dict; save() adds its step as 'iter'). The state is written
 after its scene, through checkpoint-ITER.tmp renamed, so a state file marks a complete checkpoint; the older ones
-are removed only once the new one is complete, and a run killed while saving keeps the one before. The latest
+are removed only once the new one is complete, and a run killed while saving keeps the one before. A folder so
+keeps one checkpoint, the latest complete one (two files), besides at most the one being written. The latest
 complete checkpoint is the one to resume from (latest(), then load_scene()).
 
 A checkpoint that cannot be used (a file truncated or corrupt, or a state written by another version of the driver)
@@ -18,6 +19,9 @@ from yade import O
 
 # wall time between two timed checkpoints of a run [s]; the environment variable SHEAR_BOX_CHECKPOINT_SECONDS sets another
 CHECKPOINT_SECONDS = float(os.environ.get('SHEAR_BOX_CHECKPOINT_SECONDS', 1800.0))
+# the largest share of a run's wall time that its checkpoints by strain may cost: one is skipped while less than the
+# last save's time / COST_SHARE has passed since the last checkpoint (a save takes 0.02 s at 400 disks, 0.17 s at 4000)
+COST_SHARE = 0.01
 
 
 class CheckpointError(ValueError):
