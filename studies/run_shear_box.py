@@ -215,6 +215,7 @@ def main(argv, stopper=None):
         interrupt.die(result['interrupted'])
     shear_run.write_results(out, P, prep, result)
     checkpoint.remove_checkpoints(out)
+    stopper.kept = lambda: 'after the run had finished: its results are in %s' % out
     monitor = result['recorder'].monitor
     if result['failure']:
         if result['stopped']:  # stopped by the run's own checks: the failure is its result
@@ -243,7 +244,9 @@ def run(argv, stopper=None):
 
 
 if __name__ == '__main__':
-    code = run(sys.argv, interrupt.Stopper('shear-box: ').install())  # SIGINT, SIGTERM: see dem.interrupt
+    stopper = interrupt.Stopper('shear-box: ').install()  # SIGINT, SIGTERM: see dem.interrupt
+    code = run(sys.argv, stopper)
+    stopper.uninstall()  # (yade without -x goes on to its prompt, where Ctrl-C is Python's again)
     if code:
         sys.stdout.flush(), sys.stderr.flush()
         os._exit(code)  # under YADE a SystemExit is caught by the launcher

@@ -86,10 +86,13 @@ class Stopper:
         print(self.prefix + text, file=sys.stderr, flush=True)
 
     def install(self):
-        """Handles SIGINT (unless it was ignored) and SIGTERM from now on; from the main thread. Returns self."""
+        """Handles SIGINT (unless it was ignored) and SIGTERM from now on. Returns self; outside the main thread,
+        where Python cannot handle signals, it installs nothing (installed stays False)."""
+        if threading.current_thread() is not threading.main_thread():
+            return self
         r, w = os.pipe()
         os.set_blocking(w, False)
-        signal.set_wakeup_fd(w, warn_on_full_buffer=False)
+        self._saved = (signal.set_wakeup_fd(w, warn_on_full_buffer=False), {s: signal.getsignal(s) for s in SIGNALS}, w)
         for s in SIGNALS:
             if s == signal.SIGINT and signal.getsignal(s) == signal.SIG_IGN:
                 continue
@@ -99,11 +102,27 @@ class Stopper:
         self.installed = True
         return self
 
+    def uninstall(self):
+        """The signals' handling as it was before install() (from the main thread); the watcher ends."""
+        if not self.installed:
+            return
+        fd, handlers, w = self._saved
+        signal.set_wakeup_fd(fd)
+        for s, h in handlers.items():
+            signal.signal(s, h if h is not None else signal.SIG_DFL)
+        self.installed = False
+        os.close(w)  # the watcher's read sees the end of the pipe
+
     def _watch(self):
         while True:
-            ready, _, _ = select.select([self._read], [], [], POLL)
+            # no signal yet: wait for one; one seen in the shear: poll, to end an O.run that starts after it
+            ready, _, _ = select.select([self._read], [], [], POLL if self.signum is not None else None)
             if ready:
-                for s in os.read(self._read, 64):
+                data = os.read(self._read, 64)
+                if not data:  # uninstall() closed the pipe
+                    os.close(self._read)
+                    return
+                for s in data:
                     if s in SIGNALS:
                         self._received(s)
             if self.signum is not None and self.stage == 'shear' and self.end_loop is not None:
