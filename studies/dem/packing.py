@@ -1,5 +1,7 @@
 """Packings for the shear box and the biaxial test: isotropic compaction in YADE's periodic cell, or a packing of
-one's own read from CSV; and the run control the drivers share (stopping the loop between steps).
+one's own read from CSV (checked, cut flat where its top or bottom is not, its holes reported); driven layers that
+hold (no free disk can pass through one: layer_opening, hold_layer, pure numpy); and the run control the drivers
+share (stopping the loop between steps).
 
 Run under YADE (scripts/yade-ext). Units SI: lengths [m], stresses [Pa]. Stresses use a thickness t = the nominal
 mean diameter (2 radius).
@@ -128,13 +130,17 @@ def compact_periodic(n=400, radius=1e-3, rel_fuzz=0.3, seed=1, young=1e8, fricti
     return dict(ids=ids, pressure=mean_pressure(), solidFraction=solid, width=w, height=h, iters=iters, thickness=thickness)
 
 
-def read_packing(path, min_disks=50, tolerance_in_radii=0.3, layer_depth_in_radii=3.0):
+def read_packing(path, min_disks=50, tolerance_in_radii=0.3, layer_depth_in_radii=3.0, level=True, verbose=True):
     """A user's 2D packing from a CSV file with columns x, y, r [m] (more columns are ignored; a z column,
     if present, must be constant; lines starting with # are comments). Returns numpy arrays x, y, r.
     ValueError, naming the problem, for a missing file or column, fewer than min_disks disks, non-finite
     values, radii <= 0 or a 3D packing; then check_packing (with the box's neighbour tolerance and layer
     depth, in mean radii) refuses a packing the box cannot use. Rows in the messages are the file's line
-    numbers (the header is row 1; without comment lines disk k is row k + 2)."""
+    numbers (the header is row 1; without comment lines disk k is row k + 2).
+    level: a top or bottom that is not flat (check_packing's ShapeError) is cut flat (flat_cut: the disks beyond
+    the level where the driven layer spans the width are removed, and not returned), one line saying how many and
+    where; False: refused instead. Then a large hole (largest_hole: a disk of the largest radius fits in it) is
+    reported in one line. verbose: print those lines (each once per process)."""
     import csv
     try:
         with open(path, newline='') as f:
@@ -160,9 +166,102 @@ def read_packing(path, min_disks=50, tolerance_in_radii=0.3, layer_depth_in_radi
         raise ValueError('packing %s: row %d has a radius <= 0' % (path, lines[np.argmax(cols['r'] <= 0)]))
     if 'z' in cols and np.ptp(cols['z']) > 0.5 * cols['r'].min():
         raise ValueError('packing %s: not 2D: z ranges over %g m, more than half the smallest radius' % (path, np.ptp(cols['z'])))
-    check_packing(cols['x'], cols['y'], cols['r'], tolerance_in_radii=tolerance_in_radii,
-                  layer_depth_in_radii=layer_depth_in_radii, source='packing %s' % path, rows=lines)
-    return cols['x'], cols['y'], cols['r']
+    x, y, r = cols['x'], cols['y'], cols['r']
+    source = 'packing %s' % path
+    while True:
+        try:
+            check_packing(x, y, r, tolerance_in_radii=tolerance_in_radii, layer_depth_in_radii=layer_depth_in_radii,
+                          source=source, rows=lines)
+            break
+        except ShapeError as e:
+            if not level:
+                raise
+            keep, where = flat_cut(x, y, r, e.side, layer_depth_in_radii * r.mean())
+            if keep is None or keep.sum() < max(min_disks, 0.5 * len(rows)):
+                raise ValueError('%s; cut flat where its layer spans the width, it would keep %s of its %d disks (at least '
+                                 'half and %d are needed)' % (e, 'fewer than half' if keep is None else '%d' % keep.sum(),
+                                                             len(rows), min_disks))
+            gone = ~keep
+            _say(verbose, '%s: its %s is not flat (its driven layer leaves a gap of %.1f mean radii at x = %.6g to %.6g m): '
+                          'cut flat at y = %.6g m, where the layer spans the width: %d %s %s it removed (%s, from x = '
+                          '%.6g to %.6g m), %d left; level=0 refuses instead'
+                 % (source, e.side, e.gap / r.mean(), e.start, e.end, where, int(gone.sum()),
+                    'disk' if gone.sum() == 1 else 'disks', 'above' if e.side == 'top' else 'below', _list_rows(lines[gone]), x[gone].min(), x[gone].max(), int(keep.sum())))
+            x, y, r, lines = x[keep], y[keep], r[keep], lines[keep]
+    hole = largest_hole(x, y, r, touching_period(x, y, r), y.min() + layer_depth_in_radii * r.mean(),
+                        y.max() - layer_depth_in_radii * r.mean())
+    if hole['count']:
+        _say(verbose, '%s: a hole at x = %.6g m, y = %.6g m: a disk of %.3g m diameter (%.2f mean diameters) fits in it '
+                      'touching none, more than the largest one (%s in all); the consolidation will close it, the '
+                      'packing then denser there than elsewhere' % (source, hole['x'], hole['y'], hole['diameter'],
+                                                                   hole['diameter'] / (2 * r.mean()),
+                                                                   '1 such hole' if hole['count'] == 1 else '%d such holes' % hole['count']))
+    return x, y, r
+
+
+_said = set()
+
+
+def _say(verbose, line):
+    """Print `line` unless verbose is False or it was printed before in this process (the run script reads a packing
+    twice: to check it before anything runs, and to load it)."""
+    if verbose and line not in _said:
+        _said.add(line)
+        print(line, flush=True)
+
+
+def flat_cut(x, y, r, side, depth):
+    """The disks to keep so that the `side` ('top' or 'bottom') of the packing is flat: those whose centres lie at or
+    below (top; above: bottom) the highest (lowest) level at which, once the others are removed, the driven layer
+    (centres within `depth` [m] of the new top- or bottom-most one) spans the width: its material leaves no gap wider
+    than LAYER_GAP_IN_RADII mean radii in the period (check_packing's shape check, _layer_gap). Returns (keep, the
+    level's y [m]), or (None, nan) when no level within half the packing's disks does."""
+    x, y, r = (np.asarray(a, dtype=float) for a in (x, y, r))
+    h = y if side == 'top' else -y
+    rmean, rmax = float(r.mean()), float(r.max())
+    x0, period = float(x.min()), touching_period(x, y, r)
+    order = np.argsort(-h, kind='stable')
+    tried = None
+    for k in order[:len(r) // 2]:
+        level = h[k]
+        if level == tried:
+            continue
+        tried = level
+        near = (h <= level) & (h >= level - depth - 2 * rmax)  # the disks that can reach into the layer cut below level
+        layer, gap, _, _ = _layer_gap(x[near], y[near], r[near], side, depth, rmean, x0, period)
+        if gap <= LAYER_GAP_IN_RADII * rmean:
+            return h <= level, float(level if side == 'top' else -level)
+    return None, float('nan')
+
+
+HOLE_GRID_IN_RADII = 0.4    # largest_hole's grid spacing, in mean radii
+
+
+def largest_hole(x, y, r, period, lo, hi):
+    """The largest empty circle among the disks (repeating with `period` along x) with its centre at a height in
+    [lo, hi] [m], on a grid of HOLE_GRID_IN_RADII mean radii (a diameter up to 0.57 grid spacings short): dict(x, y,
+    diameter [m], count: the separate places, at the grid's resolution, where a disk of the largest radius fits
+    touching none)."""
+    from scipy.spatial import cKDTree
+    from scipy import ndimage
+    x, y, r = (np.asarray(a, dtype=float) for a in (x, y, r))
+    step, rmax = HOLE_GRID_IN_RADII * float(r.mean()), float(r.max())
+    none = dict(x=float('nan'), y=float('nan'), diameter=0.0, count=0)
+    if not hi > lo:
+        return none
+    x0 = float(x.min())
+    gx, gy = np.arange(x0, x0 + period, step), np.arange(lo, hi + 0.5 * step, step)
+    side = (x < x0 + 3 * rmax + 2 * step) | (x > x0 + period - 3 * rmax - 2 * step)  # images across the seam
+    X = np.concatenate([x, x[side] - period, x[side] + period])
+    R = np.concatenate([r, r[side], r[side]])
+    tree = cKDTree(np.column_stack([X, np.concatenate([y, y[side], y[side]])]))
+    clear = np.empty((len(gy), len(gx)))
+    for row, yy in enumerate(gy):  # one grid row at a time: the memory stays small
+        d, k = tree.query(np.column_stack([gx, np.full(len(gx), yy)]), k=min(8, len(X)))
+        clear[row] = np.min(d - R[k], axis=1)
+    best = np.unravel_index(int(np.argmax(clear)), clear.shape)
+    count = int(ndimage.label(clear >= rmax, structure=np.ones((3, 3)))[1])
+    return dict(x=float(gx[best[1]]), y=float(gy[best[0]]), diameter=max(0.0, 2 * float(clear[best])), count=count)
 
 
 DUPLICATE_FRACTION = 0.01   # centres closer than this fraction of the smaller radius: one disk listed twice
@@ -225,8 +324,14 @@ def check_packing(x, y, r, tolerance_in_radii=0.3, layer_depth_in_radii=3.0, sou
         packings up to 1.3 on their floor of disks and 1.65 at the bidisperse one's top, cut flat where
         disks of 1.4 mm were taken off; a round blob or a terrace half the width wide leaves 9 and 15.
         Gaps narrower than the smallest diameter, which no disk could pass, would refuse that last one.)
-    A mean radius outside 1 um - 1 m gives a UserWarning (the columns are in metres), not an error.
-    Returns dict(period, solidFraction (over the bounding box), pieces (sizes, largest first), lone (rows))."""
+        This refusal is a ShapeError, which read_packing answers by cutting the packing flat;
+      - a driven layer that would let a free disk through (hold_layer: a gap at least LAYER_HOLD_FRACTION of the
+        smallest free disk's diameter on every chain of layer disks around the period) where the free disks next
+        to it cannot close it by joining the layer (as shear_box.hold_layers has them join when it can); the
+        message names the gap's rows and x and the layer depth that holds (holding_depth), if any.
+    A mean radius outside 1 um - 0.1 m gives a UserWarning (the columns are in metres), not an error.
+    Returns dict(period, solidFraction (over the bounding box), pieces (sizes, largest first), lone (rows), layers:
+    per side, dict(opening [m] (hold_layer's, before any disk joins), limit [m], joined (the rows that would join)))."""
     import warnings
     from scipy.spatial import cKDTree
     from scipy.sparse import coo_matrix
@@ -283,25 +388,56 @@ def check_packing(x, y, r, tolerance_in_radii=0.3, layer_depth_in_radii=3.0, sou
     period = touching_period(x, y, r)
     depth = layer_depth_in_radii * rmean
     x0 = float(x.min())
-    for name, sign in (('top', 1.0), ('bottom', -1.0)):
-        h = sign * y  # height measured into the packing from this side: the top, or the bottom turned up
-        cut = h.max() + EDGE * rmean - depth  # the driven layer: centres above the cut (shear_box.cut_layers)
-        layer = h >= cut
+    layers = {}
+    for name in ('top', 'bottom'):
+        layer, gap, g0, g1 = _layer_gap(x, y, r, name, depth, rmean, x0, period)
         if not layer.any():
             raise ValueError('%s: the %s driven layer (centres within %g mean radii of the %s-most extent) holds no '
                              'disk: the layer depth is less than the largest radius (%g m)' % (source, name, layer_depth_in_radii, name, rmax))
-        # the material above the cut: the layer's disks, and the chords above it of the disks that cross it
-        reach = h + r > cut
-        half = np.sqrt(np.clip(r[reach] ** 2 - np.clip(cut - h[reach], 0, None) ** 2, 0, None))
-        gap, g0, g1 = _largest_gap(x[reach] - half, x[reach] + half, x0, period)
         if gap > LAYER_GAP_IN_RADII * rmean:
-            raise ValueError('%s: a shape the box cannot use: it needs a layer spanning its width, with a flat top and bottom; '
+            raise ShapeError(name, gap, g0, g1, '%s: a shape the box cannot use: it needs a layer spanning its width, with a flat top and bottom; '
                              'here the %s driven layer (%g mean radii deep from the %s-most extent: %d disks, %s) leaves a gap '
                              'of %.3g m (%.1f mean radii) at x = %.6g to %.6g m, where no disk reaches into it, in the '
                              "packing's period of %.6g m (gaps up to %g mean radii are allowed)"
                              % (source, name, layer_depth_in_radii, name, int(layer.sum()), _list_rows(rows[layer]),
                                 gap, gap / rmean, g0, g1, period, LAYER_GAP_IN_RADII))
-    return dict(period=period, solidFraction=solid, pieces=[int(s) for s in sizes[by_size]], lone=[int(k) for k in rows[lone]])
+        layers[name] = layer
+    # the layers hold: a passage that no free disk next to it closes is refused (shear_box.build closes the others)
+    free = np.flatnonzero(~layers['top'] & ~layers['bottom'])
+    held = {}
+    for name in ('top', 'bottom'):
+        h = hold_layer(x, y, r, np.flatnonzero(layers[name]), free, period, name)
+        if not h['holds']:
+            lo, hi = y.min() - EDGE * rmean, y.max() + EDGE * rmean
+            deeper = holding_depth(x, y, r, period, name, depth, lo, hi)
+            raise ValueError(leak_message(source, name, h, 'rows %d and %d' % tuple(rows[list(h['pair'])]) if h['pair'] else '',
+                                          'the free disks next to it do not close it; ' + deeper_hint(deeper)))
+        held[name] = dict(opening=h['opening0'], limit=h['limit'], joined=[int(rows[k]) for k in h['joined']])
+        free = np.setdiff1d(free, h['joined'])
+    return dict(period=period, solidFraction=solid, pieces=[int(s) for s in sizes[by_size]], lone=[int(k) for k in rows[lone]],
+                layers=held)
+
+
+class ShapeError(ValueError):
+    """check_packing's refusal of a top or bottom that is not flat: `side` ('top' or 'bottom'), `gap` [m] the widest
+    stretch of the period that the driven layer's material leaves open, from x = `start` to `end` [m] (read_packing
+    cuts such a packing flat)."""
+
+    def __init__(self, side, gap, start, end, message):
+        ValueError.__init__(self, message)
+        self.side, self.gap, self.start, self.end = side, gap, start, end
+
+
+def _layer_gap(x, y, r, side, depth, rmean, x0, period):
+    """The driven layer of `side` (centres within `depth` [m] of the top- or bottom-most one) as a mask, and the
+    largest gap (length, start, end) [m] that its material leaves in the period: the layer disks' [x - r, x + r] and
+    the chords inside the layer of the disks that cross its inner edge (_largest_gap)."""
+    h = y if side == 'top' else -y  # height measured into the packing from this side: the top, or the bottom turned up
+    cut = h.max() + EDGE * rmean - depth  # the driven layer: centres above the cut (shear_box.cut_layers)
+    layer = h >= cut
+    reach = h + r > cut
+    half = np.sqrt(np.clip(r[reach] ** 2 - np.clip(cut - h[reach], 0, None) ** 2, 0, None))
+    return (layer,) + _largest_gap(x[reach] - half, x[reach] + half, x0, period)
 
 
 def touching_period(x, y, r):
@@ -317,18 +453,209 @@ def touching_period(x, y, r):
     return float(np.max(np.where(level, xb - xa + np.sqrt(np.where(level, s2 - dy2, 0)), -np.inf)))
 
 
+# ---- driven layers that hold: no free disk passes through one -------------------------------------------------------
+
+LAYER_HOLD_FRACTION = 0.8   # a gap in a driven layer at least this fraction of the smallest free disk's diameter wide is
+                            # a passage (a disk squeezes through one 20 % narrower only with a contact force about 30
+                            # times the mean one at 100 kPa); the compacted packings leave at most 0.6, see hold_layer
+JOIN_FRACTION = 0.5         # hold_layer closes a layer with at most this many free disks per layer disk
+
+
+def _layer_edges(x, y, r, period, cap):
+    """The pairs of disks whose surfaces are less than `cap` [m] apart, the disks repeating with `period` along x:
+    arrays a, b, s, gap: disk b shifted by s periods (-1, 0 or 1) is that near disk a, gap its surface distance [m]."""
+    from scipy.spatial import cKDTree
+    n = len(x)
+    X, Y = np.concatenate([x, x - period, x + period]), np.tile(y, 3)
+    pairs = cKDTree(np.column_stack([X, Y])).query_pairs(2 * float(r.max()) + cap, output_type='ndarray')
+    if not len(pairs):
+        return (np.zeros(0, int),) * 3 + (np.zeros(0),)
+    a, b = pairs[:, 0], pairs[:, 1]
+    keep = (a < n) | (b < n)  # a pair of two images is a pair of the originals too
+    a, b = a[keep], b[keep]
+    a, b = np.where(a >= n, b, a), np.where(a >= n, a, b)  # a an original
+    s, b = np.array([0, -1, 1])[b // n], b % n
+    gap = np.hypot(x[b] + s * period - x[a], y[b] - y[a]) - r[a] - r[b]
+    near = gap < cap
+    return a[near], b[near], s[near], gap[near]
+
+
+def layer_opening(x, y, r, period, cap=None):
+    """The widest disk that passes through a layer of disks (centres x, y, radii r [m], numpy arrays) repeating with
+    `period` [m] along x, and where: (opening [m], (i, j)). A disk of diameter D is held when the disks whose surface
+    gaps are below D form a chain that goes once around the period (its centre cannot get between two of them);
+    `opening` is the smallest D for which such a chain exists, the widest gap along the best chain, between disks i
+    and j (indices into x; j's image may be the neighbour). (inf, None) when the gaps below `cap` [m] (default two
+    largest diameters) form no such chain. Kruskal's order with a union-find that keeps each disk's period offset."""
+    x, y, r = (np.asarray(a, dtype=float) for a in (x, y, r))
+    if not len(x):
+        return float('inf'), None
+    cap = 4 * float(r.max()) if cap is None else cap
+    a, b, s, gap = _layer_edges(x, y, r, period, cap)
+    parent, offset = np.arange(len(x)), np.zeros(len(x), dtype=int)  # offset: periods between a disk and its parent
+
+    def find(i):
+        path = []
+        while parent[i] != i:
+            path.append(i)
+            i = parent[i]
+        total = 0
+        for p in reversed(path):  # compressed: each on the path points to the root, with its offset to it
+            total += offset[p]
+            offset[p], parent[p] = total, i
+        return i
+    for k in np.argsort(gap, kind='stable'):
+        i, j, shift = int(a[k]), int(b[k]), int(s[k])
+        ri, rj = find(i), find(j)
+        oi, oj = (offset[i] if i != ri else 0), (offset[j] if j != rj else 0)
+        if ri == rj:
+            if oj != oi + shift:  # j reached once more, a period further: the chain goes around
+                return max(0.0, float(gap[k])), (i, j)
+        else:
+            parent[rj], offset[rj] = ri, oi + shift - oj
+    return float('inf'), None
+
+
+def hold_layer(x, y, r, layer, free, period, side, fraction=LAYER_HOLD_FRACTION):
+    """Makes the driven layer `layer` (indices into the disks x, y, r [m]) impermeable to the free disks `free`
+    (indices): a passage is a gap at least `fraction` of the smallest free disk's diameter wide (layer_opening).
+    When the layer has one, the fewest free disks next to it that close every passage join it (closing_disks), at
+    most JOIN_FRACTION per layer disk. `side` 'top' or 'bottom': the layer's side of the packing. Pure numpy. Returns dict(holds, opening, pair, x (the widest remaining gap's middle [m]),
+    opening0, pair0, x0 (before any joined), limit [m], joined (the indices that joined), layer (the layer's
+    indices now))."""
+    x, y, r = (np.asarray(a, dtype=float) for a in (x, y, r))
+    layer, free = [int(i) for i in layer], [int(i) for i in free]
+    dmax = 2 * float(r.max())
+    limit = fraction * 2 * float(r[free].min()) if free else float('inf')
+
+    def opening(ids):
+        ids = np.asarray(ids)
+        g, pair = layer_opening(x[ids], y[ids], r[ids], period, cap=max(2 * dmax, 2 * limit))
+        return g, (None if pair is None else (int(ids[pair[0]]), int(ids[pair[1]])))
+
+    def middle(pair):
+        if pair is None:
+            return float('nan')
+        i, j = pair
+        return float(x[i] + 0.5 * ((x[j] - x[i] + 0.5 * period) % period - 0.5 * period))
+    g, pair = opening(layer)
+    out = dict(opening0=g, pair0=pair, x0=middle(pair), limit=limit, joined=[])
+    if g >= limit and free:
+        joined = closing_disks(x, y, r, layer, free, period, side, limit)
+        if joined and len(joined) <= JOIN_FRACTION * len(layer):
+            layer = layer + joined
+            g, pair = opening(layer)
+            out['joined'] = joined
+    out.update(holds=g < limit, opening=g, pair=pair, x=middle(pair), layer=layer)
+    return out
+
+
+def closing_disks(x, y, r, layer, free, period, side, limit):
+    """The fewest free disks (indices, from `free`; those whose centres lie less than a largest diameter beyond the
+    deepest centre of the `side` driven layer, indices `layer`) that, joining it, make a chain of disks with gaps
+    below `limit` [m] going once around the period (layer_opening's chain), the disks nearest the layer's edge of
+    equal chains; [] when the layer has such a chain already, None when none does. A cheapest-path search (Dijkstra) over the disks' period copies,
+    a joined disk costing 1, a layer disk nothing, from one disk of each piece of the layer to its copy one period
+    away."""
+    import heapq
+    x, y, r = (np.asarray(a, dtype=float) for a in (x, y, r))
+    inward = y if side == 'top' else -y  # larger: nearer the layer's edge
+    dmax = 2 * float(r.max())
+    edge, deep = float(inward[layer].max()), float(inward[layer].min())
+    nodes = list(layer) + [k for k in free if inward[k] > deep - dmax]
+    nl = len(layer)
+    cost = [0.0] * nl + [1.0 + 1e-3 * (edge - inward[k]) / dmax for k in nodes[nl:]]  # the nearer, the cheaper
+    a, b, s, _ = _layer_edges(x[nodes], y[nodes], r[nodes], period, limit)
+    adj = [[] for _ in nodes]
+    for i, j, sh in zip(a.tolist(), b.tolist(), s.tolist()):
+        adj[i].append((j, sh))
+        adj[j].append((i, -sh))
+    piece = list(range(nl))  # the layer's pieces (union-find over its own edges): one source each
+
+    def root(i):
+        while piece[i] != i:
+            piece[i] = piece[piece[i]]
+            i = piece[i]
+        return i
+    for i, j in zip(a.tolist(), b.tolist()):
+        if i < nl and j < nl:
+            piece[root(i)] = root(j)
+    best, best_cost = None, float('inf')
+    for src in sorted({root(i) for i in range(nl)}):
+        dist, prev, heap = {(src, 0): 0.0}, {}, [(0.0, src, 0)]
+        while heap:
+            d, u, lift = heapq.heappop(heap)
+            if d >= best_cost:
+                break
+            if d > dist[(u, lift)]:
+                continue
+            if u == src and lift:  # back at the source, a period away: a chain around
+                best, best_cost = (src, prev, (u, lift)), d
+                break
+            for v, sh in adj[u]:
+                state = (v, lift + sh)
+                if abs(state[1]) > 2:
+                    continue
+                nd = d + cost[v]
+                if nd < dist.get(state, float('inf')):
+                    dist[state], prev[state] = nd, (u, lift)
+                    heapq.heappush(heap, (nd, v, state[1]))
+    if best is None:
+        return None
+    src, prev, state = best
+    joined = []
+    while state != (src, 0):
+        if state[0] >= nl and nodes[state[0]] not in joined:
+            joined.append(nodes[state[0]])
+        state = prev[state]
+    return sorted(joined)
+
+
+def holding_depth(x, y, r, period, side, depth, lo, hi, step_in_radii=0.5):
+    """The layer depth in mean radii, deeper than `depth` [m] by steps of `step_in_radii`, at which the `side`
+    driven layer holds (hold_layer, free disks joining it included), the layers cut as shear_box.cut_layers cuts
+    them from a cell spanning lo to hi [m] in y; None when none does before the two layers take half the height."""
+    rmean = float(np.mean(r))
+    for k in range(1, 1000):
+        d = depth + k * step_in_radii * rmean
+        if 4 * d > hi - lo:
+            return None
+        top, bottom = y >= hi - d, y < lo + d
+        layer = top if side == 'top' else bottom
+        if hold_layer(x, y, r, np.flatnonzero(layer), np.flatnonzero(~top & ~bottom), period, side)['holds']:
+            return d / rmean
+    return None
+
+
+def leak_message(source, side, held, between, tail):
+    """One line: the `side` driven layer lets free disks through (hold_layer's result `held`: its remaining opening;
+    `between` names the gap's two disks, e.g. 'rows 12 and 40', or is ''), then `tail` (what was tried, how to go on)."""
+    g, d = held['opening'], held['limit'] / LAYER_HOLD_FRACTION
+    size = 'a gap of %.3g m, %.2f times' % (g, g / d) if np.isfinite(g) else 'a gap wider than two largest diameters, more than'
+    return ('%s: the %s driven layer lets free disks through: %sat x = %.6g m it leaves %s the smallest free disk\'s '
+            'diameter (%.3g m; gaps from %g of it are passages); %s'
+            % (source, side, 'between %s ' % between if between else '', held['x'], size, d, LAYER_HOLD_FRACTION, tail))
+
+
+def deeper_hint(deeper):
+    """The end of a leak_message: the layer depth that holds (holding_depth's, mean radii, or None)."""
+    return 'a deeper layer holds: layerDepthInRadii=%g' % deeper if deeper else 'no deeper layer holds either'
+
+
 EDGE = 1e-3  # load_packing's cell edges lie this many mean radii beyond the extreme centres
 
 
-def load_packing(path, young=1e8, friction=0.5, density=2600.0, tolerance_in_radii=0.3, layer_depth_in_radii=3.0):
+def load_packing(path, young=1e8, friction=0.5, density=2600.0, tolerance_in_radii=0.3, layer_depth_in_radii=3.0,
+                 level=True):
     """Starts the box from a user's packing (read_packing) instead of compact_periodic: the disks are put
     into a periodic cell whose width is the packing's own period (touching_period) and whose height spans
     the packing, so that build() cuts the driven layers and the sides from the packing itself; the
     weak-periodic and walls set-ups can then run on it (not periodicCell: the packing is not periodic in
     height). Materials as in compact_periodic. Returns the dict compact_periodic returns (pressure NaN:
     the packing's own stress is unknown, iters 0). tolerance_in_radii, layer_depth_in_radii: the box's, for
-    read_packing's checks."""
-    x, y, r = read_packing(path, tolerance_in_radii=tolerance_in_radii, layer_depth_in_radii=layer_depth_in_radii)
+    read_packing's checks; level: read_packing's (cut a top or bottom flat, or refuse it)."""
+    x, y, r = read_packing(path, tolerance_in_radii=tolerance_in_radii, layer_depth_in_radii=layer_depth_in_radii,
+                           level=level)
     period = touching_period(x, y, r)
     # the cell's top and bottom edges just beyond the extreme centres: the driven layers are the centres within
     # the layer depth of the top-most and bottom-most ones (an edge a radius further out left layers one row thin)

@@ -15,7 +15,8 @@ bottom at -V. Each layer is an x-periodic chain (it was cut from a periodic pack
 by its own image to twice the box width (half a width of overhang on each side). In the weak-periodic
 box the free material is a parallelogram whose top and bottom rows move with the layers, so the
 layers' overhang stays where the material is at any strain; between rigid walls the material stays
-put, and the layers are re-wrapped modulo 2 x width far outside the box instead. Only these kinematic
+put, and the layers are re-wrapped modulo 2 x width far outside the box instead. A layer with a gap that
+the smallest free disk could pass is closed first: the free disks next to the gap join it (hold_layers). Only these kinematic
 disks are ever re-wrapped; no free disk crosses from one side to the other. The top layer's vertical
 motion is fixed or servo-controlled to a constant normal stress.
 
@@ -27,6 +28,7 @@ ratios and solid fractions do not depend on t.
 """
 import math
 import os
+import time
 
 import numpy as np
 from yade import O, utils
@@ -37,7 +39,7 @@ from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
 
 from dem.measure import band_solid_fraction, material_frame  # noqa: F401  (the box's measurements)
 from dem.packing import FREE_DOFS, run_to_stop, stop_after_this_step  # noqa: F401  (run control)
-from dem import recut, runners
+from dem import packing, recut, runners
 
 DRIVEN_DOFS = 'xyzXYZ'  # driven disks: velocity imposed, no rotation (a rough, rigid boundary layer)
 SETUPS = ('weakPeriodic', 'periodicCell', 'walls')
@@ -70,6 +72,43 @@ def cut_layers(ids, depth):
         y = O.cell.wrap(O.bodies[i].state.pos)[1]
         (top if y >= h - depth else bottom if y < depth else free).append(i)
     return top, bottom, free
+
+
+def hold_layers(top, bottom, free, period, depth, close=True, verbose=True):
+    """In the periodic cell, after cut_layers (layer depth `depth` [m]): makes the top and the bottom driven layers
+    impermeable to the free disks (dem.packing.hold_layer, the disks repeating with `period` [m] along x): where a gap in a layer lets the
+    smallest free disk through, the free disks next to it join the layer, one line saying so (verbose). ValueError
+    (one line, where and the layer depth that holds) when they cannot close it, or when close is False and a layer
+    leaks. Returns (top, bottom, free) ids: the lists given, in their order, when both layers hold already."""
+    ids = list(top) + list(bottom) + list(free)
+    pos = np.array([tuple(O.cell.wrap(O.bodies[i].state.pos))[:2] for i in ids])
+    x, y = pos[:, 0], pos[:, 1]
+    r = np.array([O.bodies[i].shape.radius for i in ids])
+    nt, nb = len(top), len(bottom)
+    layers = {'top': list(range(nt)), 'bottom': list(range(nt, nt + nb))}
+    rest = list(range(nt + nb, len(ids)))
+    for side in ('top', 'bottom'):
+        h = packing.hold_layer(x, y, r, layers[side], rest, period, side)
+        between = 'disks %d and %d' % (ids[h['pair'][0]], ids[h['pair'][1]]) if h['pair'] else ''
+        if not h['holds']:
+            deeper = packing.holding_depth(x, y, r, period, side, depth, 0.0, O.cell.hSize[1, 1])
+            raise ValueError(packing.leak_message('shear box', side, h, between, 'the free disks next to it do not close '
+                                                  'it; ' + packing.deeper_hint(deeper)))
+        if h['joined'] and not close:
+            held = dict(h, opening=h['opening0'], x=h['x0'])
+            pair = 'disks %d and %d' % (ids[h['pair0'][0]], ids[h['pair0'][1]]) if h['pair0'] else ''
+            raise ValueError(packing.leak_message('shear box', side, held, pair,
+                                                  'close_layers is off (free disks next to the gap would join the layer)'))
+        if h['joined'] and verbose:
+            print('shear box: the %s driven layer let free disks of up to %.3g m through at x = %.6g m (the smallest free '
+                  'disk: %.3g m): %d free %s next to the gap joined it (%s %s), the widest now %.3g m'
+                  % (side, h['opening0'], h['x0'], h['limit'] / packing.LAYER_HOLD_FRACTION, len(h['joined']),
+                     'disk' if len(h['joined']) == 1 else 'disks', 'id' if len(h['joined']) == 1 else 'ids',
+                     ', '.join('%d' % ids[k] for k in h['joined']), h['opening']), flush=True)
+        layers[side] = h['layer']
+        gone = set(h['joined'])
+        rest = [k for k in rest if k not in gone]
+    return [ids[k] for k in layers['top']], [ids[k] for k in layers['bottom']], [ids[k] for k in rest]
 
 
 def to_box(ids):
@@ -268,7 +307,7 @@ def _make_layer(ids, width, vx, mask, partner):
 def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, servo_gain=0.5, servo_period=0,
           tolerance=None, iter_period=100, method='mostRight', fallback='smallestDeviation', stiffness=0.05,
           position_stiffness=0.001, damping=0.0, vertical=False, coupling='velocity', recut_overhang=0.25, move_trigger=0.0,
-          move_reference='absolute', move_fraction=0.0):
+          move_reference='absolute', move_fraction=0.0, close_layers=True):
     """Engines and driven layers of one set-up on the compacted packing `ids` (compact_periodic's result
     `comp`; the scene must still be periodic). shear_rate [1/s] > 0; layer_depth [m] (default 1.5 mean
     diameters) of the driven layers (boxes only); normal_stress [Pa] or None (vertical motion fixed);
@@ -283,7 +322,10 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     strain), and its driven layers are re-wrapped around xc like the walls' box; None: never re-cut (the
     pure box, whose seam tilts with the layer); move_trigger [radii] (weakPeriodic): BoundaryIdentifier.moveTrigger,
     0: off; move_reference: BoundaryIdentifier.moveReference ('absolute' or 'neighbours'); move_fraction [-]:
-    BoundaryIdentifier.moveFraction, the share of the contour's entries past move_trigger that triggers (0: any one). Returns the Drive (the scene's PyRunners call its methods through dem.runners)."""
+    BoundaryIdentifier.moveFraction, the share of the contour's entries past move_trigger that triggers (0: any one);
+    close_layers (boxes): where a gap in a driven layer would let the smallest free disk through, the free disks next
+    to it join the layer (hold_layers, one line); False: ValueError instead. Returns the Drive (the scene's PyRunners
+    call its methods through dem.runners)."""
     if setup not in SETUPS:
         raise ValueError('setup must be one of %s, got %r' % (', '.join(SETUPS), setup))
     if not shear_rate > 0:
@@ -332,6 +374,7 @@ def build(setup, ids, comp, shear_rate, layer_depth=None, normal_stress=None, se
     top, bottom, free = cut_layers(ids, depth)
     if not top or not bottom:
         raise ValueError('layer depth %g m leaves the top or the bottom driven layer empty' % depth)
+    top, bottom, free = hold_layers(top, bottom, free, width, depth, close=close_layers)
     to_box(ids)
     for i in free:
         O.bodies[i].groupMask = FREE_MASK
@@ -421,6 +464,40 @@ def solid_fraction(d):
     return band_solid_fraction(y, r, h / 4, 3 * h / 4, d.current_width())
 
 
+PHI_JAMMED = 0.84      # [-] the solid fraction at which a loose packing of disks jams (2D random close packing)
+OUTLOOK_AFTER = 0.25   # consolidate stops early (its outlook beyond its step budget) only past this share of the budget
+OUTLOOK_LINES = 3      # ... and at this many progress lines in a row
+OUTLOOK_BACK = 3       # consolidation_outlook's progress: from the point this many progress lines back
+
+
+def consolidation_outlook(history, tolerance, settle_steps=0):
+    """The steps a consolidation still needs to reach its target, estimated from its progress (pure): `history` is
+    its progress points [(steps, normal stress / target, ln height, solid fraction)], the last one now; the
+    progress is taken from the point OUTLOOK_BACK back (or the first). While the stress comes closer to the target
+    (and is at least 5 % of it), its error's decrease extrapolated linearly down to `tolerance` [-]; otherwise
+    (below the target: the packing still closing up) the height's decrease per step extrapolated to the strain left
+    to PHI_JAMMED, ln(PHI_JAMMED / solid fraction). Plus `settle_steps` (the checks in a row still needed). 0 within
+    tolerance (then settle_steps), inf without progress (the error growing or the height not decreasing above the
+    target, or the packing at PHI_JAMMED with its stress short of it), nan with fewer than two points."""
+    if len(history) < 2:
+        return float('nan')
+    n0, q0, l0, _ = history[max(0, len(history) - 1 - OUTLOOK_BACK)]
+    n1, q1, l1, f1 = history[-1]
+    e0, e1, dn = abs(1 - q0), abs(1 - q1), n1 - n0
+    if e1 < tolerance:
+        return float(settle_steps)
+    if e1 < e0 and q1 >= 0.05:
+        return (e1 - tolerance) * dn / (e0 - e1) + settle_steps
+    if q1 < 1 and l1 < l0 and f1 < PHI_JAMMED:
+        return math.log(PHI_JAMMED / f1) * dn / (l0 - l1) + settle_steps
+    return float('inf')
+
+
+def duration(seconds):
+    """'45 s', '12 min', '3.4 h' [s]."""
+    return '%.0f s' % seconds if seconds < 120 else '%.0f min' % (seconds / 60) if seconds < 7200 else '%.1f h' % (seconds / 3600)
+
+
 def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.3, max_strain=2.0, checks=5, chunk=200,
                 verbose=True):
     """Brings the built set-up `d` (build()'s Drive) to the normal stress `pressure` [Pa] with no shear: the
@@ -432,8 +509,12 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
     Then the shear starts from here: Drive.time0, iter0 and height0 are reset. NotSettled (a RuntimeError), saying so, if the
     kinetic energy stays above pressure * area * thickness for `checks` checks in a row (the set-up is blowing
     up), or if settling is not reached within max_strain / (r * dt) steps, r the smaller of `rate` and the servo's rate constant
-    (the servo could change the height by about max_strain / 2); NotSettled too when the weak box's first
-    identification fails and leaves no sides, so that WeakPeriodicEngine refuses to start (its message).
+    (the servo could change the height by about max_strain / 2), or earlier, past OUTLOOK_AFTER of those steps, when
+    at OUTLOOK_LINES progress lines in a row its progress says it will not get there within them
+    (consolidation_outlook: the steps it still needs, at least the steps left, or no progress); NotSettled too when the
+    weak box's first identification fails and leaves no sides, so that WeakPeriodicEngine refuses to start (its
+    message). A progress line every 50 chunks (verbose) gives the normal stress and the time left, estimated from the
+    progress (consolidation_outlook) and the wall time per step so far.
     Returns dict(steps, normalStress, kineticEnergyRatio, solidFraction, height)."""
     if not (pressure > 0 and rate > 0 and 0 < tolerance < 1 and energy_ratio > 0):
         raise ValueError('consolidate: pressure, rate, energy_ratio > 0 and 0 < tolerance < 1 needed')
@@ -478,7 +559,7 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
                 wp.identifier, wp.layerMask, placeholder = None, IDENTIFY_MASK, True
                 wp.leftIds = [i for i, xi in zip(d.free, x) if xi < x.min() + 2 * dmax]
                 wp.rightIds = [i for i, xi in zip(d.free, x) if xi > x.max() - 2 * dmax]
-        chunks, hot = 0, 0
+        chunks, hot, late, history, t0 = 0, 0, 0, [], time.time()
         while O.iter - start < max_steps:
             try:
                 run_to_stop(chunk)
@@ -499,9 +580,26 @@ def consolidate(d, pressure, rate, tolerance=0.02, energy_ratio=1e-6, damping=0.
                 raise NotSettled('consolidation is unstable: after %d steps the free disks\' kinetic energy has stayed above '
                                  'p x area x thickness for %d steps (%.2g of it); the set-up is blowing up (a coupling '
                                  'stiffness past its stability bound?)' % (O.iter - start, checks * chunk, ratio))
-            if verbose and chunks % 50 == 0:  # (the steps counted from `start` include the first one above)
-                print('consolidation: %d steps, normal stress %.4g Pa (target %.4g), kinetic/elastic scale %.2g'
-                      % (O.iter - start, sigma, pressure, ratio), flush=True)
+            if chunks == 1 or chunks % 50 == 0:  # the outlook's points: its first, and one per progress line
+                history.append((O.iter - start, sigma / pressure, math.log(yt - yb), solid_fraction(d)))
+            if chunks % 50 == 0:  # a progress line (the steps counted from `start` include the first one above)
+                done = O.iter - start
+                need = consolidation_outlook(history, tolerance, (checks - ok) * chunk)
+                left = max_steps - done
+                late = late + 1 if done >= OUTLOOK_AFTER * max_steps and need >= left else 0
+                if verbose:
+                    per_step = (time.time() - t0) / done
+                    eta = ('time left unknown (at most %s: its step budget)' % duration(left * per_step) if not need < left
+                           else 'about %s left' % duration(need * per_step))
+                    print('consolidation: %d steps, normal stress %.4g Pa (target %.4g), kinetic/elastic scale %.2g, %s'
+                          % (done, sigma, pressure, ratio, eta), flush=True)
+                if late >= OUTLOOK_LINES:
+                    raise NotSettled('consolidation cannot reach %.4g Pa within its step budget: after %d of its %d steps the '
+                                     'normal stress is %.4g Pa, and at its progress over the last %d steps it %s; the '
+                                     'servo\'s rate scales with pressure / young (%.2g here)'
+                                     % (pressure, done, max_steps, sigma, done - history[max(0, len(history) - 1 - OUTLOOK_BACK)][0],
+                                        'gets no closer' if need == float('inf') else 'needs about %.3g more steps' % need,
+                                        pressure / young))
             if ok >= checks:
                 break
     finally:

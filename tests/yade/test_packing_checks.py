@@ -30,10 +30,10 @@ def good():
     return pos[:, 0], pos[:, 1], r
 
 
-def refusal(tmp_path, x, y, r, name='pack.csv'):
+def refusal(tmp_path, x, y, r, name='pack.csv', **kw):
     path = write_packing(tmp_path / name, x, y, r)
     with pytest.raises(ValueError) as e:
-        packing.read_packing(path)
+        packing.read_packing(path, **kw)
     message = str(e.value)
     assert message.startswith('packing %s: ' % path), message
     return message
@@ -118,7 +118,7 @@ def test_lone_disks_more_than_one_percent_of_n_are_refused(good, tmp_path):
 def test_a_round_blob_is_refused_as_a_shape_the_box_cannot_use(good, tmp_path):
     x, y, r = good
     blob = np.hypot(x - x.mean(), y - y.mean()) < 0.45 * min(np.ptp(x), np.ptp(y))
-    message = refusal(tmp_path, x[blob], y[blob], r[blob])
+    message = refusal(tmp_path, x[blob], y[blob], r[blob], level=False)  # by default cut flat (test_layers_hold.py)
     assert 'a shape the box cannot use: it needs a layer spanning its width, with a flat top and bottom' in message, message
     assert 'the top driven layer' in message and 'rows ' in message and "leaves a gap of" in message, message
 
