@@ -45,6 +45,8 @@ Parameters (defaults in readParamsFromTable below):
                     of the strain; 0: only the timed ones); not compared when resuming
   overwrite         1: start over in OUT_DIR: its earlier outputs (the tables and params.json below, figures *.png,
                     checkpoints, STOPPED) are removed first; 0 (the default): a finished run there is kept (below)
+  unitsChecked      1 (the default): refuse a mean radius outside 10 um - 0.1 m or a pressure outside 1e-4 - 1e-2 of
+                    young (millimetres given as metres, kPa as Pa: dem.units); 0: take them as given
 Every run is first consolidated at `pressure` with no shear (shear_box.consolidate); strain and dilatancy count
 from there. Resuming: a run saves a checkpoint into OUT_DIR (checkpoint-ITER.yade.gz, the scene, and
 checkpoint-ITER.pickle, the driver's state; dem.checkpoint) once its compaction is done, when its shear starts
@@ -123,7 +125,7 @@ import time
 from yade import O
 from yade.utils import readParamsFromTable
 
-from dem import checkpoint, cli, interrupt, packing, shear_box, shear_run, sweep
+from dem import checkpoint, cli, interrupt, packing, shear_box, shear_run, sweep, units
 
 
 def read_parameters(argv):
@@ -134,7 +136,7 @@ def read_parameters(argv):
                         normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
                         iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
                         recutOverhang=0.25, moveTrigger=0.0, moveReference='absolute', moveFraction=0.0,
-                        consolidationStrain=2.0, checkpointShare=0.05, overwrite=0, noTableOk=True)
+                        consolidationStrain=2.0, checkpointShare=0.05, overwrite=0, unitsChecked=1, noTableOk=True)
     import yade.params.table as P  # noqa: E402
     cli.apply_overrides(P, argv[2:])
     if P.setup not in shear_box.SETUPS:
@@ -167,6 +169,7 @@ def read_parameters(argv):
         raise ValueError('coupling must be one of %s, got %r' % (', '.join(shear_box.COUPLINGS), P.coupling))
     if P.sideKick and P.setup != 'weakPeriodic':
         raise ValueError('sideKick needs setup=weakPeriodic')
+    units.check_shear_parameters(P)  # radii in metres, pressure in Pa (unitsChecked=0: as given)
     if P.packing:
         if P.setup == 'periodicCell':
             raise ValueError('packing=FILE needs setup=weakPeriodic or walls: a packing of its own is not periodic in height')

@@ -113,10 +113,6 @@ def test_the_committed_studies_parameters_pass(tmp_path):
         units.check_shear_parameters(P)
 
 
-WIRED = 'units.check_shear_parameters' in open(os.path.join(ROOT, 'studies', 'run_shear_box.py')).read()
-
-
-@pytest.mark.skipif(not WIRED, reason='studies/run_shear_box.py does not call dem.units.check_shear_parameters yet')
 def test_the_shear_command_refuses_units_within_seconds_with_exit_code_2(tmp_path):
     cases = [(['pressure=100'], 'pressure'), (['young=100'], 'young'),
              (['packing=%s' % write_packing(tmp_path / 'mm.csv', 1e3)], 'packing')]
