@@ -9,7 +9,7 @@ import pytest
 from yade import O, utils
 from yade.wrapper import (BoundaryIdentifier, BoundaryPressure, FrictMat, ForceResetter, InsertionSortCollider,
                           Bo1_Sphere_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
-                          Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, WeakPeriodicEngine)
+                          Law2_ScGeom_FrictPhys_CundallStrack, Material, NewtonIntegrator, WeakPeriodicEngine)
 
 from conftest import ROOT
 from dem.docnumbers import boundary_pressure as bp_numbers
@@ -73,7 +73,7 @@ def test_loads_equal_p_t_weight_normal_at_an_identification():
     ids = lattice(6, 5)
     bi = BoundaryIdentifier(neighbourTolerance=0.1)
     bi.identify()
-    bp = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5)
+    bp = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5, unitsChecked=False)  # toy numbers
     O.engines = [ForceResetter(), bp]
     O.dt = 1e-3
     O.step()
@@ -89,7 +89,7 @@ def test_only_the_chosen_segments_are_loaded():
     ids = lattice(6, 5)
     bi = BoundaryIdentifier(neighbourTolerance=0.1)
     bi.identify()
-    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0, segments=['left', 'right'])
+    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0, segments=['left', 'right'], unitsChecked=False)
     O.engines = [ForceResetter(), bp]
     O.dt = 1e-3
     O.step()
@@ -105,9 +105,10 @@ def test_only_the_chosen_segments_are_loaded():
 def test_loads_with_a_resultant_are_counted_and_warned_once():
     lattice(6, 5)  # centres span 10 x 8 m: left + right and top + bottom cancel by symmetry, the top alone does not
     bi = BoundaryIdentifier(neighbourTolerance=0.1, iterPeriod=10, initRun=True)
-    whole = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5)
-    sides = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5, segments=['left', 'right'])
-    top = BoundaryPressure(identifier=bi, pressure=3.0, thickness=0.5, segments=['top'])
+    toy = dict(identifier=bi, pressure=3.0, thickness=0.5, unitsChecked=False)  # toy numbers on YADE's default material
+    whole = BoundaryPressure(**toy)
+    sides = BoundaryPressure(segments=['left', 'right'], **toy)
+    top = BoundaryPressure(segments=['top'], **toy)
     O.engines = [ForceResetter(), bi, whole, sides, top]
     O.dt = 1e-3
     O.run(35, True)
@@ -134,11 +135,11 @@ def test_nothing_loaded_for_a_whole_identifier_period_is_counted():
     bi.identify()  # on an empty scene: status 'ok', no boundary
     assert bi.status == 'ok' and bi.boundary == []
     lattice(4, 4)  # the bodies come after the identification
-    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)
+    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0, unitsChecked=False)
     O.engines = [ForceResetter(), bi, bp]
     O.dt = 1e-3
     O.run(20, True)
-    late = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)  # sees only the last 30 steps of the period
+    late = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0, unitsChecked=False)  # sees only the last 30 steps of the period
     O.engines = O.engines + [late]
     O.run(29, True)
     assert bp.nEmptyPeriods == 0 and bp.nUnloadedSteps == 49 and bp.lastWarning == ''
@@ -157,7 +158,7 @@ def test_nothing_loaded_between_two_identifications_is_counted():
     bi = BoundaryIdentifier(neighbourTolerance=0.1)
     bi.identify()
     lattice(4, 4)
-    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)
+    bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0, unitsChecked=False)
     O.engines = [ForceResetter(), bp]
     O.dt = 1e-3
     O.run(20, True)
@@ -187,7 +188,7 @@ def test_bad_settings_are_refused_by_name(attr, value, message):
 
 def test_missing_or_unrun_identifier_and_wrong_engine_order_raise():
     lattice(4, 4)
-    bp = BoundaryPressure(pressure=1.0, thickness=1.0)
+    bp = BoundaryPressure(pressure=1.0, thickness=1.0, unitsChecked=False)
     O.engines = [ForceResetter(), bp]
     O.dt = 1e-3
     with pytest.raises(Exception, match='identifier: not set'):
@@ -245,10 +246,13 @@ def test_geometry_of_a_dangling_chain():
 
 
 # ---------------------------------------------------------------- pitfalls a user meets: each refused or named
-def mm_disks(n=400):
+def mm_disks(n=400, young=1e8):
+    """n disks of radius 0.9-1 mm [m] on a square lattice, of a material of `young` [Pa]."""
     rng = random.Random(3)
+    mat = O.materials.append(FrictMat(young=young, poisson=0.3, density=2600, frictionAngle=0.3))
     for k in range(n):
-        O.bodies.append(utils.sphere((2.1e-3 * (k % 20), 2.1e-3 * (k // 20), 0), 1e-3 * rng.uniform(0.9, 1.0)))
+        O.bodies.append(utils.sphere((2.1e-3 * (k % 20), 2.1e-3 * (k // 20), 0), 1e-3 * rng.uniform(0.9, 1.0),
+                                     material=mat))
 
 
 def test_tolerance_in_radii_given_as_metres_is_refused():
@@ -291,6 +295,89 @@ def test_thickness_in_millimetres_is_refused():
     bp.thickness = 2 * mean_r
     O.step()
     assert bp.nLoaded == len(bi.boundary) > 0
+
+
+def test_pressure_in_kilopascals_given_as_pascals_is_refused_with_its_override():
+    mm_disks(young=1e8)  # 100 kPa is 1e-3 of young: pressure=100 (kPa meant) is 1e-6
+    bi = BoundaryIdentifier(relativeTolerance=0.5, iterPeriod=100, initRun=True)
+    thickness = 2 * float(np.mean([b.shape.radius for b in O.bodies]))  # the mean diameter
+    # before the identifier has run the contour is unknown: the engine refuses at its first step, before any load
+    bp = BoundaryPressure(identifier=bi, pressure=100, thickness=thickness)
+    O.engines = engines(bi, bp)
+    O.dt = 1e-7
+    with pytest.raises(ValueError, match=r'pressure.*unitsChecked=False'):
+        O.step()
+    assert max(b.state.vel.norm() for b in O.bodies) == 0
+    # once the identifier has run, the constructor refuses it too
+    with pytest.raises(ValueError, match=r'pressure.*unitsChecked=False'):
+        BoundaryPressure(identifier=bi, pressure=100, thickness=thickness)
+    # the override takes it as given, and the engine loads it
+    meant = BoundaryPressure(identifier=bi, pressure=100, thickness=thickness, unitsChecked=False)
+    assert meant.pressure == 100 and not meant.unitsChecked
+    O.engines = engines(bi, meant)
+    O.step()
+    assert meant.nLoaded == len(bi.boundary) > 0
+    # 100 kPa, and 0 (no load), are taken
+    assert BoundaryPressure(identifier=bi, pressure=1e5, thickness=thickness).pressure == 1e5
+    assert BoundaryPressure(identifier=bi, pressure=0, thickness=thickness).pressure == 0
+    bp.pressure = 1e5
+    O.engines = engines(bi, bp)
+    O.step()
+    assert bp.nLoaded == len(bi.boundary)
+
+
+def test_a_refused_pressure_or_override_keeps_the_old_value():
+    mm_disks(young=1e8)
+    bi = BoundaryIdentifier(relativeTolerance=0.5)
+    bi.identify()
+    bp = BoundaryPressure(identifier=bi, pressure=1e5, thickness=2 * bi.meanRadius)
+    for bad in (100.0, -100.0, 1e7):  # kPa as Pa, its tension, and MPa as Pa (ratio 1e-1)
+        with pytest.raises(ValueError, match='pressure'):
+            bp.pressure = bad
+        assert bp.pressure == 1e5
+    with pytest.raises(ValueError, match='pressure'):
+        bp.thickness = 1e-3 * bi.meanRadius  # the ratio holds the thickness too: put back with it
+    assert bp.thickness == 2 * bi.meanRadius
+    bp.unitsChecked = False
+    bp.pressure = 100.0
+    with pytest.raises(ValueError, match='unitsChecked'):
+        bp.unitsChecked = True  # turning the check on checks the pressure held
+    assert bp.unitsChecked is False and bp.pressure == 100.0
+
+
+def test_the_pressure_is_checked_against_the_loaded_spheres_smallest_and_largest_young():
+    mm_disks(young=1e8)
+    bi = BoundaryIdentifier(relativeTolerance=0.5)
+    bi.identify()
+    soft = O.materials.append(FrictMat(young=1e6, poisson=0.3, density=2600, frictionAngle=0.3))
+    for i in bi.top:
+        O.bodies[i].material = O.materials[soft]  # 1e5 Pa is 0.1 of young there
+    t = 2 * bi.meanRadius
+    sides = BoundaryPressure(identifier=bi, pressure=1e5, thickness=t, segments=['left', 'right'])  # not on the top
+    with pytest.raises(ValueError, match='pressure'):
+        sides.segments = ['all']
+    assert list(sides.segments) == ['left', 'right']
+    with pytest.raises(ValueError, match='pressure'):
+        BoundaryPressure(identifier=bi, pressure=1e5, thickness=t)
+    # a material without young is not checked: the loaded disks left with one decide
+    for i in bi.top:
+        O.bodies[i].material = Material(density=2600)
+    assert BoundaryPressure(identifier=bi, pressure=1e5, thickness=t).pressure == 1e5
+
+
+def test_a_saved_scene_keeps_the_override_and_loads_with_the_check_on():
+    mm_disks(young=1e8)
+    bi = BoundaryIdentifier(relativeTolerance=0.5, iterPeriod=100, initRun=True)
+    O.engines = engines(bi, BoundaryPressure(identifier=bi, pressure=100, thickness=2e-3, unitsChecked=False, label='bp'),
+                        BoundaryPressure(identifier=bi, pressure=1e5, thickness=2e-3, label='checked'))
+    O.dt = 1e-7
+    O.step()
+    O.saveTmp('units')
+    O.loadTmp('units')
+    bp, checked = O.engines[4], O.engines[5]
+    assert (bp.pressure, bp.unitsChecked) == (100, False) and (checked.pressure, checked.unitsChecked) == (1e5, True)
+    O.step()
+    assert bp.nLoaded == checked.nLoaded > 0
 
 
 def test_pair_cap_stops_a_huge_graph():
@@ -454,7 +541,7 @@ def test_a_load_before_the_resetter_or_the_contact_loop_is_refused():
     O.bodies.append([utils.sphere((x, y, 0), 1.0) for x, y in ((0, 0), (2, 0), (1, 1.7))])
     bi = BoundaryIdentifier(neighbourTolerance=0.1, initRun=True, iterPeriod=10)
     for order, name in (('pressure first', 'ForceResetter'), ('before loop', 'InteractionLoop')):
-        bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0)
+        bp = BoundaryPressure(identifier=bi, pressure=1.0, thickness=1.0, unitsChecked=False)
         loop = InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()])
         O.engines = ([bi, bp, ForceResetter(), loop, NewtonIntegrator()] if name == 'ForceResetter'
                      else [ForceResetter(), bi, bp, loop, NewtonIntegrator()])

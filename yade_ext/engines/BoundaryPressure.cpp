@@ -4,6 +4,11 @@
 #include "AbiCheck.hpp"
 #include "EngineOrder.hpp"
 
+#include <core/Omega.hpp>
+#include <pkg/common/ElastMat.hpp>
+#include <pkg/common/Sphere.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -14,6 +19,26 @@ using ext::g;
 YADE_PLUGIN((BoundaryPressure));
 CREATE_LOGGER(BoundaryPressure);
 
+namespace {
+	// the band of |pressure| * thickness / (young * 2 * meanRadius) that unitsChecked holds the pressure to: about the
+	// mean overlap over a diameter, 2 p / young, for YADE's linear law kn = young * R (studies/dem/units.py gives why)
+	constexpr double kRatioLow = 1e-4, kRatioHigh = 1e-2;
+
+	// per segment code + 1 (none, left, bottom, right, top): loaded by these segments?
+	std::vector<char> loadedCodes(const std::vector<std::string>& segments)
+	{
+		std::vector<char> loaded(bnd::kSegments + 1, 0);
+		for (const std::string& s : segments) {
+			if (s == "all") loaded.assign(bnd::kSegments + 1, 1);
+			if (s == "left") loaded[bnd::kLeft + 1] = 1;
+			if (s == "bottom") loaded[bnd::kBottom + 1] = 1;
+			if (s == "right") loaded[bnd::kRight + 1] = 1;
+			if (s == "top") loaded[bnd::kTop + 1] = 1;
+		}
+		return loaded;
+	}
+} // namespace
+
 std::set<std::string> BoundaryPressure::changedSettings() const
 {
 	auto                  same = [](Real a, Real b) { return a == b || (std::isnan(a) && std::isnan(b)); };
@@ -21,6 +46,7 @@ std::set<std::string> BoundaryPressure::changedSettings() const
 	if (!same(pressure, acceptedPressure)) c.insert("pressure");
 	if (!same(thickness, acceptedThickness)) c.insert("thickness");
 	if (segments != acceptedSegments) c.insert("segments");
+	if (unitsChecked != acceptedUnitsChecked) c.insert("unitsChecked");
 	return c;
 }
 
@@ -37,6 +63,9 @@ void BoundaryPressure::checkSettings(const std::set<std::string>* changed) const
 		throw std::invalid_argument("BoundaryPressure.thickness: must be > 0 [m] (the out-of-plane thickness of the 2D assembly), got " + g(double(thickness)));
 	if (changed->count("thickness")) checkThickness();
 	if (changed->count("segments")) checkSegments();
+	// the ratio depends on all four; the current scene, as identify() from Python uses (empty while a scene loads)
+	if (changed->count("pressure") || changed->count("thickness") || changed->count("segments") || changed->count("unitsChecked"))
+		checkUnits(Omega::instance().getScene().get());
 }
 
 void BoundaryPressure::checkSettings() const
@@ -68,6 +97,40 @@ void BoundaryPressure::checkThickness() const
 		        "BoundaryPressure.thickness: " + g(t) + " m is " + g(t / meanR) + " mean radii of the identifier's spheres (mean radius " + g(meanR)
 		        + " m), more than 10: probably millimetres given as metres. thickness is in metres; the mean diameter is a common choice (here "
 		        + g(2 * meanR) + " m)");
+}
+
+void BoundaryPressure::checkUnits(const Scene* scene) const
+{
+	// a pressure in kPa given as Pa (100 for 1e5) passes every other check and loads the contour a thousand times too
+	// little: the packing never settles. Checked once the identifier has run (its mean radius, its contour), as the thickness is
+	if (!unitsChecked || pressure == 0 || !identifier || !scene || !std::isfinite(pressure) || !std::isfinite(thickness) || !(thickness > 0)) return;
+	const double meanR = double(identifier->meanRadius);
+	if (!std::isfinite(meanR) || !(meanR > 0)) return;
+	const std::vector<int>& ids  = identifier->boundary;
+	const std::vector<int>& code = identifier->segmentOf;
+	const std::vector<char> loadedCode = loadedCodes(segments);
+	double                  youngMin = NaN, youngMax = NaN;
+	for (size_t k = 0; k < ids.size() && k < code.size(); ++k) {
+		const int c = code[k];
+		if (c < -1 || c >= bnd::kSegments || !loadedCode[size_t(c + 1)] || !scene->bodies->exists(ids[k])) continue;
+		const shared_ptr<Body>& b = (*scene->bodies)[ids[k]];
+		const ElastMat*         m = dynamic_cast<const ElastMat*>(b->material.get());
+		if (!m || !dynamic_cast<const Sphere*>(b->shape.get())) continue; // no young: not checked
+		const double young = double(m->young);
+		youngMin           = std::isnan(youngMin) ? young : std::min(youngMin, young);
+		youngMax           = std::isnan(youngMax) ? young : std::max(youngMax, young);
+	}
+	if (std::isnan(youngMin)) return;
+	const double p = double(pressure), scale = std::abs(p) * double(thickness) / (2 * meanR);
+	const double low = scale / youngMax, high = scale / youngMin; // both ends of the contour's young
+	if (low >= kRatioLow && high <= kRatioHigh) return;
+	const bool        tooHigh = !(high <= kRatioHigh);
+	const double      ratio   = tooHigh ? high : low, young = tooHigh ? youngMin : youngMax;
+	const std::string youngs  = youngMin == youngMax ? "young " + g(young) + " Pa" : std::string("the contour's ") + (tooHigh ? "smallest" : "largest") + " young, " + g(young) + " Pa";
+	throw std::invalid_argument(
+	        "BoundaryPressure.pressure: " + g(p) + " Pa gives |pressure|*thickness/(young*2*meanRadius) = " + g(ratio) + " (" + youngs + ", thickness "
+	        + g(double(thickness)) + " m, mean radius " + g(meanR) + " m), outside [" + g(kRatioLow) + ", " + g(kRatioHigh)
+	        + "]: probably in other units (pressure and young are in Pa: 100 kPa is 1e5); if meant, set unitsChecked=False");
 }
 
 void BoundaryPressure::checkResultant()
@@ -117,23 +180,15 @@ void BoundaryPressure::postLoad(BoundaryPressure&)
 	try {
 		checkSettings(&changed);
 	} catch (...) {
-		pressure = acceptedPressure, thickness = acceptedThickness, segments = acceptedSegments;
+		pressure = acceptedPressure, thickness = acceptedThickness, segments = acceptedSegments, unitsChecked = acceptedUnitsChecked;
 		throw;
 	}
-	acceptedPressure = pressure, acceptedThickness = thickness, acceptedSegments = segments;
+	acceptedPressure = pressure, acceptedThickness = thickness, acceptedSegments = segments, acceptedUnitsChecked = unitsChecked;
 }
 
 void BoundaryPressure::parseSegments()
 {
-	// index: segment code + 1
-	loaded.assign(bnd::kSegments + 1, 0);
-	for (const std::string& s : segments) {
-		if (s == "all") loaded.assign(bnd::kSegments + 1, 1);
-		if (s == "left") loaded[bnd::kLeft + 1] = 1;
-		if (s == "bottom") loaded[bnd::kBottom + 1] = 1;
-		if (s == "right") loaded[bnd::kRight + 1] = 1;
-		if (s == "top") loaded[bnd::kTop + 1] = 1;
-	}
+	loaded          = loadedCodes(segments);
 	checkedSegments = segments;
 }
 
@@ -144,16 +199,18 @@ void BoundaryPressure::action()
 	engineOrder.require(scene, this, "BoundaryPressure");
 	const std::vector<int>& ids = identifier->boundary;
 	// settings set from Python were checked by postLoad, but a refused value stays set; the identifier's mean
-	// radius changes only at an identification
+	// radius and the contour's spheres change only at an identification
 	const bool fresh = identifier->nIdentify != seenIdentify || (seenIdentifier && identifier.get() != seenIdentifier);
 	const long previousIdentify = seenIdentify;
 	const bool newLoads = fresh || checkedSegments != segments; // check the resultant of this step's loads
-	if (newLoads || !(pressure == checkedPressure) || !(thickness == checkedThickness)) {
+	if (newLoads || !(pressure == checkedPressure) || !(thickness == checkedThickness) || int(unitsChecked) != checkedUnitsChecked) {
 		checkSettings();
 		checkThickness();
+		checkUnits(scene);
 		parseSegments();
-		checkedPressure  = pressure;
-		checkedThickness = thickness;
+		checkedPressure     = pressure;
+		checkedThickness    = thickness;
+		checkedUnitsChecked = int(unitsChecked);
 		seenIdentifier   = identifier.get();
 		seenIdentify     = identifier->nIdentify;
 	}
