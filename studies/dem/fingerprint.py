@@ -4,7 +4,8 @@ A study's quick run (``scripts/reproduce --quick STUDY``: fixed seeds, one threa
 tables at every commit whose code behaves the same. Its fingerprint is, for each CSV output of the quick run (the
 study's listed outputs, dem.catalogue), the row count and per column: for numbers the count, mean, standard
 deviation, smallest and largest value; for text the number of distinct values and a hash of the sorted values.
-Columns that measure the machine rather than the physics (wall and CPU seconds, dates, commits) are left out, and
+Columns that measure the machine rather than the physics (wall and CPU seconds, dates, commits, and the
+speed-accuracy study's Pareto front, which is drawn on CPU seconds) are left out, and
 so are the rows of a tidy table (one with a `quantity` column) whose quantity is such a measure (the comparison's
 cpuSecondsPerStrain).
 
@@ -28,7 +29,8 @@ import pandas as pd
 RTOL = 1e-6
 ATOL = 1e-12
 # columns that measure the machine or the clock, not the physics: never fingerprinted
-MACHINE_COLUMNS = re.compile(r'(?i)(seconds|^cpu|wall|date|elapsed|machine|commit|^host|^returncode$|^path$|^folder$)')
+MACHINE_COLUMNS = re.compile(r'(?i)(seconds|^cpu|wall|date|elapsed|machine|commit|^host|^returncode$|^path$|^folder$'
+                             r'|^pareto$)')  # pareto: the speed-accuracy front, drawn on CPU seconds
 FILE = 'fingerprint.json'
 STATS = ('n', 'mean', 'std', 'min', 'max')
 
