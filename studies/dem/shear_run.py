@@ -41,8 +41,9 @@ from dem import checkpoint, cli, interrupt, packing, runners, shear_box, snapsho
 from dem.checkpoint import CHECKPOINT_SECONDS  # the period of the shear's timed checkpoints [s]
 from dem.recorder import Recorder, write_csv
 
-# parameters that control how the run is done, not what it computes: a resume or a finished run does not compare them
-RUN_CONTROL = ('overwrite', 'checkpointShare')
+# parameters that control how the run is done or checked, not what it computes: a resume or a finished run does not
+# compare them
+RUN_CONTROL = ('overwrite', 'checkpointShare', 'unitsChecked')
 # what a run writes into its folder (overwrite=1 removes these, its figures (*.png) and its checkpoints first)
 RUN_FILES = ('series.csv', 'profile.csv', 'sides.csv', 'vortices.csv', 'events.csv', 'fields.csv', 'particles.csv',
              'boundary.csv', 'summary.csv', 'params.json', sweep.STOPPED)
