@@ -473,7 +473,8 @@ OUTLOOK_BACK = 3       # consolidation_outlook's progress: from the point this m
 def consolidation_outlook(history, tolerance, settle_steps=0):
     """The steps a consolidation still needs to reach its target, estimated from its progress (pure): `history` is
     its progress points [(steps, normal stress / target, ln height, solid fraction)], the last one now; the
-    progress is taken from the point OUTLOOK_BACK back (or the first). While the stress comes closer to the target
+    progress is taken from the previous point and from the one OUTLOOK_BACK back (or the first), the estimate the
+    smaller of the two (the stress rises faster as the packing closes up). While the stress comes closer to the target
     (and is at least 5 % of it), its error's decrease extrapolated linearly down to `tolerance` [-]; otherwise
     (below the target: the packing still closing up) the height's decrease per step extrapolated to the strain left
     to PHI_JAMMED, ln(PHI_JAMMED / solid fraction). Plus `settle_steps` (the checks in a row still needed). 0 within
@@ -481,16 +482,19 @@ def consolidation_outlook(history, tolerance, settle_steps=0):
     target, or the packing at PHI_JAMMED with its stress short of it), nan with fewer than two points."""
     if len(history) < 2:
         return float('nan')
-    n0, q0, l0, _ = history[max(0, len(history) - 1 - OUTLOOK_BACK)]
     n1, q1, l1, f1 = history[-1]
-    e0, e1, dn = abs(1 - q0), abs(1 - q1), n1 - n0
+    e1 = abs(1 - q1)
     if e1 < tolerance:
         return float(settle_steps)
-    if e1 < e0 and q1 >= 0.05:
-        return (e1 - tolerance) * dn / (e0 - e1) + settle_steps
-    if q1 < 1 and l1 < l0 and f1 < PHI_JAMMED:
-        return math.log(PHI_JAMMED / f1) * dn / (l0 - l1) + settle_steps
-    return float('inf')
+    need = float('inf')
+    for back in sorted({1, min(OUTLOOK_BACK, len(history) - 1)}):  # the more hopeful of the two
+        n0, q0, l0, _ = history[-1 - back]
+        e0, dn = abs(1 - q0), n1 - n0
+        if e1 < e0 and q1 >= 0.05:
+            need = min(need, (e1 - tolerance) * dn / (e0 - e1))
+        elif q1 < 1 and l1 < l0 and f1 < PHI_JAMMED:
+            need = min(need, math.log(PHI_JAMMED / f1) * dn / (l0 - l1))
+    return need + settle_steps
 
 
 def duration(seconds):
