@@ -19,6 +19,8 @@ By concern:
   reproduction              scripts/reproduce's rebuild, --verify and --status (studies/reproduce.py is its command line)
   recorder, checkpoint,     a shear run's frames, its checkpoint files, and its control (prepare or resume, shear,
   shear_run                 write), which studies/run_shear_box.py composes
+  interrupt, steady, units  Ctrl-C and SIGTERM during a run (a checkpoint, then the signal's exit); a run's steady-state
+                            means with their standard errors; the shear run's unit checks
   plots                     the figures, from CSV files only: one module per figure script (plots.<name> behind
                             studies/fig_<name>.py): biaxial, boundary, boundary_study, compare_shear, shear_box,
                             speed_accuracy, stability, vortices
