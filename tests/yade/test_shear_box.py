@@ -126,9 +126,8 @@ def test_weak_periodic_mismatch_decays_and_width_is_held(tmp_path):
 
 
 def test_comparison_script_on_the_small_runs(small_runs, tmp_path, drawn):
-    import compare_shear
-    from dem import comparison
-    table = compare_shear.main(['--from', '0.05', '--to', '0.1', '--out', str(tmp_path)] + list(small_runs.values()))
+    from dem import comparison, shear_comparison  # what studies/compare_shear.py calls
+    table = shear_comparison.write_comparison(list(small_runs.values()), 0.05, 0.1, str(tmp_path))
     got = set(zip(table.quantity, table.setup.astype(str)))
     for q in ('stressRatio', 'dilatancy', 'solidFraction', 'shearRateRatio'):
         for s in ('weakPeriodic', 'periodicCell', 'walls'):
@@ -198,8 +197,8 @@ def test_comparison_statistics_on_runs_of_known_spread(tmp_path):
 def test_figures_from_recorded_data(small_run, drawn):
     import numpy as np
     import pandas as pd
-    import fig_shear_box
-    written = fig_shear_box.main(small_run)
+    from dem.plots import shear_box as shear_box_figures  # what studies/fig_shear_box.py draws
+    written = shear_box_figures.figures(small_run)
     assert {os.path.basename(p) for p in written} >= {'fig6a.png', 'fig6b.png', 'series.png', 'vortices.png', 'profile.png'}
     for p in written:
         assert_saved_as_drawn(p, drawn[p])
