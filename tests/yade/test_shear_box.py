@@ -154,8 +154,11 @@ def test_comparison_script_on_the_small_runs(small_runs, tmp_path, drawn):
     assert list(written.columns) == list(table.columns) and len(written) == len(table)
     with pytest.raises(ValueError, match='reaches strain'):
         comparison.compare(list(small_runs.values()), 0.05, 1.0)
-    with pytest.raises(SystemExit, match='reaches strain'):
-        compare_shear.main(['--from', '0.05', '--to', '1.0', '--out', str(tmp_path)] + list(small_runs.values()))
+    # the script says so in one line, no traceback
+    r = subprocess.run(['/usr/bin/python3.11', os.path.join(ROOT, 'studies', 'compare_shear.py'), '--from', '0.05', '--to',
+                        '1.0', '--out', str(tmp_path)] + list(small_runs.values()), capture_output=True, text=True,
+                       timeout=120, stdin=subprocess.DEVNULL, env=dict(os.environ, PYTHONPATH=os.path.join(ROOT, 'studies')))
+    assert r.returncode == 1 and 'reaches strain' in r.stderr and 'Traceback' not in r.stderr, r.stderr
 
 
 def _fake_run(folder, setup, level, noise, rng, n=400):
