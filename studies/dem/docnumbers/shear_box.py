@@ -308,3 +308,23 @@ COMBOS = [(n, i) for n in (400, 1600) for i in (0.01, 0.001)]
 NUMBERS['shear.wallsStressRatioAbove'] = lambda: span((row(n, i, 'stressRatio', 'walls', w).diffToCellPercent
                                                        for n, i in COMBOS for w in (0.2, 2)), '%.0f')
 NUMBERS['shear.wallsShearRate'] = lambda: span((100 * row(n, i, 'shearRateRatio', 'walls')['mean'] for n, i in COMBOS), '%.0f')
+
+# the held-out packings' measurement (studies/benchmarks/held_out_packings.py): the committed bidisperse weak box
+# against the same run with the driven layers that hold
+HELD_OUT = 'studies/benchmarks/held-out-packings-2026-12-24.txt'
+
+
+def _held(code, column, fmt):
+    def value():
+        t = csv(HELD_OUT, sep=r'\s+')
+        r = t[(t.packing == 'bidisperse') & (t.code == code) & (t.setup == 'weakPeriodic')]
+        if len(r) != 1:
+            raise ValueError('%s: no single bidisperse weak box of code %r' % (HELD_OUT, code))
+        return fmt % r.iloc[0][column]
+    return value
+
+
+NUMBERS['shear.heldOut.bidisperse.this.lost'] = _held('this', 'lost', '%d')
+NUMBERS['shear.heldOut.bidisperse.this.stressRatio'] = _held('this', 'tauOverSigma', '%.4f')
+NUMBERS['shear.heldOut.bidisperse.committed.stressRatio'] = _held('committed', 'tauOverSigma', '%.4f')
+NUMBERS['shear.heldOut.bidisperse.this.joined'] = _held('this', 'joined', '%d')
