@@ -14,12 +14,6 @@ import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 
-
-def doc_section(rel_path, start, end):
-    """The text of a repository file between the markers `start` and `end`, whitespace collapsed to single
-    spaces (so that a sentence reflowed over lines still matches)."""
-    text = open(os.path.join(ROOT, rel_path)).read()
-    return ' '.join(text.split(start)[1].split(end)[0].split())
 sys.path.insert(0, os.path.join(ROOT, 'studies'))
 
 import yade  # noqa: E402,F401
