@@ -22,3 +22,18 @@ def machine():
     cpu = next((l.split(':', 1)[1].strip() for l in open('/proc/cpuinfo') if l.startswith('model name')),
                platform.processor())
     return '%d cores, %s' % (os.cpu_count(), cpu)
+
+
+def write_table(name, head, rows, digits=1):
+    """Write studies/benchmarks/<name>-<YYYY-MM-DD>.txt: `head` (a '# ...' line: what was measured, date, commit,
+    machine) and the table of `rows` (dicts), which pandas reads with comment='#', sep=r'\\s+'; print both and
+    return the path."""
+    import time
+    import pandas as pd
+    table = pd.DataFrame(rows).to_string(index=False, float_format=lambda v: '%.*f' % (digits, v))
+    path = os.path.join(ROOT, 'studies', 'benchmarks', '%s-%s.txt' % (name, time.strftime('%Y-%m-%d')))
+    with open(path, 'w') as f:
+        f.write(head + table + '\n')
+    print(head + table)
+    print('wrote', path)
+    return path

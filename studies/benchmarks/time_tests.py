@@ -15,8 +15,6 @@ import subprocess
 import sys
 import time
 
-import pandas as pd
-
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # studies/
 from benchmarks import stamp  # noqa: E402
 
@@ -55,12 +53,7 @@ def main():
         print(rows[-1], flush=True)
     head = ('# scripts/test, both tiers, in %s; %s; commit %s; machine: %s; load average before the runs %.2f\n'
             % (ROOT, time.strftime('%Y-%m-%d %H:%M'), stamp.commit(), stamp.machine(), load))
-    table = pd.DataFrame(rows).to_string(index=False, float_format=lambda v: '%.0f' % v)
-    path = os.path.join(ROOT, 'studies', 'benchmarks', 'tests-%s.txt' % time.strftime('%Y-%m-%d'))
-    with open(path, 'w') as f:
-        f.write(head + table + '\n')
-    print(head + table)
-    print('wrote', path)
+    stamp.write_table('tests', head, rows, digits=0)
 
 
 main()

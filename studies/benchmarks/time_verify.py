@@ -15,8 +15,6 @@ import sys
 import tempfile
 import time
 
-import pandas as pd
-
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # studies/
 from benchmarks import stamp  # noqa: E402
 
@@ -42,12 +40,7 @@ def main():
                      fingerprint='rc=%d' % proc.returncode))
     head = ('# scripts/reproduce --verify from an empty folder; %s; commit %s; machine: %s; load average before the '
             'run %.2f\n' % (time.strftime('%Y-%m-%d %H:%M'), stamp.commit(), stamp.machine(), load))
-    table = pd.DataFrame(rows).to_string(index=False, float_format=lambda v: '%.1f' % v)
-    path = os.path.join(ROOT, 'studies', 'benchmarks', 'verify-%s.txt' % time.strftime('%Y-%m-%d'))
-    with open(path, 'w') as f:
-        f.write(head + table + '\n')
-    print(head + table)
-    print('wrote', path)
+    stamp.write_table('verify', head, rows, digits=1)
     if proc.returncode:
         print(proc.stdout[-3000:], proc.stderr[-3000:])
 
