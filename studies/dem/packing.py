@@ -455,9 +455,11 @@ def touching_period(x, y, r):
 
 # ---- driven layers that hold: no free disk passes through one -------------------------------------------------------
 
-LAYER_HOLD_FRACTION = 0.8   # a gap in a driven layer at least this fraction of the smallest free disk's diameter wide is
-                            # a passage (a disk squeezes through one 20 % narrower only with a contact force about 30
-                            # times the mean one at 100 kPa); the compacted packings leave at most 0.6, see hold_layer
+LAYER_HOLD_FRACTION = 0.9   # a gap in a driven layer at least this fraction of the smallest free disk's diameter wide is
+                            # a passage (to squeeze through one 10 % narrower, a disk needs a contact force about 14 times
+                            # the mean one at 100 kPa with E = 1e8 Pa); the studies' compacted packings (N = 200 to
+                            # 16000) leave at most 0.81 (N = 16000, seed 2), their packings of their own 0.19 and 1.24
+                            # (bidisperse.csv's top: its small disks pass, one of its large ones closes it)
 JOIN_FRACTION = 0.5         # hold_layer closes a layer with at most this many free disks per layer disk
 
 

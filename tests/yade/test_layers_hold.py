@@ -55,16 +55,19 @@ def leaky(good):
 
 
 def comb():
-    """A packing whose top layer cannot be closed: a dense two-row floor 38 mm wide, and ten columns of 8 touching
-    disks (radius 1 mm) on it, 3.8 mm apart: the layers' gaps between the columns are 1.8 mm wide, more than 0.8 of
-    the disks' diameter, and the column disks below cannot bridge them."""
-    R, P = 1e-3, 38e-3
-    x = list(np.arange(19) * 2 * R) + list(np.arange(19) * 2 * R + R)
-    y = [0.0] * 19 + [math.sqrt(3) * R] * 19
+    """A packing whose top layer cannot be closed: a dense two-row floor 39 mm wide, and ten columns of 8 touching
+    disks (radius 1 mm) on it, 3.9 mm apart: the layers' gaps between the columns are 1.9 mm wide, more than 0.9 of
+    the disks' diameter (and less than the shape check's 2 mean radii), and the column disks below cannot bridge
+    them."""
+    R, P = 1e-3, 39e-3
+    a = P / 19  # the floor's pitch, a little more than a diameter
+    h = math.sqrt(4 * R * R - 0.25 * a * a)  # its second row's height, resting on the first
+    x = list(np.arange(19) * a) + list(np.arange(19) * a + 0.5 * a)
+    y = [0.0] * 19 + [h] * 19
     for k in range(10):
-        xc = k * 3.8e-3
+        xc = k * 3.9e-3
         dx = np.abs((np.array(x[19:]) - xc + 0.5 * P) % P - 0.5 * P)
-        base = max(math.sqrt(3) * R + math.sqrt(4 * R * R - d * d) for d in dx if d < 2 * R)  # resting on the floor
+        base = max(h + math.sqrt(4 * R * R - d * d) for d in dx if d < 2 * R)  # resting on the floor
         for j in range(8):
             x.append(xc)
             y.append(base + 2 * R * j)
