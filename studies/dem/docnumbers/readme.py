@@ -35,3 +35,15 @@ NUMBERS = {
     # the strain by which every velocity-coupling box was stopped, rounded up to a tenth
     'readme.velocityStoppedBy': lambda: '%.1f' % (math.ceil(10 * max(p['strainReached'] for p in _velocity_boxes())) / 10),
 }
+
+
+def _tier(name):
+    """A tier's wall time [min] in the newest studies/benchmarks/tests-<date>.txt (time_tests.py, from a fresh clone)."""
+    def value():
+        from .rebuild import newest
+        return '%.0f' % (csv(newest('tests-*.txt'), sep=r'\s+').set_index('tier').loc[name, 'wallSeconds'] / 60)
+    return value
+
+
+NUMBERS['readme.fastTierMinutes'] = _tier('fast')
+NUMBERS['readme.fullTierMinutes'] = _tier('full')
