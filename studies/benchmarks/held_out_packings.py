@@ -15,7 +15,8 @@ Makes into OUT/packings/:
                width, by about 8 mean radii (the band's slope 0.15 left 2, 0.35 and 0.4 left 7, 0.5 left 12)
 Then shears each with studies/run_shear_box.py (packing=FILE.csv, setup=weakPeriodic, coupling contact, I = 1e-2,
 pressure 1e5 Pa) to strain S, and runs YADE's periodic cell (setup=periodicCell) at the same N (the disks the
-weak run kept: the packing after read_packing cut it flat), seed 1, I and polydispersity. With --before DIR (a
+weak run kept: the packing after read_packing cut it flat), seed 1, I and polydispersity; both again at I = 0.99e-2
+and 1.01e-2 (SPREAD: the same physics, other trajectories), for the spread of one run's steady stress ratio. With --before DIR (a
 copy of an older studies/ folder, e.g. `git archive COMMIT studies | tar -x -C DIR`), the weak runs are also made
 with that code, for the rows 'before'. Also shears the committed studies/results/packings/bidisperse.csv (the
 shear comparison's input) at this code, against the committed N = 400 cells of studies/results/shear-comparison,
@@ -23,7 +24,7 @@ beside that study's own run of it (the row 'committed').
 Writes studies/benchmarks/held-out-packings-<YYYY-MM-DD>.txt: a header line (date, commit, machine), the lines the
 runs printed about their packings and layers (levelling, holes, disks joining a layer), then a table (pandas reads
 it with comment='#', sep=r'\\s+'), one row per run:
-  packing, code (this, before or committed), setup, N (disks in the run, layers included), joined (free disks that joined a
+  packing, code (this, before or committed), setup, I (inertial number), N (disks in the run, layers included), joined (free disks that joined a
   driven layer), status (ok, degraded, failed, refused), strainReached, lost (free disks outside the layer at the end),
   maxLost (the most at any frame), tau/sigma (mean stress ratio over the second half of the strain reached),
   cell (the periodic cell's over the same window), vsCell [%]
@@ -53,6 +54,7 @@ from benchmarks import stamp
 ROOT = stamp.ROOT
 PREFIX = os.path.join(ROOT, 'build', 'prefix')
 COMMITTED = os.path.join(ROOT, 'studies', 'results')
+SPREAD = (0.0099, 0.0101)  # inertial numbers next to 1e-2: the same physics, other trajectories (one run's spread)
 
 
 def jittered_lattice(columns=17, rows=18, pitch=2.05e-3, radius=1e-3, rel_fuzz=0.2, loose_rows=2, vacancy=0.3,
@@ -228,26 +230,31 @@ def main(argv):
     common = dict(setup='weakPeriodic', inertial=0.01, strain=a.strain, records=int(20 * a.strain))
     weak = [('lattice', lattice, 0.2), ('rained', rained, 0.3),
             ('bidisperse', os.path.join(COMMITTED, 'packings', 'bidisperse.csv'), 0.3)]
+
+    def folder_of(name, kind, inertial):
+        return os.path.join(a.out, '%s-%s%s' % (name, kind, '' if inertial == 0.01 else '-I%g' % inertial))
     todo = []
     for name, path, _ in weak:
-        out = os.path.join(a.out, '%s-weak' % name)
-        todo.append((name, out) + tuple(shear_command(out, dict(common, packing=path))))
+        for inertial in (0.01,) + (SPREAD if name != 'bidisperse' else ()):
+            out = folder_of(name, 'weak', inertial)
+            todo.append((out, out) + tuple(shear_command(out, dict(common, packing=path, inertial=inertial))))
         if a.before and name != 'bidisperse':
-            out = os.path.join(a.out, '%s-weak-before' % name)
-            todo.append((name + ' before', out) + tuple(shear_command(out, dict(common, packing=path), os.path.join(a.before, 'studies'))))
+            out = folder_of(name, 'weak-before', 0.01)
+            todo.append((out, out) + tuple(shear_command(out, dict(common, packing=path), os.path.join(a.before, 'studies'))))
     run_all(a.jobs, [t for t in todo if not finished(t[1])])
     cells = []
     for name, _, fuzz in weak[:2]:
-        n = result(os.path.join(a.out, '%s-weak' % name))['N']
-        if np.isfinite(n):
-            out = os.path.join(a.out, '%s-cell' % name)
-            cells.append((name + ' cell', out) + tuple(shear_command(out, dict(common, setup='periodicCell', nParticles=int(n),
-                                                                                 seed=1, polydispersity=fuzz))))
+        n = result(folder_of(name, 'weak', 0.01))['N']
+        for inertial in (0.01,) + SPREAD:
+            out = folder_of(name, 'cell', inertial)
+            if np.isfinite(n):
+                cells.append((out, out) + tuple(shear_command(out, dict(common, setup='periodicCell', nParticles=int(n), seed=1,
+                                                                         polydispersity=fuzz, inertial=inertial))))
     run_all(a.jobs, [t for t in cells if not finished(t[1])])
     rows = []
     for name, _, _ in weak:
-        for code, suffix in (('this', ''), ('before', '-before'), ('committed', '')):
-            out = os.path.join(a.out, '%s-weak%s' % (name, suffix))
+        for code, inertial in ([('this', 0.01)] + [('this', i) for i in SPREAD] + [('before', 0.01), ('committed', 0.01)]):
+            out = folder_of(name, 'weak-before' if code == 'before' else 'weak', inertial)
             if code == 'committed':  # the shear comparison's own run of its bidisperse packing
                 out = os.path.join(COMMITTED, 'shear-comparison', 'packings', 'bidisperse-weakContact')
                 if name != 'bidisperse' or not os.path.exists(os.path.join(out, 'series.csv')):
@@ -255,7 +262,7 @@ def main(argv):
             elif not os.path.exists(out + '.log'):
                 continue
             res = result(out)
-            for line in (open(out + '.log') if os.path.exists(out + '.log') else []):
+            for line in (open(out + '.log') if os.path.exists(out + '.log') and inertial == 0.01 else []):
                 if line.startswith(('packing ', 'shear box: ')) or 'shear-box: error' in line:
                     notes.append('%s (%s code): %s' % (name, code, line.strip().replace(a.out, 'OUT').replace(ROOT + '/', '')))
             lo, hi = 0.5 * res['strainReached'], res['strainReached']
@@ -267,20 +274,27 @@ def main(argv):
                              sorted(glob.glob(os.path.join(COMMITTED, 'shear-comparison', 'N400-I0.01', 'periodicCell-s*', 'series.csv')))]
                 cell = float(np.mean([window_mean(c, lo, hi) for c in cell_runs])) if cell_runs else float('nan')
             else:
-                c = result(os.path.join(a.out, '%s-cell' % name))
+                c = result(folder_of(name, 'cell', inertial))
                 cell = window_mean(c['series'], lo, hi) if c['series'] is not None else float('nan')
-            rows.append(dict(packing=name, code=code, setup='weakPeriodic', N=res['N'], joined=res['joined'], status=res['status'],
-                             strainReached=res['strainReached'], lost=res['lost'], maxLost=res['maxLost'], tauOverSigma=tau,
-                             cell=cell, vsCell=100 * (tau / cell - 1)))
+            rows.append(dict(packing=name, code=code, setup='weakPeriodic', I=inertial, N=res['N'], joined=res['joined'],
+                             status=res['status'], strainReached=res['strainReached'], lost=res['lost'], maxLost=res['maxLost'],
+                             tauOverSigma=tau, cell=cell, vsCell=100 * (tau / cell - 1)))
     for name, _, _ in weak[:2]:
-        out = os.path.join(a.out, '%s-cell' % name)
-        if os.path.exists(out + '.log'):
-            res = result(out)
-            lo, hi = 0.5 * res['strainReached'], res['strainReached']
-            tau = window_mean(res['series'], lo, hi) if res['series'] is not None else float('nan')
-            rows.append(dict(packing=name, code='this', setup='periodicCell', N=res['N'], joined=0, status=res['status'],
-                             strainReached=res['strainReached'], lost=res['lost'], maxLost=res['maxLost'], tauOverSigma=tau,
-                             cell=tau, vsCell=0.0))
+        for inertial in (0.01,) + SPREAD:
+            out = folder_of(name, 'cell', inertial)
+            if os.path.exists(out + '.log'):
+                res = result(out)
+                lo, hi = 0.5 * res['strainReached'], res['strainReached']
+                tau = window_mean(res['series'], lo, hi) if res['series'] is not None else float('nan')
+                rows.append(dict(packing=name, code='this', setup='periodicCell', I=inertial, N=res['N'], joined=0,
+                                 status=res['status'], strainReached=res['strainReached'], lost=res['lost'], maxLost=res['maxLost'],
+                                 tauOverSigma=tau, cell=tau, vsCell=0.0))
+    t = pd.DataFrame(rows)
+    for name, _, _ in weak[:2]:  # one run's spread: the weak box against the cell at the three inertial numbers
+        v = t[(t.packing == name) & (t.code == 'this') & (t.setup == 'weakPeriodic')].vsCell
+        if len(v) > 1:
+            notes.append('%s: the weak box against the cell at I = %s: %s %%, mean %.1f %%, standard deviation %.1f %%'
+                         % (name, ', '.join('%g' % i for i in (0.01,) + SPREAD), ', '.join('%+.1f' % x for x in v), v.mean(), v.std()))
     ref = pd.read_csv(os.path.join(COMMITTED, 'shear-comparison', 'summary.csv'), comment='#')
     ref = ref[(ref.nParticles == 400) & (ref.inertial == 0.01) & (ref.quantity == 'stressRatio') & (ref.strainFrom == 2)
               & ref.packing.isna()]
@@ -289,7 +303,7 @@ def main(argv):
     head = ('# held-out packings in the weak box against the periodic cell, strain %g, I = 1e-2, 1e5 Pa; %s; commit %s; '
             'machine: %s%s\n' % (a.strain, time.strftime('%Y-%m-%d %H:%M'), stamp.commit(), stamp.machine(),
                                  '; before: the studies/ folder %s' % a.before if a.before else ''))
-    table = pd.DataFrame(rows).to_string(index=False, float_format=lambda v: '%.4g' % v)
+    table = t.to_string(index=False, float_format=lambda v: '%.4g' % v)
     text = head + ''.join('# %s\n' % n for n in notes) + table + '\n'
     path = os.path.join(ROOT, 'studies', 'benchmarks', 'held-out-packings-%s.txt' % time.strftime('%Y-%m-%d'))
     with open(path, 'w') as f:
