@@ -45,6 +45,8 @@ Parameters (defaults in readParamsFromTable below):
                     of the strain; 0: only the timed ones); not compared when resuming
   overwrite         1: start over in OUT_DIR: its earlier outputs (the tables and params.json below, figures *.png,
                     checkpoints, STOPPED) are removed first; 0 (the default): a finished run there is kept (below)
+  level             packing=FILE whose top or bottom is not flat: 1 (the default) cuts it flat where its driven layer
+                    spans the width, saying how many disks went (dem.packing.read_packing); 0 refuses it instead
   unitsChecked      1 (the default): refuse a mean radius outside 10 um - 0.1 m or a pressure outside 1e-4 - 1e-2 of
                     young (millimetres given as metres, kPa as Pa: dem.units); 0: take them as given
 Every run is first consolidated at `pressure` with no shear (shear_box.consolidate); strain and dilatancy count
@@ -136,7 +138,7 @@ def read_parameters(argv):
                         normalControl='servo', servoGain=0.5, servoPeriod=0, variant='', friction=0.5, damping=0.0, layerDepthInRadii=3.0,
                         iterPeriod=100, coupling='contact', method='mostRight', fallback='smallestDeviation', toleranceInRadii=0.3, stiffness=0.05, positionStiffness=0.001, vertical=1, sideKick=0.0, records=100, packing='', fieldFrom=-1.0,
                         recutOverhang=0.25, moveTrigger=0.0, moveReference='absolute', moveFraction=0.0,
-                        consolidationStrain=2.0, checkpointShare=0.05, overwrite=0, unitsChecked=1, noTableOk=True)
+                        consolidationStrain=2.0, checkpointShare=0.05, overwrite=0, unitsChecked=1, level=1, noTableOk=True)
     import yade.params.table as P  # noqa: E402
     cli.apply_overrides(P, argv[2:])
     if P.setup not in shear_box.SETUPS:
@@ -174,7 +176,7 @@ def read_parameters(argv):
         if P.setup == 'periodicCell':
             raise ValueError('packing=FILE needs setup=weakPeriodic or walls: a packing of its own is not periodic in height')
         packing.read_packing(P.packing, tolerance_in_radii=P.toleranceInRadii,  # a packing that cannot be used
-                             layer_depth_in_radii=P.layerDepthInRadii)  # fails here, before anything runs
+                             layer_depth_in_radii=P.layerDepthInRadii, level=bool(P.level))  # fails here, first
     return P
 
 

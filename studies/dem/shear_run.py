@@ -138,7 +138,8 @@ def prepare(P, t_start, out=None, given=None, compacted=None, stopper=None):
         stopper.kept = lambda: ('while consolidating the packing of %s: nothing is kept; the same command again '
                                 'starts the run over' % P.packing)
         comp = packing.load_packing(P.packing, young=P.young, friction=P.friction, density=P.density,
-                                    tolerance_in_radii=P.toleranceInRadii, layer_depth_in_radii=P.layerDepthInRadii)
+                                    tolerance_in_radii=P.toleranceInRadii, layer_depth_in_radii=P.layerDepthInRadii,
+                                    level=bool(getattr(P, 'level', 1)))
         print('shear-box [%s]: %d disks from %s, period %.6g m (the images just touch), solid fraction %.4f'
               % (P.setup, len(comp['ids']), P.packing, comp['width'], comp['solidFraction']), flush=True)
     else:
